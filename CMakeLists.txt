@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(iadctl VERSION 0.1.0 LANGUAGES CXX)
+
+option(IAD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(IAD_BUILD_BENCHMARKS "Build the Google Benchmark suites" ON)
+option(IAD_BUILD_APPS "Build the iadctl command-line tool" ON)
+option(IAD_STRICT "Treat warnings as errors" OFF)
+set(IAD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# project-wide compile options, applied to every target through iad_options
+add_library(iad_options INTERFACE)
+target_compile_features(iad_options INTERFACE cxx_std_20)
+target_compile_options(iad_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                             -Wno-sign-conversion)
+if(IAD_STRICT)
+  target_compile_options(iad_options INTERFACE -Werror)
+endif()
+if(IAD_SANITIZE)
+  target_compile_options(iad_options INTERFACE -fsanitize=${IAD_SANITIZE} -fno-omit-frame-pointer
+                                               -fno-sanitize-recover=all)
+  target_link_options(iad_options INTERFACE -fsanitize=${IAD_SANITIZE})
+endif()
+
+add_subdirectory(src)
+if(IAD_BUILD_APPS)
+  add_subdirectory(apps/iadctl)
+endif()
+if(IAD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(IAD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,6 @@
+# one library per folder; dependencies flow one way (ARCHITECTURE.md)
+foreach(part core ident sim io experiments rt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

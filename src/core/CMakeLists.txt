@@ -1,0 +1,17 @@
+add_library(iad_core
+  acceleration_limits.cpp
+  admittance.cpp
+  command_limits.cpp
+  controller.cpp
+  dynamics_model.cpp
+  filters.cpp
+  force_conditioning.cpp
+  validation.cpp
+  velocity_controllers.cpp
+  velocity_saturation.cpp
+  virtual_limits.cpp
+)
+add_library(iad::core ALIAS iad_core)
+target_include_directories(iad_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(iad_core PUBLIC Eigen3::Eigen PRIVATE iad_options)
+target_compile_features(iad_core PUBLIC cxx_std_20)

@@ -1,0 +1,371 @@
+#include "iad/core/controller.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace iad {
+
+template <int N>
+void InputLimitsParams<N>::validate(Validator& v, double period) const {
+  v.positive("force_max", force_max);
+  v.positive("velocity_max", velocity_max);
+  for (int i = 0; i < N; ++i) {
+    if (!(position_min[i] < position_max[i])) {
+      v.fail(Validator::indexed("position_max", i),
+             "must be > position_min " + format_number(position_min[i]) + " (got " +
+                 format_number(position_max[i]) + ")");
+    }
+    const double fc = velocity_filter_hz[i];
+    if (!(fc >= 0.0 && fc < 0.5 / period)) {
+      v.fail(Validator::indexed("velocity_filter_hz", i),
+             "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) +
+                 ")");
+    }
+  }
+}
+
+template <int N>
+void ControllerParams<N>::validate(Validator& v) const {
+  v.check(period > 0.0 && period <= 1.0, "period",
+          "must be in (0, 1] s (got " + format_number(period) + ")");
+  if (!(period > 0.0 && period <= 1.0)) return;
+  {
+    Validator c = v.child("input");
+    input.validate(c, period);
+  }
+  {
+    Validator c = v.child("force");
+    force.validate(c, period);
+  }
+  {
+    Validator c = v.child("admittance");
+    admittance.validate(c);
+  }
+  {
+    Validator c = v.child("saturation");
+    saturation.validate(c);
+  }
+  {
+    Validator c = v.child("acceleration");
+    acceleration.validate(c);
+  }
+  {
+    Validator c = v.child("virtual_limits");
+    virtual_limits.validate(c);
+  }
+  {
+    Validator c = v.child("pid");
+    pid.validate(c);
+  }
+  {
+    Validator c = v.child("computed_torque");
+    computed_torque.validate(c, period);
+  }
+  {
+    Validator c = v.child("model");
+    model.validate(c);
+  }
+  {
+    Validator c = v.child("drive");
+    drive.validate(c);
+  }
+
+  // checks that span sections
+  if (virtual_limits.enabled) {
+    if (acceleration.mode == AccelerationLimitMode::Off) {
+      v.fail("virtual_limits.enabled",
+             "needs acceleration limits (acceleration.mode not off): braking is a fraction of "
+             "acceleration.decel");
+    }
+    if (saturation.shape == SaturationShape::None) {
+      v.fail("virtual_limits.enabled",
+             "needs a velocity saturation (saturation.shape not none) to bound the approach speed");
+    }
+    if (acceleration.mode != AccelerationLimitMode::Off &&
+        saturation.shape != SaturationShape::None) {
+      for (int i = 0; i < N; ++i) {
+        const double vmax = saturation.limit[i] +
+                            (saturation.shape == SaturationShape::Clamp ? 0.0 : saturation.delta[i]);
+        const double ab = virtual_limits.braking_fraction * acceleration.decel[i];
+        const double vj = virtual_limits.approach_speed[i];
+        const double need = (vmax * vmax + vj * vj) / (2.0 * ab);
+        if (ab > 0.0 && virtual_limits.band[i] < need) {
+          v.fail(Validator::indexed("virtual_limits.band", i),
+                 "must be >= ((v_sat + δ)² + v_j²) / (2 a_b) = " + format_number(need) +
+                     " so that braking starts inside the band (got " +
+                     format_number(virtual_limits.band[i]) + ")");
+        }
+      }
+    }
+  }
+}
+
+template <int N>
+Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model,
+                          ForceConditioning<N> fc, Admittance<N> adm, VelocitySaturation<N> sat,
+                          AccelerationLimits<N> acc, VirtualLimits<N> vl, VelocityController ctl,
+                          CommandLimits<N> cmd)
+    : params_(p), model_(std::move(model)), force_(std::move(fc)), admittance_(std::move(adm)),
+      saturation_(std::move(sat)), acceleration_(std::move(acc)), limits_(std::move(vl)),
+      velocity_(std::move(ctl)), command_(std::move(cmd)) {
+  for (int i = 0; i < N; ++i) {
+    const double fc_hz = p.input.velocity_filter_hz[i];
+    velocity_filter_gain_[i] =
+        fc_hz > 0.0 ? -std::expm1(-2.0 * std::numbers::pi * fc_hz * p.period) : 1.0;
+  }
+}
+
+template <int N>
+Controller<N>::Controller(const Controller& other)
+    : params_(other.params_), model_(other.model_->clone()), force_(other.force_),
+      admittance_(other.admittance_), saturation_(other.saturation_),
+      acceleration_(other.acceleration_), limits_(other.limits_), velocity_(other.velocity_),
+      command_(other.command_), enabled_(other.enabled_), last_time_(other.last_time_),
+      position_(other.position_), position_was_valid_(other.position_was_valid_),
+      velocity_estimate_(other.velocity_estimate_),
+      velocity_filter_gain_(other.velocity_filter_gain_), last_(other.last_) {}
+
+template <int N>
+Expected<Controller<N>> Controller<N>::create(const Params& params) {
+  Validator v;
+  params.validate(v);
+  if (!v.ok()) return unexpected(v.to_error("controller"));
+  auto model = DecoupledAxesModel<N>::create(params.model);
+  if (!model) return unexpected(model.error());
+  return create(params, std::make_unique<DecoupledAxesModel<N>>(std::move(*model)));
+}
+
+template <int N>
+Expected<Controller<N>> Controller<N>::create(const Params& params,
+                                              std::unique_ptr<DynamicsModel<N>> model) {
+  Validator v;
+  params.validate(v);
+  if (!v.ok()) return unexpected(v.to_error("controller"));
+  if (!model) return unexpected(ErrorCode::InvalidArgument, "controller: no dynamics model");
+  const double t = params.period;
+
+  auto fc = ForceConditioning<N>::create(params.force, t);
+  if (!fc) return unexpected(fc.error());
+  auto adm = Admittance<N>::create(params.admittance, t);
+  if (!adm) return unexpected(adm.error());
+  auto sat = VelocitySaturation<N>::create(params.saturation);
+  if (!sat) return unexpected(sat.error());
+  auto acc = AccelerationLimits<N>::create(params.acceleration);
+  if (!acc) return unexpected(acc.error());
+  auto vl = VirtualLimits<N>::create(params.virtual_limits, params.acceleration.decel,
+                                     params.admittance.damping, t);
+  if (!vl) return unexpected(vl.error());
+  auto cmd = CommandLimits<N>::create(params.drive, t);
+  if (!cmd) return unexpected(cmd.error());
+
+  const Vec<N>& kf = params.drive.force_constant;
+  auto make_velocity_controller = [&]() -> Expected<VelocityController> {
+    switch (params.type) {
+      case ControllerType::OpenLoop: {
+        auto c = OpenLoopController<N>::create(kf);
+        if (!c) return unexpected(c.error());
+        return VelocityController(std::move(*c));
+      }
+      case ControllerType::Pid: {
+        auto c = PidController<N>::create(params.pid, kf, params.drive.current_max, t);
+        if (!c) return unexpected(c.error());
+        return VelocityController(std::move(*c));
+      }
+      case ControllerType::ComputedTorque: {
+        auto c = ComputedTorqueController<N>::create(params.computed_torque, kf, t);
+        if (!c) return unexpected(c.error());
+        return VelocityController(std::move(*c));
+      }
+    }
+    return unexpected(ErrorCode::InvalidArgument, "controller: unknown type");
+  };
+  auto ctl = make_velocity_controller();
+  if (!ctl) return unexpected(ctl.error());
+
+  return Controller(params, std::move(model), std::move(*fc), std::move(*adm), std::move(*sat),
+                    std::move(*acc), std::move(*vl), std::move(*ctl), std::move(*cmd));
+}
+
+template <int N>
+void Controller<N>::enable(const SensorFrame<N>& frame) noexcept {
+  for (int i = 0; i < N; ++i) {
+    const double x = frame.position[i];
+    const bool ok = std::isfinite(x) && x >= params_.input.position_min[i] &&
+                    x <= params_.input.position_max[i];
+    position_[i] = ok ? x : 0.0;
+  }
+  position_was_valid_ = AxisMask{};
+  velocity_estimate_.setZero();
+  admittance_.reset();
+  force_.reset();
+  limits_.reset(position_);
+  std::visit([&](auto& c) { c.reset(*model_, position_); }, velocity_);
+  command_.reset();
+  last_ = CommandFrame<N>{};
+  last_.position_reference = position_;
+  enabled_ = true;
+}
+
+template <int N>
+CommandFrame<N> Controller<N>::held(Cause cause) const noexcept {
+  CommandFrame<N> out = last_;
+  out.frame_cause = cause;
+  for (int i = 0; i < N; ++i) {
+    out.axes[i] = AxisReport{};
+    out.axes[i].fault(Stage::Input, cause);
+  }
+  out.status = Status::InvalidInput;
+  return out;
+}
+
+template <int N>
+CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
+  // a frame must be newer than the last; otherwise it is stale and the command is held
+  if (!std::isfinite(frame.time)) return held(Cause::TimeNotFinite);
+  if (enabled_ && !(frame.time > last_time_)) return held(Cause::TimeNotAdvancing);
+  if (!enabled_) enable(frame);
+  last_time_ = frame.time;
+
+  const double t = params_.period;
+  const InputLimitsParams<N>& lim = params_.input;
+  CommandFrame<N> out;
+  std::array<AxisReport, N>& rep = out.axes;
+
+  // input check: reject non-finite and absurd values, estimate the velocity
+  Vec<N> force = frame.force;
+  Vec<N> vhat;
+  AxisMask position_valid;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < N; ++i) {
+    const double x = frame.position[i];
+    const double f = frame.force[i];
+    if (!std::isfinite(f)) {
+      rep[i].fault(Stage::Input, Cause::ForceNotFinite);
+    } else if (std::fabs(f) > lim.force_max[i]) {
+      rep[i].fault(Stage::Input, Cause::ForceOutOfRange);
+      force[i] = nan;
+    }
+    const bool finite_x = std::isfinite(x);
+    if (finite_x && x >= lim.position_min[i] && x <= lim.position_max[i]) {
+      position_valid.set(i);
+    } else {
+      rep[i].fault(Stage::Input,
+                   finite_x ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
+      force[i] = nan;  // an axis without position comes to rest
+    }
+
+    bool have_velocity = false;
+    if (frame.has_velocity) {
+      const double v = frame.velocity[i];
+      if (std::isfinite(v) && std::fabs(v) <= lim.velocity_max[i]) {
+        vhat[i] = v;
+        have_velocity = true;
+      } else {
+        rep[i].fault(Stage::Input,
+                     std::isfinite(v) ? Cause::VelocityOutOfRange : Cause::VelocityNotFinite);
+      }
+    }
+    if (!have_velocity) {
+      if (position_valid.test(i) && position_was_valid_.test(i)) {
+        const double raw = (x - position_[i]) / t;
+        velocity_estimate_[i] += velocity_filter_gain_[i] * (raw - velocity_estimate_[i]);
+        vhat[i] = velocity_estimate_[i];
+      } else {
+        // no two consecutive valid positions (first sample, or after a gap): no feedback
+        vhat[i] = nan;
+        velocity_estimate_[i] = 0.0;
+      }
+    } else {
+      velocity_estimate_[i] = vhat[i];
+    }
+    if (position_valid.test(i)) position_[i] = x;
+  }
+  position_was_valid_ = position_valid;
+  const Vec<N>& x = position_;
+
+  // force conditioning (eqs 7-9)
+  const auto fc = force_.step(force, x);
+
+  // virtual limits: gate, damping, envelope and hold from the reference at k (53)-(61)
+  const Vec<N> vs = admittance_.velocity();
+  const auto vl = limits_.shape(fc.force, x, vs);
+
+  // admittance under the acceleration interval (51) and the velocity bounds (§7.4, (59))
+  const auto interval = acceleration_.interval(vs);
+  const auto vd_now = saturation_.apply(vs);
+  typename Admittance<N>::Input in;
+  in.force = vl.force;
+  in.damping = vl.damping;
+  in.accel_lo = interval.lo;
+  in.accel_hi = interval.hi;
+  const Vec<N>& wb = saturation_.windup_bound();
+  in.velocity_lo = vl.velocity_lo.cwiseMax(-wb);
+  in.velocity_hi = vl.velocity_hi.cwiseMin(wb);
+  const auto adm = admittance_.step(in);
+
+  // shaped desired velocity and the consistent desired acceleration (6), reference (60)
+  const auto vd_next = saturation_.apply(adm.velocity);
+  const Vec<N> ad = (vd_next.velocity - vd_now.velocity) / t;
+  limits_.advance(vd_next.velocity);
+
+  // velocity controller
+  VelocityControlInput<N> ci;
+  ci.position = x;
+  ci.velocity = vhat;
+  ci.velocity_desired = vd_now.velocity;
+  ci.acceleration_desired = ad;
+  ci.velocity_correction = vl.velocity_correction;
+  auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, velocity_);
+  ctl.current -= vl.force_cancel.cwiseQuotient(params_.drive.force_constant);
+
+  // command limits
+  const auto cmd = command_.step(ctl.current);
+
+  // per-axis report
+  for (int i = 0; i < N; ++i) {
+    if (fc.flags.invalid.test(i) && !rep[i].faulted.has(Stage::Input)) {
+      rep[i].fault(Stage::ForceConditioning, Cause::ForceNotFinite);
+    }
+    if (vl.flags.limited.test(i) ||
+        (adm.velocity_limited.test(i) && (vl.velocity_hi[i] < wb[i] || -vl.velocity_lo[i] < wb[i]))) {
+      rep[i].limit(Stage::VirtualLimits);
+    }
+    if (adm.accel_limited.test(i)) rep[i].limit(Stage::AccelerationLimits);
+    if (vd_next.flags.limited.test(i) || vd_now.flags.limited.test(i)) {
+      rep[i].limit(Stage::VelocitySaturation);
+    }
+    if (ctl.flags.limited.test(i)) rep[i].limit(Stage::VelocityController);
+    if (cmd.flags.limited.test(i)) rep[i].limit(Stage::CommandLimits);
+    if (cmd.flags.invalid.test(i)) rep[i].fault(Stage::CommandLimits, Cause::CommandNotFinite);
+    out.status = worst_of(out.status, rep[i].status);
+  }
+
+  out.current = cmd.current;
+  out.velocity_desired = vd_now.velocity;
+  out.acceleration_desired = ad;
+  out.position_reference = limits_.reference();
+  out.velocity_measured = vhat;
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(out.velocity_measured[i])) out.velocity_measured[i] = 0.0;
+  }
+  last_ = out;
+  return out;
+}
+
+template struct InputLimitsParams<1>;
+template struct InputLimitsParams<2>;
+template struct InputLimitsParams<3>;
+template struct InputLimitsParams<4>;
+template struct InputLimitsParams<6>;
+template struct ControllerParams<1>;
+template struct ControllerParams<2>;
+template struct ControllerParams<3>;
+template struct ControllerParams<4>;
+template struct ControllerParams<6>;
+template class Controller<1>;
+template class Controller<2>;
+template class Controller<3>;
+template class Controller<4>;
+template class Controller<6>;
+
+}  // namespace iad

@@ -1,0 +1,80 @@
+#include "iad/core/dynamics_model.hpp"
+
+#include <cmath>
+
+namespace iad {
+
+template <int N>
+void DecoupledAxesParams<N>::validate(Validator& v) const {
+  v.positive("mass", mass);
+  v.non_negative("viscous", viscous);
+  v.non_negative("coulomb", coulomb);
+  v.positive("friction_alpha", friction_alpha);
+  v.finite("gravity", gravity);
+  v.non_negative("payload_inertia", payload_inertia);
+  v.non_negative("payload", payload);
+}
+
+template <int N>
+DecoupledAxesModel<N>::DecoupledAxesModel(const Params& p) : params_(p) {
+  inertia_ = p.mass + p.payload * p.payload_inertia;
+  // the weight of moving mass and payload acts along axes with gravity (z for the IAD)
+  gravity_force_ = ((p.mass.array() + p.payload) * p.gravity.array()).matrix();
+}
+
+template <int N>
+Expected<DecoupledAxesModel<N>> DecoupledAxesModel<N>::create(const Params& params) {
+  Validator v;
+  params.validate(v);
+  if (!v.ok()) return unexpected(v.to_error("decoupled-axes model"));
+  return DecoupledAxesModel(params);
+}
+
+template <int N>
+Mat<N> DecoupledAxesModel<N>::mass_matrix(const Vec<N>&) const noexcept {
+  return inertia_.asDiagonal();
+}
+
+template <int N>
+Vec<N> DecoupledAxesModel<N>::coriolis(const Vec<N>&, const Vec<N>&,
+                                       const Vec<N>&) const noexcept {
+  return Vec<N>::Zero();
+}
+
+template <int N>
+Vec<N> DecoupledAxesModel<N>::gravity(const Vec<N>&) const noexcept {
+  return gravity_force_;
+}
+
+template <int N>
+Vec<N> DecoupledAxesModel<N>::friction(const Vec<N>& v) const noexcept {
+  Vec<N> tau;
+  for (int i = 0; i < N; ++i) {
+    const double smooth = -std::expm1(-params_.friction_alpha[i] * std::fabs(v[i]));
+    tau[i] = params_.viscous[i] * v[i] + params_.coulomb[i] * sign(v[i]) * smooth;
+  }
+  return tau;
+}
+
+template <int N>
+Vec<N> DecoupledAxesModel<N>::inertia_force(const Vec<N>&, const Vec<N>& a) const noexcept {
+  return inertia_.cwiseProduct(a);
+}
+
+template <int N>
+std::unique_ptr<DynamicsModel<N>> DecoupledAxesModel<N>::clone() const {
+  return std::make_unique<DecoupledAxesModel>(*this);
+}
+
+template struct DecoupledAxesParams<1>;
+template struct DecoupledAxesParams<2>;
+template struct DecoupledAxesParams<3>;
+template struct DecoupledAxesParams<4>;
+template struct DecoupledAxesParams<6>;
+template class DecoupledAxesModel<1>;
+template class DecoupledAxesModel<2>;
+template class DecoupledAxesModel<3>;
+template class DecoupledAxesModel<4>;
+template class DecoupledAxesModel<6>;
+
+}  // namespace iad
