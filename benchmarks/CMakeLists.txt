@@ -5,7 +5,7 @@ function(iad_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark iad_options)
 endfunction()
 
-foreach(part core ident sim io experiments rt)
+foreach(part ${IAD_PARTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -1,5 +1,5 @@
 # one library per folder; dependencies flow one way (ARCHITECTURE.md)
-foreach(part core ident sim io experiments rt)
+foreach(part ${IAD_PARTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -17,7 +17,7 @@ function(iad_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(part core ident sim io experiments rt apps)
+foreach(part ${IAD_PARTS} apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
