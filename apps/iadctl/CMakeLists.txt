@@ -1,1 +1,10 @@
-
+# iadctl: one file per command (cmd_*.cpp), each registering itself (see command.hpp).
+file(GLOB IADCTL_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+add_executable(iadctl main.cpp ${IADCTL_COMMANDS})
+set(IADCTL_LIBS iad::core)
+foreach(part ident sim io experiments rt)
+  if(TARGET iad_${part})
+    list(APPEND IADCTL_LIBS iad::${part})
+  endif()
+endforeach()
+target_link_libraries(iadctl PRIVATE ${IADCTL_LIBS} CLI11::CLI11 iad_options)

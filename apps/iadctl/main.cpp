@@ -1,0 +1,50 @@
+/// iadctl: the command-line tool. Parses, calls one library function, maps errors to exit codes.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+
+namespace iadctl {
+std::vector<CommandInfo>& registry() {
+  static std::vector<CommandInfo> commands;
+  return commands;
+}
+}  // namespace iadctl
+
+int main(int argc, char** argv) {
+  CLI::App app{"iadctl: admittance control of intelligent assist devices"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "iadctl 0.1.0");
+  auto& commands = iadctl::registry();
+  std::sort(commands.begin(), commands.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  std::vector<std::pair<CLI::App*, iadctl::Runner>> runners;
+  for (auto& c : commands) {
+    CLI::App* sub = app.add_subcommand(c.name, c.description);
+    runners.emplace_back(sub, c.setup(*sub));
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return iadctl::kExitBadInput;
+  }
+  for (auto& [sub, run] : runners) {
+    if (sub->parsed()) {
+      try {
+        return run();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "iadctl %s: %s\n", sub->get_name().c_str(), e.what());
+        return iadctl::kExitFailed;
+      }
+    }
+  }
+  return iadctl::kExitBadInput;
+}

@@ -1,0 +1,99 @@
+#pragma once
+/// CSV logs in the format of ARCHITECTURE.md: one header row, then one row per control period;
+/// column `time` (s) and per axis `A_force`, `A_position`, `A_velocity`, `A_velocity_desired`,
+/// `A_acceleration_desired`, `A_command`. Readers take columns by name, in any order.
+///
+/// Not RT code. Errors name the file, the line and the column.
+
+#include <cstdio>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "iad/core/expected.hpp"
+
+namespace iad::io {
+
+/// A log read into memory, column by column.
+class LogTable {
+ public:
+  LogTable() = default;
+  LogTable(std::string source, std::vector<std::string> names);
+
+  const std::string& source() const { return source_; }
+  const std::vector<std::string>& names() const { return names_; }
+  std::size_t rows() const { return columns_.empty() ? 0 : columns_.front().size(); }
+  bool has(std::string_view name) const { return index(name) >= 0; }
+  /// Column index, or -1 when absent.
+  int index(std::string_view name) const;
+  /// The column by name; the caller checks has() or uses require().
+  const std::vector<double>& column(std::string_view name) const;
+  const std::vector<double>& column(int i) const { return columns_[i]; }
+  std::vector<double>& column(int i) { return columns_[i]; }
+
+  /// An error naming the first absent column and the file, or success.
+  Expected<void> require(std::span<const std::string> names) const;
+
+  void add_row(std::span<const double> values);
+
+ private:
+  std::string source_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<double>> columns_;
+};
+
+struct ReadOptions {
+  /// Columns that must be present (checked after the header is read).
+  std::vector<std::string> required;
+  /// When > 0: the time step must equal this period within period_tolerance (relative).
+  double period{0.0};
+  double period_tolerance{0.05};
+  /// Rows must have strictly increasing `time` (when the column exists).
+  bool time_increasing{true};
+};
+
+/// Reads a CSV log. Rejects: an unreadable file, an empty file, a duplicate or empty column
+/// name, a row with the wrong number of cells, a non-numeric cell (NaN and inf are accepted as
+/// such: sensor faults are data), time not increasing, a step off the period, a missing column.
+Expected<LogTable> read_log(const std::filesystem::path& path, const ReadOptions& options = {});
+/// The same, from text in memory; `source` names it in messages.
+Expected<LogTable> parse_log(std::string_view text, std::string_view source,
+                             const ReadOptions& options = {});
+
+/// Writes a log row by row with full precision (%.17g). Not RT: the rt loop hands rows to a
+/// writer thread that owns this.
+class LogWriter {
+ public:
+  static Expected<LogWriter> open(const std::filesystem::path& path,
+                                  std::vector<std::string> names);
+  LogWriter(LogWriter&& other) noexcept;
+  LogWriter& operator=(LogWriter&& other) noexcept;
+  LogWriter(const LogWriter&) = delete;
+  LogWriter& operator=(const LogWriter&) = delete;
+  ~LogWriter();
+
+  const std::vector<std::string>& names() const { return names_; }
+  /// One row; values.size() must equal names().size() (extra values are ignored, missing ones
+  /// written as nan).
+  void row(std::span<const double> values);
+  /// Flushes and closes; reports a write error.
+  Expected<void> close();
+
+ private:
+  LogWriter(std::FILE* file, std::string path, std::vector<std::string> names)
+      : file_(file), path_(std::move(path)), names_(std::move(names)) {}
+  std::FILE* file_{nullptr};
+  std::string path_;
+  std::vector<std::string> names_;
+  bool failed_{false};
+};
+
+/// Writes a whole table.
+Expected<void> write_log(const std::filesystem::path& path, const LogTable& table);
+
+/// The axis-column name, e.g. axis_column("x", "force") == "x_force".
+std::string axis_column(std::string_view axis, std::string_view field);
+
+}  // namespace iad::io
