@@ -1,5 +1,7 @@
 add_library(iad_io
+  config.cpp
   csv_log.cpp
+  replay.cpp
 )
 add_library(iad::io ALIAS iad_io)
 target_link_libraries(iad_io PUBLIC iad::core yaml-cpp PRIVATE iad_options)

@@ -41,13 +41,13 @@ class DynamicsModel {
 /// Parameters of a robot whose axes are mechanically decoupled (the IAD gantry, paper §3.1).
 template <int N>
 struct DecoupledAxesParams {
-  Vec<N> mass{Vec<N>::Constant(1.0)};     ///< inertia at zero payload [kg or kg·m²], > 0
-  Vec<N> viscous{Vec<N>::Zero()};         ///< f_v [N·s/m], >= 0
-  Vec<N> coulomb{Vec<N>::Zero()};         ///< f_c [N], >= 0
+  Vec<N> mass{Vec<N>::Constant(1.0)};              ///< inertia at zero payload [kg or kg·m²], > 0
+  Vec<N> viscous{Vec<N>::Zero()};                  ///< f_v [N·s/m], >= 0
+  Vec<N> coulomb{Vec<N>::Zero()};                  ///< f_c [N], >= 0
   Vec<N> friction_alpha{Vec<N>::Constant(100.0)};  ///< α [s/m], > 0 (eq. 16)
-  Vec<N> gravity{Vec<N>::Zero()};         ///< gravity acceleration along the axis [m/s²]
-  Vec<N> payload_inertia{Vec<N>::Ones()}; ///< added inertia per kg of payload [1 or m²], >= 0
-  double payload{0.0};                    ///< payload mass m_p [kg], >= 0
+  Vec<N> gravity{Vec<N>::Zero()};  ///< g₀ against the axis [m/s²]: +9.81 for an axis pointing up
+  Vec<N> payload_inertia{Vec<N>::Ones()};  ///< added inertia per kg of payload [1 or m²], >= 0
+  double payload{0.0};                     ///< payload mass m_p [kg], >= 0
 
   void validate(Validator& v) const;
 };

@@ -1,0 +1,66 @@
+/// iadctl check-config FILE: validates a config, prints every error with file, line and key.
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "iad/io/config.hpp"
+
+namespace {
+
+std::string axes(const iad::Vec<4>& v) {
+  std::string s = "[";
+  for (int i = 0; i < 4; ++i)
+    s += (i ? ", " : "") + iad::format_number(v[i]);
+  return s + "]";
+}
+
+int run(const std::string& file, bool reference) {
+  if (reference) {
+    std::fputs(iad::io::config_reference_markdown().c_str(), stdout);
+    return iadctl::kExitOk;
+  }
+  if (file.empty()) {
+    std::fprintf(stderr, "iadctl check-config: give a config FILE (or --reference)\n");
+    return iadctl::kExitBadInput;
+  }
+  const auto diagnostics = iad::io::check_config(file);
+  if (!diagnostics.empty()) {
+    for (const auto& d : diagnostics)
+      std::fprintf(stderr, "%s\n", d.to_string().c_str());
+    std::fprintf(stderr, "%s: %zu error%s\n", file.c_str(), diagnostics.size(),
+                 diagnostics.size() == 1 ? "" : "s");
+    return iadctl::kExitBadInput;
+  }
+  const auto config = iad::io::load_config(file);
+  const auto& c = config->controller;
+  const char* type = c.type == iad::ControllerType::Pid              ? "pid"
+                     : c.type == iad::ControllerType::ComputedTorque ? "ct"
+                                                                     : "openloop";
+  std::printf("%s: ok\n", file.c_str());
+  std::printf("  controller        %s, period %s s\n", type, iad::format_number(c.period).c_str());
+  std::printf("  admittance mass   %s\n", axes(c.admittance.mass).c_str());
+  std::printf("  admittance damp.  %s\n", axes(c.admittance.damping).c_str());
+  std::printf("  v_sat / delta     %s / %s\n", axes(c.saturation.limit).c_str(),
+              axes(c.saturation.delta).c_str());
+  std::printf("  a+ / a-           %s / %s\n", axes(c.acceleration.accel).c_str(),
+              axes(c.acceleration.decel).c_str());
+  std::printf("  virtual limits    %s\n", c.virtual_limits.enabled ? "on" : "off");
+  std::printf("  K_P / K_fb        %s / %s\n", axes(c.pid.kp).c_str(),
+              axes(c.computed_torque.feedback_gain).c_str());
+  std::printf("  model mass        %s\n", axes(c.model.mass).c_str());
+  std::printf("  current max       %s A\n", axes(c.drive.current_max).c_str());
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "check-config", "validate a config and print every error with file, line and key",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto file = std::make_shared<std::string>();
+      auto reference = std::make_shared<bool>(false);
+      sub.add_option("FILE", *file, "the YAML config");
+      sub.add_flag("--reference", *reference,
+                   "print the reference of every key (docs/config_reference.md)");
+      return [=] { return run(*file, *reference); };
+    }};
+
+}  // namespace

@@ -1,0 +1,86 @@
+/// iadctl demo --config FILE: the shaping chain's response to a sine force, as a table
+/// (the setting of paper Fig. 5, ALGORITHMS §12.1), with the jerk of each saturation shape.
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "iad/experiments/shaping.hpp"
+#include "iad/io/config.hpp"
+
+namespace {
+
+struct Options {
+  std::string config{"configs/iad4.yaml"};
+  double amplitude{70.0};
+  double frequency{0.4};
+  double seconds{2.5};
+};
+
+int run(const Options& o) {
+  const auto config = iad::io::load_config(o.config);
+  if (!config) {
+    std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  // Fig. 5: admittance and velocity saturation only
+  iad::ControllerParams<4> p = config->controller;
+  p.acceleration.mode = iad::AccelerationLimitMode::Off;
+  p.saturation.anti_windup = false;
+  p.force.deadband.setZero();
+  p.force.lowpass_hz.setZero();
+  const iad::experiments::ShapingInput in{0, o.amplitude, o.frequency, o.seconds};
+
+  struct Shape {
+    const char* name;
+    iad::SaturationShape shape;
+  };
+  const Shape shapes[] = {{"none", iad::SaturationShape::None},
+                          {"basic", iad::SaturationShape::Clamp},
+                          {"cubic", iad::SaturationShape::Cubic},
+                          {"quintic", iad::SaturationShape::Quintic}};
+  std::vector<iad::experiments::ShapingSeries> runs;
+  for (const auto& s : shapes) {
+    p.saturation.shape = s.shape;
+    auto r = iad::experiments::run_shaping(p, in);
+    if (!r) {
+      std::fprintf(stderr, "iadctl demo: %s\n", r.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    runs.push_back(std::move(*r));
+  }
+
+  std::printf(
+      "iadctl demo: f = %g sin(2π %g t) N on x through admittance m = %g kg, c = %g N·s/m\n",
+      o.amplitude, o.frequency, p.admittance.mass[0], p.admittance.damping[0]);
+  std::printf("and velocity saturation v_sat = %g m/s, δ = %g m/s (paper Fig. 5; config %s)\n\n",
+              p.saturation.limit[0], p.saturation.delta[0], o.config.c_str());
+  std::printf("%6s %8s | %9s %9s %9s %9s | %9s %9s\n", "t [s]", "f [N]", "v none", "v basic",
+              "v cubic", "v quintic", "a basic", "a cubic");
+  const std::size_t every = static_cast<std::size_t>(0.1 / p.period + 0.5);
+  for (std::size_t k = 0; k < runs[0].time.size(); k += every) {
+    std::printf("%6.2f %8.2f | %9.4f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", runs[0].time[k],
+                runs[0].force[k], runs[0].velocity_desired[k], runs[1].velocity_desired[k],
+                runs[2].velocity_desired[k], runs[3].velocity_desired[k],
+                runs[1].acceleration_desired[k], runs[2].acceleration_desired[k]);
+  }
+  std::printf("\n%-8s %12s %12s %12s\n", "shape", "max|v| m/s", "max|a| m/s²", "max|j| m/s³");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    std::printf("%-8s %12.4f %12.4f %12.1f\n", shapes[i].name, runs[i].velocity_max,
+                runs[i].acceleration_max, runs[i].jerk_max);
+  }
+  std::printf("\npaper Fig. 5: jerk about 270 m/s³ with basic saturation, about 40 with cubic\n");
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "demo", "the shaping chain's response to a sine force, as a table (paper Fig. 5)",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--amplitude", o->amplitude, "force amplitude F [N]")->capture_default_str();
+      sub.add_option("--frequency", o->frequency, "force frequency [Hz]")->capture_default_str();
+      sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();
+      return [=] { return run(*o); };
+    }};
+
+}  // namespace

@@ -1,0 +1,55 @@
+/// iadctl replay LOG.csv --config FILE --out OUT.csv: the controller over a recorded sensor log.
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "iad/io/config.hpp"
+#include "iad/io/replay.hpp"
+
+namespace {
+
+struct Options {
+  std::string log;
+  std::string config;
+  std::string out;
+};
+
+int run(const Options& o) {
+  const auto config = iad::io::load_config(o.config);
+  if (!config) {
+    std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  iad::io::ReadOptions read;
+  read.required = iad::io::replay_required_columns();
+  read.period = config->controller.period;
+  const auto log = iad::io::read_log(o.log, read);
+  if (!log) {
+    std::fprintf(stderr, "iadctl replay: %s\n", log.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  const auto out = iad::io::replay(*log, config->controller);
+  if (!out) {
+    std::fprintf(stderr, "iadctl replay: %s\n", out.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  if (auto w = iad::io::write_log(o.out, *out); !w) {
+    std::fprintf(stderr, "iadctl replay: %s\n", w.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  std::printf("replayed %zu periods of %s -> %s\n", out->rows(), o.log.c_str(), o.out.c_str());
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{"replay", "run the controller over a recorded sensor log, offline",
+                           [](CLI::App& sub) -> iadctl::Runner {
+                             auto o = std::make_shared<Options>();
+                             sub.add_option("LOG", o->log,
+                                            "sensor log: time, A_force, A_position [, A_velocity]")
+                                 ->required();
+                             sub.add_option("--config", o->config, "the YAML config")->required();
+                             sub.add_option("--out", o->out, "output CSV")->required();
+                             return [=] { return run(*o); };
+                           }};
+
+}  // namespace

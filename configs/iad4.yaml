@@ -1,0 +1,83 @@
+# iadctl configuration of the paper's device: the 4-DOF gantry IAD of Lecours & Gosselin,
+# "Computed-torque control of a four-degree-of-freedom admittance controlled intelligent assist
+# device" (ISER 2012). Axes in this order everywhere: x, y, z (m), theta (rad).
+# Every key is required; docs/config_reference.md lists each with unit, default and bounds.
+# A per-axis value is one number for all axes or a list [x, y, z, theta].
+# Sources: "paper §n" = the paper; "ALG §n" = ALGORITHMS.md; "assumption" = not in the paper,
+# chosen from physics and said so. For theta read m as rad, N as N·m, kg as kg·m².
+
+controller:
+  period: 0.002                 # T = 2 ms (paper §6)
+  type: ct                      # computed torque, the paper's contribution (paper §4.3)
+
+  input:                        # plausibility of the sensor frame (assumption)
+    force_max: [500, 500, 500, 100]          # above any push a person gives the handle
+    position_min: [-1.8, -1.2, -0.4, -1.3]   # beyond the travel: workspace 3.3 x 2.15 x 0.52 m,
+    position_max: [1.8, 1.2, 0.4, 1.3]       #   120 deg about the middle (paper §6)
+    velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
+    velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
+
+  force:                        # force pre-processing (ALG §1.4, §10)
+    tare_samples: 0             # no tare: the sensor bias below is used
+    bias: 0
+    deadband: [1, 1, 1, 0.1]    # f_db 1 N (ALG §10, assumption)
+    lowpass_hz: 20              # f_f 20 Hz (ALG §10, assumption)
+    yaw_axis: -1                # forces arrive in the base frame
+
+  admittance:                   # paper eqs. 1-2
+    mass: [36, 36, 36, 3.6]     # m = 36 kg (paper §7.2); theta: same time constant (assumption)
+    damping: [60, 60, 60, 6]    # c = 60 N·s/m (paper §7.2); theta as for mass
+
+  saturation:                   # paper §5.1, Fig. 4
+    shape: cubic                # 3rd order (paper §5.1)
+    limit: [0.7, 0.7, 0.35, 1.0]     # v_sat 0.7 m/s (paper §5.1); z, theta assumption
+    delta: [0.23, 0.23, 0.115, 0.33] # δ 0.23 m/s (paper §5.1); z, theta scaled alike
+    anti_windup: true           # ALG §7.4
+
+  acceleration:                 # paper §5.2, eq. 17
+    mode: smooth                # exponential transition (eq. 17)
+    accel: [2.0, 2.0, 2.0, 3.0] # a+ 2 m/s² (fitted to paper Fig. 6, ALG §12.2)
+    decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6, ALG §12.2)
+    gamma: 25                   # γ 25 s/m (ALG §8.3)
+
+  virtual_limits:               # paper §5.3, ALG §9 (off: the paper's experiments use none)
+    enabled: false
+    lower: [-1.65, -1.075, -0.26, -1.047]   # the workspace (paper §6), centred
+    upper: [1.65, 1.075, 0.26, 1.047]
+    margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
+    band: [0.3, 0.3, 0.1, 0.2]              # w (ALG §10); z, theta scaled to the stroke
+    damping: [360, 360, 360, 36]            # c_lim (ALG §10)
+    gain_rate: 5                            # r_g 5 1/s (ALG §10)
+    braking_fraction: 0.8                   # a_b = 0.8 a- (ALG §10)
+    approach_speed: 0.1                     # v_j 0.1 m/s (ALG §10)
+    stiffness: 0                            # k_s 0 (ALG §10)
+    hold_bandwidth: 10                      # λ_x 10 1/s (ALG §10)
+    cancel_gated_force: false
+
+  pid:                          # paper eq. 10
+    kp: [50, 60, 20, 20]        # K_P 0.05 / 0.06 A per mm/s on x / y (paper §7.1); z, theta assumption
+    ki: 0                       # K_I 0 (paper §7.1)
+    kd: 0                       # K_D 0 (paper §7.1)
+    gravity_feedforward: true   # z holds its weight (not in the paper: z is not in its experiments)
+
+  computed_torque:              # paper eqs. 14-16
+    feedback_gain: [40, 40, 16, 16]   # K_fb 0.04 A per mm/s (paper §7.1); z, theta 0.8 K_P alike
+    beta_inertia: 0.9           # β_m 0.9 (paper §7.1)
+    beta_coriolis: 1            # no Coriolis terms on decoupled axes
+    beta_gravity: 1             # full gravity compensation on z
+    beta_friction: 0.9          # β_f 0.9 (paper §7.1)
+    model_lowpass_hz: 10        # f_ff 10 Hz (ALG §10, assumption: paper says "low-pass filtered")
+
+  model:                        # identified model (paper Table 1, ALG §2.8)
+    mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (ALG §11.1)
+    viscous: [369, 32, 200, 10] # x, y: Table 1; z, theta assumption
+    coulomb: [92, 71, 40, 5]    # x, y: Table 1; z, theta assumption
+    friction_alpha: 100         # α 100 s/m (ALG §10, eq. 16)
+    gravity: [0, 0, 9.81, 0]    # z points up and carries the weight (ALG §11.1)
+    payload_inertia: [1, 1, 1, 0.09]  # theta: payload at r_p = 0.3 m (ALG §11.1: J = 30 + m_p r_p²)
+    payload: 0                  # the model assumes no payload (paper's identification)
+
+  drive:                        # ALG §11.2
+    force_constant: [50, 50, 150, 10]  # K_f 50 N/A (ALG §11.2); z carries its weight, theta N·m/A (assumption)
+    current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
+    current_rate_max: 0         # no rate limit

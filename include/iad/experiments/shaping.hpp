@@ -1,0 +1,31 @@
+#pragma once
+/// The shaping chain alone: an operator force through force conditioning, admittance, velocity
+/// saturation and acceleration limits, on an ideal device that follows the reference exactly
+/// (paper Figs 5 and 6; ALGORITHMS §12.1-12.2). Not RT code.
+
+#include <vector>
+
+#include "iad/core/controller.hpp"
+
+namespace iad::experiments {
+
+struct ShapingInput {
+  int axis{0};             ///< the pushed axis
+  double amplitude{70.0};  ///< F [N] of f = F sin(2π f_0 t) (ALGORITHMS §12.1: 70 N)
+  double frequency{0.4};   ///< f_0 [Hz] (ALGORITHMS §12.1: 0.4 Hz)
+  double seconds{2.5};     ///< duration [s] (paper Fig. 5: 2.5 s)
+};
+
+struct ShapingSeries {
+  std::vector<double> time, force, velocity_desired, acceleration_desired, jerk;
+  double jerk_max{0.0};          ///< max |j_d| over the run [m/s³] (ALGORITHMS §12)
+  double velocity_max{0.0};      ///< max |v_d| [m/s]
+  double acceleration_max{0.0};  ///< max |a_d| [m/s²]
+};
+
+/// Runs the controller of `params` with the force on one axis; the device's position and
+/// velocity are the controller's own reference (an ideal device), so only shaping shows.
+/// j_d[k] = (a_d[k] - a_d[k-1]) / T, zero at the first sample.
+Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const ShapingInput& in);
+
+}  // namespace iad::experiments

@@ -1,0 +1,51 @@
+#include "iad/experiments/shaping.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace iad::experiments {
+
+Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const ShapingInput& in) {
+  if (in.axis < 0 || in.axis >= 4)
+    return unexpected(ErrorCode::InvalidArgument, "axis out of range");
+  if (!(in.seconds > 0.0) || !(in.frequency >= 0.0) || !std::isfinite(in.amplitude)) {
+    return unexpected(ErrorCode::InvalidArgument,
+                      "shaping input: bad amplitude, frequency or duration");
+  }
+  auto controller = Controller<4>::create(params);
+  if (!controller) return unexpected(controller.error());
+  const double T = params.period;
+  const auto n = static_cast<std::size_t>(std::llround(in.seconds / T)) + 1;
+  ShapingSeries s;
+  for (auto* v : {&s.time, &s.force, &s.velocity_desired, &s.acceleration_desired, &s.jerk}) {
+    v->reserve(n);
+  }
+  SensorFrame<4> frame;
+  frame.has_velocity = true;
+  double a_prev = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * T;
+    frame.time = t;
+    frame.force.setZero();
+    frame.force[in.axis] = in.amplitude * std::sin(2.0 * std::numbers::pi * in.frequency * t);
+    const CommandFrame<4> c = controller->step(frame);
+    const double v = c.velocity_desired[in.axis];
+    const double a = c.acceleration_desired[in.axis];
+    const double j = k == 0 ? 0.0 : (a - a_prev) / T;
+    a_prev = a;
+    s.time.push_back(t);
+    s.force.push_back(frame.force[in.axis]);
+    s.velocity_desired.push_back(v);
+    s.acceleration_desired.push_back(a);
+    s.jerk.push_back(j);
+    s.jerk_max = std::max(s.jerk_max, std::fabs(j));
+    s.velocity_max = std::max(s.velocity_max, std::fabs(v));
+    s.acceleration_max = std::max(s.acceleration_max, std::fabs(a));
+    // the ideal device is where the reference is, moving as the reference moves
+    frame.position = c.position_reference;
+    frame.velocity = c.velocity_desired + T * c.acceleration_desired;
+  }
+  return s;
+}
+
+}  // namespace iad::experiments

@@ -1,0 +1,496 @@
+#include "iad/io/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "config_schema.hpp"
+#include "iad/core/validation.hpp"
+
+namespace iad::io {
+namespace {
+
+using schema::Key;
+
+// ---- enum names -------------------------------------------------------------------------
+
+template <class E>
+struct EnumNames;
+template <>
+struct EnumNames<ControllerType> {
+  static constexpr std::pair<const char*, ControllerType> kList[] = {
+      {"openloop", ControllerType::OpenLoop},
+      {"pid", ControllerType::Pid},
+      {"ct", ControllerType::ComputedTorque}};
+};
+template <>
+struct EnumNames<SaturationShape> {
+  static constexpr std::pair<const char*, SaturationShape> kList[] = {
+      {"none", SaturationShape::None},
+      {"clamp", SaturationShape::Clamp},
+      {"cubic", SaturationShape::Cubic},
+      {"quintic", SaturationShape::Quintic}};
+};
+template <>
+struct EnumNames<AccelerationLimitMode> {
+  static constexpr std::pair<const char*, AccelerationLimitMode> kList[] = {
+      {"off", AccelerationLimitMode::Off},
+      {"basic", AccelerationLimitMode::Basic},
+      {"smooth", AccelerationLimitMode::Smooth},
+      {"strict", AccelerationLimitMode::Strict}};
+};
+
+template <class E>
+const char* enum_name(E e) {
+  for (const auto& [n, v] : EnumNames<E>::kList) {
+    if (v == e) return n;
+  }
+  return "?";
+}
+
+template <class E>
+std::string enum_choices() {
+  std::string s;
+  for (const auto& [n, v] : EnumNames<E>::kList) {
+    if (!s.empty()) s += ", ";
+    s += n;
+  }
+  return s;
+}
+
+// ---- reader -----------------------------------------------------------------------------
+
+struct Mark {
+  int line{0};
+  int column{0};
+};
+
+Mark mark_of(const YAML::Node& n) {
+  const YAML::Mark m = n.Mark();
+  if (m.line < 0) return {};
+  return {m.line + 1, m.column + 1};
+}
+
+class Reader {
+ public:
+  Reader(std::string file, std::vector<ConfigDiagnostic>& out)
+      : file_(std::move(file)), out_(out) {}
+
+  void error(const Mark& m, const std::string& path, std::string message) {
+    out_.push_back({file_, m.line, m.column, path, std::move(message)});
+  }
+
+  /// Reads the map `node` at `path` with `fn`, then reports its unknown and duplicate keys.
+  void read_map(const YAML::Node& node, const std::string& path, const std::function<void()>& fn) {
+    frames_.push_back({node, path, {}});
+    fn();
+    Frame& f = frames_.back();
+    std::set<std::string> seen;
+    for (auto it = f.node.begin(); it != f.node.end(); ++it) {
+      const std::string k = it->first.Scalar();
+      const std::string kp = join(f.path, k);
+      if (!seen.insert(k).second) {
+        error(mark_of(it->first), kp, "duplicate key");
+      } else if (!f.used.count(k)) {
+        error(mark_of(it->first), kp, "unknown key" + suggestion(f, k));
+      }
+    }
+    frames_.pop_back();
+  }
+
+  void section(const char* name, const char* /*doc*/, const std::function<void()>& fn) {
+    YAML::Node child;
+    if (!lookup(name, child)) return;
+    const std::string path = join(frames_.back().path, name);
+    if (!child.IsMap()) {
+      error(mark_of(child), path, "expected a map of keys");
+      return;
+    }
+    read_map(child, path, fn);
+  }
+
+  void field(const Key& k, double& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    read_number(n, join(frames_.back().path, k.name), out);
+  }
+
+  void field(const Key& k, int& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    int v = 0;
+    if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
+      error(mark_of(n), path, "expected an integer" + got(n));
+      return;
+    }
+    out = v;
+  }
+
+  void field(const Key& k, bool& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      error(mark_of(n), path, "expected true or false" + got(n));
+      return;
+    }
+    out = v;
+  }
+
+  template <int N>
+  void field(const Key& k, Vec<N>& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    if (n.IsScalar()) {
+      double v = 0.0;
+      if (read_number(n, path, v)) out.setConstant(v);
+      return;
+    }
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
+      error(mark_of(n), path,
+            "expected one number or a list of " + std::to_string(N) + " (x, y, z, theta)" +
+                (n.IsSequence() ? " (got " + std::to_string(n.size()) + " values)" : got(n)));
+      return;
+    }
+    for (int i = 0; i < N; ++i) {
+      read_number(n[static_cast<std::size_t>(i)], Validator::indexed(path, i), out[i]);
+    }
+  }
+
+  template <class E>
+  requires std::is_enum_v<E>
+  void field(const Key& k, E& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    if (n.IsScalar()) {
+      for (const auto& [name, value] : EnumNames<E>::kList) {
+        if (n.Scalar() == name) {
+          out = value;
+          return;
+        }
+      }
+    }
+    error(mark_of(n), path, "expected one of " + enum_choices<E>() + got(n));
+  }
+
+  /// The mark of a key path, or of its closest recorded ancestor.
+  Mark find(std::string path) const {
+    for (;;) {
+      if (auto it = marks_.find(path); it != marks_.end()) return it->second;
+      const std::size_t cut = path.find_last_of(".[");
+      if (cut == std::string::npos) return {};
+      path.resize(cut);
+    }
+  }
+
+  void record(const std::string& path, const YAML::Node& n) { marks_[path] = mark_of(n); }
+
+ private:
+  struct Frame {
+    YAML::Node node;
+    std::string path;
+    std::set<std::string> used;
+  };
+
+  static std::string join(const std::string& a, const std::string& b) {
+    return a.empty() ? b : a + "." + b;
+  }
+
+  static std::string got(const YAML::Node& n) {
+    if (n.IsScalar()) return " (got '" + n.Scalar() + "')";
+    if (n.IsSequence()) return " (got a list)";
+    if (n.IsMap()) return " (got a map)";
+    return " (got nothing)";
+  }
+
+  std::string suggestion(const Frame& f, const std::string& k) const {
+    // the closest used key by edit distance, when close enough to be a typo
+    std::string best;
+    std::size_t best_d = 3;
+    for (const auto& u : f.used) {
+      const std::size_t d = edit_distance(k, u);
+      if (d < best_d) {
+        best_d = d;
+        best = u;
+      }
+    }
+    return best.empty() ? "" : " (did you mean '" + best + "'?)";
+  }
+
+  static std::size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j)
+      row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+      std::size_t diag = row[0];
+      row[0] = i;
+      for (std::size_t j = 1; j <= b.size(); ++j) {
+        const std::size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        diag = up;
+      }
+    }
+    return row[b.size()];
+  }
+
+  bool lookup(const char* key, YAML::Node& out) {
+    Frame& f = frames_.back();
+    f.used.insert(key);
+    const YAML::Node n = f.node[key];
+    if (!n.IsDefined() || n.IsNull()) {
+      const std::string path = join(f.path, key);
+      error(mark_of(n.IsDefined() ? n : f.node), path,
+            n.IsDefined() ? "no value"
+                          : "missing key (every key is required; see "
+                            "docs/config_reference.md)");
+      return false;
+    }
+    out = n;
+    return true;
+  }
+
+  bool read_number(const YAML::Node& n, const std::string& path, double& out) {
+    record(path, n);
+    double v = 0.0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v)) {
+      error(mark_of(n), path, "expected a number" + got(n));
+      return false;
+    }
+    if (!std::isfinite(v)) {
+      error(mark_of(n), path, "must be finite" + got(n));
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
+  std::string file_;
+  std::vector<ConfigDiagnostic>& out_;
+  std::vector<Frame> frames_;
+  std::map<std::string, Mark> marks_;
+};
+
+// ---- writer -----------------------------------------------------------------------------
+
+class Writer {
+ public:
+  explicit Writer(YAML::Emitter& e) : e_(e) {}
+  void section(const char* name, const char* doc, const std::function<void()>& fn) {
+    e_ << YAML::Key << name << YAML::Comment(doc) << YAML::Value << YAML::BeginMap;
+    fn();
+    e_ << YAML::EndMap;
+  }
+  void field(const Key& k, double v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  void field(const Key& k, int v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  void field(const Key& k, bool v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  template <int N>
+  void field(const Key& k, const Vec<N>& v) {
+    e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int i = 0; i < N; ++i)
+      e_ << v[i];
+    e_ << YAML::EndSeq;
+  }
+  template <class E>
+  requires std::is_enum_v<E>
+  void field(const Key& k, E v) { e_ << YAML::Key << k.name << YAML::Value << enum_name(v); }
+
+ private:
+  YAML::Emitter& e_;
+};
+
+// ---- reference --------------------------------------------------------------------------
+
+class Reference {
+ public:
+  explicit Reference(std::ostringstream& os) : os_(os) {}
+  void section(const char* name, const char* doc, const std::function<void()>& fn) {
+    path_.push_back(name);
+    os_ << "\n### `" << joined() << "`\n\n" << doc << ".\n\n";
+    os_ << "| key | type | unit | default | bounds | meaning |\n";
+    os_ << "| --- | --- | --- | --- | --- | --- |\n";
+    fn();
+    path_.pop_back();
+  }
+  void field(const Key& k, double v) { row(k, "number", format_number(v)); }
+  void field(const Key& k, int v) { row(k, "integer", std::to_string(v)); }
+  void field(const Key& k, bool v) { row(k, "boolean", v ? "true" : "false"); }
+  template <int N>
+  void field(const Key& k, const Vec<N>& v) {
+    std::string d;
+    bool same = true;
+    for (int i = 1; i < N; ++i)
+      same = same && v[i] == v[0];
+    if (same) {
+      d = format_number(v[0]);
+    } else {
+      d = "[";
+      for (int i = 0; i < N; ++i)
+        d += (i ? ", " : "") + format_number(v[i]);
+      d += "]";
+    }
+    row(k, "per axis", d);
+  }
+  template <class E>
+  requires std::is_enum_v<E>
+  void field(const Key& k, E v) { row(k, "one of " + enum_choices<E>(), enum_name(v)); }
+
+ private:
+  std::string joined() const {
+    std::string s;
+    for (const auto& p : path_)
+      s += (s.empty() ? "" : ".") + p;
+    return s;
+  }
+  void row(const Key& k, const std::string& type, const std::string& def) {
+    os_ << "| `" << k.name << "` | " << type << " | " << k.unit << " | " << def << " | " << k.bounds
+        << " | " << k.doc << " |\n";
+  }
+  std::ostringstream& os_;
+  std::vector<std::string> path_;
+};
+
+/// The top level: which sections a file holds.
+template <class V, class C>
+void visit_config(V& v, C& c) {
+  v.section("controller", "the admittance controller of the device (ARCHITECTURE.md)",
+            [&] { schema::visit_controller(v, c.controller); });
+}
+
+std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view source,
+                                        Config& config) {
+  std::vector<ConfigDiagnostic> out;
+  const std::string file(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(text));
+  } catch (const YAML::ParserException& e) {
+    out.push_back({file, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax: " + e.msg});
+    return out;
+  }
+  if (!root.IsMap()) {
+    out.push_back({file, 1, 1, "", "expected a map with a 'controller' section"});
+    return out;
+  }
+  config.source = file;
+  Reader r(file, out);
+  try {
+    r.read_map(root, "", [&] { visit_config(r, config); });
+  } catch (const YAML::Exception& e) {
+    out.push_back({file, e.mark.line + 1, e.mark.column + 1, "", e.msg});
+    return out;
+  }
+  Validator v;
+  {
+    Validator c = v.child("controller");
+    config.controller.validate(c);
+  }
+  for (const auto& violation : v.violations()) {
+    const Mark m = r.find(violation.path);
+    out.push_back({file, m.line, m.column, violation.path, violation.message});
+  }
+  return out;
+}
+
+Expected<Config> from_diagnostics(std::vector<ConfigDiagnostic> d, Config config) {
+  if (d.empty()) return config;
+  std::string msg;
+  for (const auto& x : d)
+    msg += (msg.empty() ? "" : "\n") + x.to_string();
+  return unexpected(ErrorCode::InvalidArgument, msg);
+}
+
+Expected<std::string> slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::string ConfigDiagnostic::to_string() const {
+  std::ostringstream os;
+  os << file;
+  if (line > 0) os << ":" << line << ":" << column;
+  os << ": ";
+  if (!path.empty()) os << path << ": ";
+  os << message;
+  return os.str();
+}
+
+Expected<Config> parse_config(std::string_view text, std::string_view source) {
+  Config c;
+  auto d = read_text(text, source, c);
+  return from_diagnostics(std::move(d), std::move(c));
+}
+
+Expected<Config> load_config(const std::filesystem::path& path) {
+  auto text = slurp(path);
+  if (!text) return unexpected(text.error());
+  return parse_config(*text, path.string());
+}
+
+std::vector<ConfigDiagnostic> check_config_text(std::string_view text, std::string_view source) {
+  Config c;
+  return read_text(text, source, c);
+}
+
+std::vector<ConfigDiagnostic> check_config(const std::filesystem::path& path) {
+  auto text = slurp(path);
+  if (!text) return {{path.string(), 0, 0, "", text.error().message}};
+  return check_config_text(*text, path.string());
+}
+
+std::string to_yaml(const Config& config) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::Comment("effective configuration written by iadctl (from " + config.source + ")");
+  e << YAML::BeginMap;
+  Writer w(e);
+  Config copy = config;
+  visit_config(w, copy);
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+Expected<void> write_config(const std::filesystem::path& path, const Config& config) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for writing");
+  out << to_yaml(config);
+  out.close();
+  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": write error");
+  return {};
+}
+
+std::string config_reference_markdown() {
+  std::ostringstream os;
+  os << "# Configuration reference\n\n"
+        "Generated by `iadctl check-config --reference` from the schema in\n"
+        "`src/io/config_schema.hpp`; a test keeps this file equal to that output.\n\n"
+        "Every key is required (a config says everything it relies on); unknown, duplicate,\n"
+        "mistyped and out-of-range keys are errors with file, line and key path. A per-axis\n"
+        "value is one number for every axis or a list of four in the order x, y, z, theta.\n"
+        "For theta read m as rad, N as N·m and kg as kg·m². The default is the value a\n"
+        "default-constructed `Params` holds in the code; `configs/iad4.yaml` gives the\n"
+        "paper's device with the source of every value.\n";
+  Config c;
+  Reference ref(os);
+  visit_config(ref, c);
+  return os.str();
+}
+
+}  // namespace iad::io

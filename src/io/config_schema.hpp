@@ -1,0 +1,144 @@
+#pragma once
+/// The schema of the configuration: every key once, in file order, with its unit, bounds and
+/// meaning. Walked by the loader, the writer and the reference generator (config.cpp), so the
+/// three cannot disagree. The bounds text documents what the Params' validate() enforces.
+
+#include "iad/core/controller.hpp"
+
+namespace iad::io::schema {
+
+/// What the documentation says about a key.
+struct Key {
+  const char* name;
+  const char* unit;
+  const char* bounds;
+  const char* doc;
+};
+
+template <class V, class P>
+void visit_controller(V& v, P& p) {
+  v.field({"period", "s", "(0, 1]", "control period T (paper §6: 2 ms)"}, p.period);
+  v.field({"type", "", "openloop, pid, ct",
+           "velocity controller: open-loop inverse dynamics (eq. 9), PID (eq. 10), computed "
+           "torque (eqs. 14-15)"},
+          p.type);
+  v.section(
+      "input", "plausibility limits of the sensor frame; beyond them a value is invalid", [&] {
+        v.field({"force_max", "N", "> 0", "|f| above this is absurd"}, p.input.force_max);
+        v.field({"position_min", "m", "< position_max", "positions below are absurd"},
+                p.input.position_min);
+        v.field({"position_max", "m", "> position_min", "positions above are absurd"},
+                p.input.position_max);
+        v.field({"velocity_max", "m/s", "> 0", "|v| above this is absurd"}, p.input.velocity_max);
+        v.field({"velocity_filter_hz", "Hz", "[0, 0.5/T); 0: off",
+                 "first-order low-pass on the velocity estimate"},
+                p.input.velocity_filter_hz);
+      });
+  v.section("force", "force conditioning (ALGORITHMS §1.4): each part off unless configured", [&] {
+    v.field({"tare_samples", "samples", ">= 0; 0: off",
+             "samples averaged at enable; their mean replaces the bias"},
+            p.force.tare_samples);
+    v.field({"bias", "N", "finite", "sensor bias subtracted first"}, p.force.bias);
+    v.field({"deadband", "N", ">= 0; 0: off", "continuous dead band f_db (eq. 8)"},
+            p.force.deadband);
+    v.field(
+        {"lowpass_hz", "Hz", "[0, 0.5/T); 0: off", "second-order Butterworth low-pass f_f (eq. 9)"},
+        p.force.lowpass_hz);
+    v.field({"yaw_axis", "", "-1 or an axis index",
+             "axis whose angle rotates the sensor's (x, y) force into the base frame; "
+             "-1: off"},
+            p.force.yaw_axis);
+  });
+  v.section("admittance", "the virtual mass-damper f = m a + c v (paper eqs. 1-2)", [&] {
+    v.field({"mass", "kg", "> 0", "virtual mass m (paper §7.2: 36 kg)"}, p.admittance.mass);
+    v.field({"damping", "N·s/m", ">= 0", "virtual damping c (paper §7.2: 60 N·s/m)"},
+            p.admittance.damping);
+  });
+  v.section("saturation", "velocity saturation (paper §5.1, Fig. 4; ALGORITHMS §7)", [&] {
+    v.field({"shape", "", "none, clamp, cubic, quintic",
+             "shape of the saturation: hard clamp ('basic'), 3rd or 5th order polynomial"},
+            p.saturation.shape);
+    v.field({"limit", "m/s", "> 0", "v_sat (paper: 0.7 m/s)"}, p.saturation.limit);
+    v.field({"delta", "m/s", "[0, √2 v_sat]; 0: clamp", "width δ of the transition (paper: 0.23)"},
+            p.saturation.delta);
+    v.field({"anti_windup", "", "true, false",
+             "clamp the admittance state to ±(v_sat + δ) (ALGORITHMS §7.4)"},
+            p.saturation.anti_windup);
+  });
+  v.section("acceleration", "acceleration limits (paper §5.2, eq. 17; ALGORITHMS §8)", [&] {
+    v.field({"mode", "", "off, basic, smooth, strict",
+             "basic: hard switch at v = 0; smooth: exponential transition (eq. 17); strict: "
+             "never above a⁺ when speeding up"},
+            p.acceleration.mode);
+    v.field({"accel", "m/s²", "> 0", "a⁺, limit when speeding up"}, p.acceleration.accel);
+    v.field({"decel", "m/s²", "> 0", "a⁻, limit when slowing down"}, p.acceleration.decel);
+    v.field({"gamma", "s/m", "> 0", "γ, transition rate (width ≈ 3/γ)"}, p.acceleration.gamma);
+  });
+  v.section("virtual_limits", "workspace bounds (paper §5.3; ALGORITHMS §9)", [&] {
+    v.field({"enabled", "", "true, false", "off unless configured"}, p.virtual_limits.enabled);
+    v.field({"lower", "m", "< upper - 2 (margin + band)", "x_min"}, p.virtual_limits.lower);
+    v.field({"upper", "m", "> lower + 2 (margin + band)", "x_max"}, p.virtual_limits.upper);
+    v.field({"margin", "m", ">= 0", "d_0: the reference stays this far inside"},
+            p.virtual_limits.margin);
+    v.field({"band", "m", "> 0", "w: width of the slowing band"}, p.virtual_limits.band);
+    v.field({"damping", "N·s/m", ">= admittance damping", "c_lim at the bound"},
+            p.virtual_limits.damping);
+    v.field({"gain_rate", "1/s", "> 0", "r_g: rate limit of the force gate"},
+            p.virtual_limits.gain_rate);
+    v.field({"braking_fraction", "", "(0, 1]", "a_b / a⁻ of the braking envelope"},
+            p.virtual_limits.braking_fraction);
+    v.field({"approach_speed", "m/s", "> 0, > T a_b", "v_j: speed allowed at the bound"},
+            p.virtual_limits.approach_speed);
+    v.field({"stiffness", "N/m", ">= 0; 0: off", "k_s: virtual spring beyond the margin"},
+            p.virtual_limits.stiffness);
+    v.field({"hold_bandwidth", "1/s", ">= 0; 0: off", "λ_x: position hold at the bound"},
+            p.virtual_limits.hold_bandwidth);
+    v.field({"cancel_gated_force", "", "true, false",
+             "cancel the gated-out operator force in the command (eq. 62)"},
+            p.virtual_limits.cancel_gated_force);
+  });
+  v.section("pid", "PID velocity control (paper eq. 10)", [&] {
+    v.field({"kp", "A·s/m", ">= 0", "K_P (paper §7.1: x 50, y 60)"}, p.pid.kp);
+    v.field({"ki", "A/m", ">= 0", "K_I (paper: 0); anti-windup when > 0"}, p.pid.ki);
+    v.field({"kd", "A·s²/m", ">= 0", "K_D (paper: 0)"}, p.pid.kd);
+    v.field({"gravity_feedforward", "", "true, false", "add g(q)/K_f (not in the paper)"},
+            p.pid.gravity_feedforward);
+  });
+  v.section("computed_torque", "computed-torque velocity control (paper eqs. 14-16)", [&] {
+    v.field({"feedback_gain", "A·s/m", ">= 0", "K_fb = m_I K_P (paper §7.1: 40)"},
+            p.computed_torque.feedback_gain);
+    v.field({"beta_inertia", "", "[0, 2]", "β_m, inertia compensation (paper: 0.9)"},
+            p.computed_torque.beta_inertia);
+    v.field({"beta_coriolis", "", "[0, 2]", "β_c, Coriolis compensation"},
+            p.computed_torque.beta_coriolis);
+    v.field({"beta_gravity", "", "[0, 2]", "β_g, gravity compensation"},
+            p.computed_torque.beta_gravity);
+    v.field({"beta_friction", "", "[0, 2]", "β_f, friction compensation (paper: 0.9)"},
+            p.computed_torque.beta_friction);
+    v.field({"model_lowpass_hz", "Hz", "[0, 0.5/T); 0: off",
+             "f_ff: 2nd-order low-pass on the model part only"},
+            p.computed_torque.model_lowpass_hz);
+  });
+  v.section("model", "the controller's dynamics model: decoupled axes, identified (Table 1)", [&] {
+    v.field({"mass", "kg", "> 0", "inertia at zero payload (kg·m² for theta)"}, p.model.mass);
+    v.field({"viscous", "N·s/m", ">= 0", "f_v"}, p.model.viscous);
+    v.field({"coulomb", "N", ">= 0", "f_c"}, p.model.coulomb);
+    v.field({"friction_alpha", "s/m", "> 0", "α of the smooth sign (eq. 16)"},
+            p.model.friction_alpha);
+    v.field(
+        {"gravity", "m/s²", "finite", "g₀ against the axis: +9.81 for an axis pointing up, else 0"},
+        p.model.gravity);
+    v.field({"payload_inertia", "1 or m²", ">= 0", "inertia added per kg of payload"},
+            p.model.payload_inertia);
+    v.field({"payload", "kg", ">= 0", "payload mass m_p the model assumes"}, p.model.payload);
+  });
+  v.section("drive", "drive units and command limits", [&] {
+    v.field({"force_constant", "N/A", "> 0", "K_f (ALGORITHMS §11.2: 50 N/A)"},
+            p.drive.force_constant);
+    v.field({"current_max", "A", "> 0", "I_max, current clamp"}, p.drive.current_max);
+    v.field({"current_rate_max", "A/s", ">= 0; 0: off", "rate limit of the command"},
+            p.drive.current_rate_max);
+  });
+}
+
+}  // namespace iad::io::schema
