@@ -19,7 +19,7 @@ controller:
 
   force:                        # force pre-processing (ALG §1.4, §10)
     tare_samples: 0             # no tare: the sensor bias below is used
-    bias: 0
+    bias: 0                     # no known bias
     deadband: [1, 1, 1, 0.1]    # f_db 1 N (ALG §10, assumption)
     lowpass_hz: 20              # f_f 20 Hz (ALG §10, assumption)
     yaw_axis: -1                # forces arrive in the base frame
@@ -40,10 +40,10 @@ controller:
     decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6, ALG §12.2)
     gamma: 25                   # γ 25 s/m (ALG §8.3)
 
-  virtual_limits:               # paper §5.3, ALG §9 (off: the paper's experiments use none)
-    enabled: false
-    lower: [-1.65, -1.075, -0.26, -1.047]   # the workspace (paper §6), centred
-    upper: [1.65, 1.075, 0.26, 1.047]
+  virtual_limits:               # paper §5.3, ALG §9
+    enabled: false              # paper §5.3 describes them; its experiments do not use them
+    lower: [-1.65, -1.075, -0.26, -1.047]   # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6),
+    upper: [1.65, 1.075, 0.26, 1.047]       #   centred on the middle of the travel
     margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
     band: [0.3, 0.3, 0.1, 0.2]              # w (ALG §10); z, theta scaled to the stroke
     damping: [360, 360, 360, 36]            # c_lim (ALG §10)
@@ -52,7 +52,7 @@ controller:
     approach_speed: 0.1                     # v_j 0.1 m/s (ALG §10)
     stiffness: 0                            # k_s 0 (ALG §10)
     hold_bandwidth: 10                      # λ_x 10 1/s (ALG §10)
-    cancel_gated_force: false
+    cancel_gated_force: false               # eq. 62 off (ALG §9)
 
   pid:                          # paper eq. 10
     kp: [50, 60, 20, 20]        # K_P 0.05 / 0.06 A per mm/s on x / y (paper §7.1); z, theta assumption

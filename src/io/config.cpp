@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -285,6 +286,13 @@ class Reader {
 
 // ---- writer -----------------------------------------------------------------------------
 
+/// The shortest text that reads back as the same double.
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 class Writer {
  public:
   explicit Writer(YAML::Emitter& e) : e_(e) {}
@@ -293,14 +301,14 @@ class Writer {
     fn();
     e_ << YAML::EndMap;
   }
-  void field(const Key& k, double v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  void field(const Key& k, double v) { e_ << YAML::Key << k.name << YAML::Value << shortest(v); }
   void field(const Key& k, int v) { e_ << YAML::Key << k.name << YAML::Value << v; }
   void field(const Key& k, bool v) { e_ << YAML::Key << k.name << YAML::Value << v; }
   template <int N>
   void field(const Key& k, const Vec<N>& v) {
     e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (int i = 0; i < N; ++i)
-      e_ << v[i];
+      e_ << shortest(v[i]);
     e_ << YAML::EndSeq;
   }
   template <class E>

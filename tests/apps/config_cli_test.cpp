@@ -1,0 +1,55 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "cli.hpp"
+
+namespace {
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+}  // namespace
+
+TEST(CheckConfigCli, GoodConfigPrintsSummaryAndExitsZero) {
+  const auto r = cli::run("check-config configs/iad4.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("configs/iad4.yaml: ok"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("admittance mass   [36, 36, 36, 3.6]"), std::string::npos) << r.output;
+}
+
+TEST(CheckConfigCli, BadConfigPrintsEveryErrorWithFileLineAndKeyAndExitsTwo) {
+  std::string text = read_file(cli::source("configs/iad4.yaml"));
+  text.replace(text.find("shape: cubic"), 12, "shape: round");
+  text.replace(text.find("damping: [60, 60, 60, 6]"), 24, "damping: [60, -1, 60, 6]");
+  const std::string path = cli::binary("bad_config_cli_test.yaml");
+  write_file(path, text);
+  const auto r = cli::run("check-config '" + path + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(path + ":32:12: controller.saturation.shape: expected one of"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(path + ":29:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("controller.admittance.damping[1]: must be >= 0 (got -1)"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("2 errors"), std::string::npos) << r.output;
+}
+
+TEST(CheckConfigCli, MissingFileAndMissingArgumentExitTwo) {
+  EXPECT_EQ(cli::run("check-config /nonexistent.yaml").exit_code, 2);
+  EXPECT_EQ(cli::run("check-config").exit_code, 2);
+  EXPECT_EQ(cli::run("no-such-command").exit_code, 2);
+}
+
+TEST(CheckConfigCli, ReferenceEqualsTheCommittedDoc) {
+  const auto r = cli::run("check-config --reference");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.output, read_file(cli::source("docs/config_reference.md")));
+}

@@ -1,0 +1,175 @@
+#include "iad/io/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+namespace {
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+const std::string kConfig = std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml";
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+bool has_diagnostic(const std::vector<iad::io::ConfigDiagnostic>& d, const std::string& path,
+                    const std::string& message_part, int line = -1) {
+  for (const auto& x : d) {
+    if (x.path == path && x.message.find(message_part) != std::string::npos &&
+        (line < 0 || x.line == line)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST(Config, ShippedConfigLoadsWithThePapersValues) {
+  const auto c = iad::io::load_config(kConfig);
+  ASSERT_TRUE(c) << c.error().message;
+  const auto& p = c->controller;
+  EXPECT_EQ(p.period, 0.002);
+  EXPECT_EQ(p.type, iad::ControllerType::ComputedTorque);
+  EXPECT_EQ(p.admittance.mass[0], 36.0);
+  EXPECT_EQ(p.admittance.damping[1], 60.0);
+  EXPECT_EQ(p.saturation.shape, iad::SaturationShape::Cubic);
+  EXPECT_EQ(p.saturation.limit[0], 0.7);
+  EXPECT_EQ(p.saturation.delta[0], 0.23);
+  EXPECT_EQ(p.pid.kp[0], 50.0);
+  EXPECT_EQ(p.pid.kp[1], 60.0);
+  EXPECT_EQ(p.computed_torque.feedback_gain[0], 40.0);
+  EXPECT_EQ(p.computed_torque.beta_inertia[0], 0.9);
+  EXPECT_EQ(p.model.mass[0], 507.0);
+  EXPECT_EQ(p.model.mass[1], 356.0);
+  EXPECT_EQ(p.model.viscous[0], 369.0);
+  EXPECT_EQ(p.model.coulomb[1], 71.0);
+}
+
+TEST(Config, EveryValueOfTheShippedConfigHasASourceComment) {
+  std::istringstream in(read_file(kConfig));
+  std::string line;
+  int n = 0;
+  const std::regex value(R"(^\s+[a-z_]+:\s*[^\s#].*$)");  // "key: value", not a section
+  while (std::getline(in, line)) {
+    ++n;
+    if (std::regex_match(line, value) && line.find('#') == std::string::npos) {
+      // keys of the same block may share the comment of the line above only for pairs
+      // written as a group; the shipped file comments every value
+      ADD_FAILURE() << "configs/iad4.yaml:" << n << ": no source comment: " << line;
+    }
+  }
+}
+
+TEST(Config, ScalarBroadcastsAndListGivesPerAxis) {
+  auto text = replace(read_file(kConfig), "mass: [36, 36, 36, 3.6]", "mass: 40");
+  auto c = iad::io::parse_config(text, "t.yaml");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->controller.admittance.mass, iad::Vec<4>::Constant(40.0));
+}
+
+TEST(Config, UnknownMissingMistypedAndOutOfRangeKeysAreAllReportedWithLines) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "    gamma: 25 ", "    gama: 25 ");
+  text = replace(text, "shape: cubic", "shape: cubical");
+  text = replace(text, "kp: [50, 60, 20, 20]", "kp: [50, 60, 20]");
+  text = replace(text, "mass: [36, 36, 36, 3.6]", "mass: [36, 0, 36, 3.6]");
+  text = replace(text, "ki: 0 ", "ki: zero ");
+  text = replace(text, "enabled: false", "enabled: maybe");
+  const auto d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.acceleration.gamma", "missing key"));
+  EXPECT_TRUE(
+      has_diagnostic(d, "controller.acceleration.gama", "unknown key (did you mean 'gamma'?)"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.saturation.shape", "expected one of none, clamp"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.pid.kp", "list of 4"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.admittance.mass[1]", "must be > 0"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.pid.ki", "expected a number"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.virtual_limits.enabled", "expected true or false"));
+  EXPECT_EQ(d.size(), 7u);
+  for (const auto& x : d) {
+    EXPECT_EQ(x.file, "bad.yaml");
+    EXPECT_GT(x.line, 0) << x.to_string();
+  }
+  // the out-of-range element is located on its own line
+  std::istringstream in(text);
+  std::string line;
+  int n = 0, mass_line = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find("mass: [36, 0, 36, 3.6]") != std::string::npos) mass_line = n;
+  }
+  EXPECT_TRUE(has_diagnostic(d, "controller.admittance.mass[1]", "must be > 0", mass_line));
+}
+
+TEST(Config, NonFiniteAndDuplicateKeysAreErrors) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "period: 0.002", "period: .nan");
+  text = replace(text, "    ki: 0 ", "    ki: 0\n    ki: 1 ");
+  const auto d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.period", "must be finite"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.pid.ki", "duplicate key"));
+}
+
+TEST(Config, CrossSectionChecksAreReported) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "enabled: false", "enabled: true");
+  text = replace(text, "mode: smooth", "mode: off");
+  const auto d = iad::io::check_config_text(text, "bad.yaml");
+  ASSERT_FALSE(d.empty());
+  bool found = false;
+  for (const auto& x : d)
+    found = found || x.path.find("controller.virtual_limits") == 0;
+  EXPECT_TRUE(found) << (d.empty() ? "" : d[0].to_string());
+}
+
+TEST(Config, SyntaxErrorAndNonMapAreErrors) {
+  auto d = iad::io::check_config_text("controller: [1, 2\n", "s.yaml");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NE(d[0].message.find("YAML syntax"), std::string::npos);
+  EXPECT_GT(d[0].line, 0);
+  d = iad::io::check_config_text("- 1\n- 2\n", "s.yaml");
+  ASSERT_EQ(d.size(), 1u);
+  d = iad::io::check_config_text("controller: 3\n", "s.yaml");
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NE(d[0].message.find("expected a map"), std::string::npos);
+  d = iad::io::check_config_text("controller: {}\nextra: 1\n", "s.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "extra", "unknown key"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.period", "missing key"));
+}
+
+TEST(Config, MissingFileIsAnError) {
+  const auto c = iad::io::load_config("/nonexistent/iad.yaml");
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("/nonexistent/iad.yaml"), std::string::npos);
+}
+
+TEST(Config, EffectiveConfigRoundTripsExactly) {
+  const auto c = iad::io::load_config(kConfig);
+  ASSERT_TRUE(c);
+  const std::string yaml = iad::io::to_yaml(*c);
+  const auto back = iad::io::parse_config(yaml, "effective.yaml");
+  ASSERT_TRUE(back) << back.error().message << "\n" << yaml;
+  const auto body = [](const std::string& y) { return y.substr(y.find('\n')); };
+  EXPECT_EQ(body(iad::io::to_yaml(*back)), body(yaml));
+  EXPECT_NE(yaml.find("limit: [0.7, 0.7, 0.35, 1]"), std::string::npos) << yaml;
+  EXPECT_EQ(back->controller.model.mass, c->controller.model.mass);
+  EXPECT_EQ(back->controller.acceleration.gamma, c->controller.acceleration.gamma);
+}
+
+TEST(Config, ReferenceDocIsUpToDate) {
+  const std::string doc = read_file(std::string(IAD_SOURCE_DIR) + "/docs/config_reference.md");
+  EXPECT_EQ(doc, iad::io::config_reference_markdown())
+      << "regenerate: iadctl check-config --reference > docs/config_reference.md";
+}
