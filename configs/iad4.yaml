@@ -12,8 +12,8 @@ controller:
 
   input:                        # plausibility of the sensor frame (assumption)
     force_max: [500, 500, 500, 100]          # above any push a person gives the handle
-    position_min: [-1.8, -1.2, -0.4, -1.3]   # beyond the travel: workspace 3.3 x 2.15 x 0.52 m,
-    position_max: [1.8, 1.2, 0.4, 1.3]       #   120 deg about the middle (paper §6)
+    position_min: [-0.2, -0.2, -0.2, -1.3]   # beyond the travel: workspace 3.3 x 2.15 x 0.52 m,
+    position_max: [3.5, 2.35, 0.72, 1.3]     #   120 deg, from 0 (ALG §9.6) (paper §6)
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
 
@@ -42,10 +42,10 @@ controller:
 
   virtual_limits:               # paper §5.3, ALG §9
     enabled: false              # paper §5.3 describes them; its experiments do not use them
-    lower: [-1.65, -1.075, -0.26, -1.047]   # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6),
-    upper: [1.65, 1.075, 0.26, 1.047]       #   centred on the middle of the travel
+    lower: [0, 0, 0, -1.047]       # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6;
+    upper: [3.3, 2.15, 0.52, 1.047] #   ALG §9.6 defaults)
     margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
-    band: [0.3, 0.3, 0.1, 0.2]              # w (ALG §10); z, theta scaled to the stroke
+    band: [0.3, 0.3, 0.1, 0.3]              # w (ALG §10); z scaled to the stroke; theta by the band rule (ALG §9.4)
     damping: [360, 360, 360, 36]            # c_lim (ALG §10)
     gain_rate: 5                            # r_g 5 1/s (ALG §10)
     braking_fraction: 0.8                   # a_b = 0.8 a- (ALG §10)

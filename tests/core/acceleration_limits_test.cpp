@@ -21,9 +21,8 @@ TEST(AccelerationLimits, MatchesAlgorithmsTestVectors) {
   // §8.3 (a⁺ = 2, a⁻ = 3, γ = 25)
   const struct {
     double v, lo, hi;
-  } cases[] = {{0.0, -2.5, 2.5},           {0.02, -2.696735, 2.303265},
-               {0.1, -2.958958, 2.041042}, {1.0, -3.0, 2.0},
-               {-0.05, -2.143252, 2.856748}, {-1.0, -2.0, 3.0}};
+  } cases[] = {{0.0, -2.5, 2.5}, {0.02, -2.696735, 2.303265},  {0.1, -2.958958, 2.041042},
+               {1.0, -3.0, 2.0}, {-0.05, -2.143252, 2.856748}, {-1.0, -2.0, 3.0}};
   const auto lim = make(AccelerationLimitMode::Smooth);
   for (const auto& c : cases) {
     const auto i = lim.interval(Vec<1>::Constant(c.v));

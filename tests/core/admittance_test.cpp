@@ -22,7 +22,8 @@ TEST(Admittance, StepResponseMatchesAlgorithmsVector) {
   auto adm = paper_admittance();
   Vec<1> f;
   f << 60.0;
-  for (int k = 0; k < 500; ++k) (void)adm.step(f);
+  for (int k = 0; k < 500; ++k)
+    (void)adm.step(f);
   EXPECT_NEAR(adm.velocity()[0], 0.811124397, 1e-9);
   EXPECT_NEAR(adm.velocity()[0], 1.0 - std::exp(-1.0 / 0.6), 1e-14);
 }
@@ -99,7 +100,8 @@ TEST(Admittance, ClampsAccelerationAndVelocityToInterval) {
   EXPECT_TRUE(out.accel_limited.test(0));
   EXPECT_DOUBLE_EQ(out.accel[0], 2.0);
   in.velocity_hi << 0.003;
-  for (int k = 0; k < 10; ++k) (void)adm.step(in);
+  for (int k = 0; k < 10; ++k)
+    (void)adm.step(in);
   EXPECT_DOUBLE_EQ(adm.velocity()[0], 0.003);
 }
 
@@ -107,11 +109,12 @@ TEST(Admittance, NonFiniteForceCountsAsZeroAndIsReported) {
   auto adm = paper_admittance();
   Vec<1> f;
   f << 60.0;
-  for (int k = 0; k < 100; ++k) (void)adm.step(f);
+  for (int k = 0; k < 100; ++k)
+    (void)adm.step(f);
   const double v = adm.velocity()[0];
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     auto a = adm;
     Vec<1> fb;
     fb << bad;

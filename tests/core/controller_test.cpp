@@ -1,1 +1,256 @@
+#include "iad/core/controller.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using iad::Vec;
+
+namespace {
+
+/// The paper's controller (configs/iad4.yaml in code: core tests do not read files).
+iad::ControllerParams<4> paper_params(iad::ControllerType type) {
+  iad::ControllerParams<4> p;
+  p.type = type;
+  p.input.position_min = Vec<4>(-0.2, -0.2, -0.2, -1.3);
+  p.input.position_max = Vec<4>(3.5, 2.35, 0.72, 1.3);
+  p.force.deadband = Vec<4>(1, 1, 1, 0.1);
+  p.force.lowpass_hz.setConstant(20.0);
+  p.admittance.mass = Vec<4>(36, 36, 36, 3.6);
+  p.admittance.damping = Vec<4>(60, 60, 60, 6);
+  p.saturation.limit = Vec<4>(0.7, 0.7, 0.35, 1.0);
+  p.saturation.delta = Vec<4>(0.23, 0.23, 0.115, 0.33);
+  p.acceleration.accel = Vec<4>(2, 2, 2, 3);
+  p.acceleration.decel = Vec<4>(3, 3, 3, 4.5);
+  p.pid.kp = Vec<4>(50, 60, 20, 20);
+  p.pid.gravity_feedforward = true;
+  p.computed_torque.feedback_gain = Vec<4>(40, 40, 16, 16);
+  p.model.mass = Vec<4>(507, 356, 150, 30);
+  p.model.viscous = Vec<4>(369, 32, 200, 10);
+  p.model.coulomb = Vec<4>(92, 71, 40, 5);
+  p.model.gravity = Vec<4>(0, 0, 9.81, 0);
+  p.drive.force_constant = Vec<4>(50, 50, 150, 10);
+  return p;
+}
+
+/// Jerk of the shaping chain on an ideal device (ALGORITHMS §12.1-12.2).
+double max_jerk(const iad::ControllerParams<4>& p, double amplitude, double seconds) {
+  auto c = *iad::Controller<4>::create(p);
+  iad::SensorFrame<4> f;
+  f.has_velocity = true;
+  double a_prev = 0.0, jmax = 0.0;
+  const int n = static_cast<int>(std::lround(seconds / p.period)) + 1;
+  for (int k = 0; k < n; ++k) {
+    f.time = k * p.period;
+    f.force.setZero();
+    f.force[0] = amplitude * std::sin(2.0 * M_PI * 0.4 * f.time);
+    const auto out = c.step(f);
+    if (k > 0) jmax = std::max(jmax, std::fabs(out.acceleration_desired[0] - a_prev) / p.period);
+    a_prev = out.acceleration_desired[0];
+    f.position = out.position_reference;
+    f.velocity = out.velocity_desired + p.period * out.acceleration_desired;
+  }
+  return jmax;
+}
+
+iad::ControllerParams<4> shaping_only(iad::ControllerParams<4> p) {
+  p.force.deadband.setZero();
+  p.force.lowpass_hz.setZero();
+  p.saturation.anti_windup = false;
+  return p;
+}
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool all_finite(const iad::CommandFrame<4>& c) {
+  return c.current.allFinite() && c.velocity_desired.allFinite() &&
+         c.acceleration_desired.allFinite() && c.position_reference.allFinite() &&
+         c.velocity_measured.allFinite();
+}
+
+}  // namespace
+
+// ALGORITHMS §12.1 (paper Fig. 5): F = 70 N, 0.4 Hz, no acceleration limit, no anti-windup
+TEST(Controller, Fig5JerkBasicAgainstCubic) {
+  auto p = shaping_only(paper_params(iad::ControllerType::ComputedTorque));
+  p.acceleration.mode = iad::AccelerationLimitMode::Off;
+  p.saturation.shape = iad::SaturationShape::Clamp;
+  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 277.0, 0.02 * 277.0);
+  p.saturation.shape = iad::SaturationShape::Cubic;
+  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 8.0, 0.5);  // ALGORITHMS gives 8 (rounded)
+  p.saturation.shape = iad::SaturationShape::Quintic;
+  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 6.0, 0.5);
+  p.saturation.shape = iad::SaturationShape::None;
+  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 5.0, 0.5);
+}
+
+// ALGORITHMS §12.2 (paper Fig. 6): F = 140 N, no velocity saturation, a+ 2, a- 3, γ 25
+TEST(Controller, Fig6JerkBasicAgainstExponentialTransition) {
+  auto p = shaping_only(paper_params(iad::ControllerType::ComputedTorque));
+  p.saturation.shape = iad::SaturationShape::None;
+  p.acceleration.mode = iad::AccelerationLimitMode::Basic;
+  EXPECT_NEAR(max_jerk(p, 140.0, 3.0), 500.0, 0.02 * 500.0);
+  p.acceleration.mode = iad::AccelerationLimitMode::Smooth;
+  EXPECT_NEAR(max_jerk(p, 140.0, 3.0), 31.0, 0.02 * 31.0);
+  p.acceleration.mode = iad::AccelerationLimitMode::Off;
+  EXPECT_NEAR(max_jerk(p, 140.0, 3.0), 10.0, 1.0);
+}
+
+// seeded property: a_d inside the active interval at v_s, |v_d| <= v_sat, command finite
+TEST(Controller, DesiredAccelerationStaysInTheActiveIntervalForRandomForces) {
+  for (auto type : {iad::ControllerType::Pid, iad::ControllerType::ComputedTorque}) {
+    const auto p = paper_params(type);
+    auto c = *iad::Controller<4>::create(p);
+    const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> force(-300.0, 300.0);
+    std::uniform_int_distribution<int> hold(1, 400);
+    iad::SensorFrame<4> f;
+    f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
+    f.has_velocity = true;
+    int left = 0;
+    for (int k = 0; k < 50000; ++k) {
+      if (left-- <= 0) {
+        for (int i = 0; i < 4; ++i)
+          f.force[i] = force(rng);
+        left = hold(rng);
+      }
+      f.time = k * p.period;
+      const Vec<4> vs = c.admittance_velocity();
+      const auto interval = acc.interval(vs);
+      const auto out = c.step(f);
+      ASSERT_TRUE(all_finite(out));
+      for (int i = 0; i < 4; ++i) {
+        if (k > 0) {
+          ASSERT_GE(out.acceleration_desired[i], std::min(0.0, interval.lo[i]) - 1e-9) << k;
+          ASSERT_LE(out.acceleration_desired[i], std::max(0.0, interval.hi[i]) + 1e-9) << k;
+        }
+        ASSERT_LE(std::fabs(out.velocity_desired[i]), p.saturation.limit[i] + 1e-12);
+        ASSERT_LE(std::fabs(out.current[i]), p.drive.current_max[i] + 1e-12);
+      }
+      f.position = out.position_reference;
+      f.velocity = out.velocity_desired;
+    }
+  }
+}
+
+// each sensor field: NaN, infinity and an absurd value give a finite command and a named cause
+TEST(Controller, BadInputInEveryFieldGivesAFiniteCommandAndItsCause) {
+  struct Case {
+    const char* what;
+    void (*spoil)(iad::SensorFrame<4>&);
+    iad::Cause cause;
+  };
+  const Case cases[] = {
+      {"force nan", [](auto& f) { f.force[1] = kNan; }, iad::Cause::ForceNotFinite},
+      {"force inf", [](auto& f) { f.force[1] = -kInf; }, iad::Cause::ForceNotFinite},
+      {"force absurd", [](auto& f) { f.force[1] = 1e6; }, iad::Cause::ForceOutOfRange},
+      {"position nan", [](auto& f) { f.position[1] = kNan; }, iad::Cause::PositionNotFinite},
+      {"position inf", [](auto& f) { f.position[1] = kInf; }, iad::Cause::PositionNotFinite},
+      {"position absurd", [](auto& f) { f.position[1] = 1e9; }, iad::Cause::PositionOutOfRange},
+      {"velocity nan", [](auto& f) { f.velocity[1] = kNan; }, iad::Cause::VelocityNotFinite},
+      {"velocity absurd", [](auto& f) { f.velocity[1] = 1e4; }, iad::Cause::VelocityOutOfRange},
+  };
+  for (auto type : {iad::ControllerType::OpenLoop, iad::ControllerType::Pid,
+                    iad::ControllerType::ComputedTorque}) {
+    for (const auto& tc : cases) {
+      auto c = *iad::Controller<4>::create(paper_params(type));
+      iad::SensorFrame<4> f;
+      f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
+      f.has_velocity = true;
+      f.force = Vec<4>(20, 20, 0, 0);
+      for (int k = 0; k < 200; ++k) {
+        f.time = k * 0.002;
+        (void)c.step(f);
+      }
+      f.time = 200 * 0.002;
+      tc.spoil(f);
+      const auto out = c.step(f);
+      EXPECT_TRUE(all_finite(out)) << tc.what;
+      EXPECT_EQ(out.status, iad::Status::InvalidInput) << tc.what;
+      EXPECT_EQ(out.axes[1].cause, tc.cause) << tc.what;
+      EXPECT_TRUE(out.axes[1].faulted.has(iad::Stage::Input)) << tc.what;
+      EXPECT_EQ(out.axes[0].cause, iad::Cause::None) << tc.what;  // other axes unaffected
+      // the spoiled axis comes to rest within the deceleration limit; others go on
+      for (int k = 201; k < 2000; ++k) {
+        f.time = k * 0.002;
+        const auto o = c.step(f);
+        ASSERT_TRUE(all_finite(o)) << tc.what;
+        ASSERT_LE(std::fabs(o.current[1]), 30.0) << tc.what;
+      }
+    }
+  }
+}
+
+TEST(Controller, BadOrStaleTimeHoldsThePreviousCommand) {
+  auto c = *iad::Controller<4>::create(paper_params(iad::ControllerType::ComputedTorque));
+  iad::SensorFrame<4> f;
+  f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
+  f.force[0] = 30.0;
+  iad::CommandFrame<4> last;
+  for (int k = 0; k < 100; ++k) {
+    f.time = k * 0.002;
+    last = c.step(f);
+  }
+  for (double t : {kNan, kInf, 0.1, 99 * 0.002}) {
+    f.time = t;
+    const auto out = c.step(f);
+    EXPECT_EQ(out.current, last.current);
+    EXPECT_EQ(out.status, iad::Status::InvalidInput);
+    EXPECT_EQ(out.frame_cause,
+              std::isfinite(t) ? iad::Cause::TimeNotAdvancing : iad::Cause::TimeNotFinite);
+  }
+  f.time = 100 * 0.002;
+  EXPECT_EQ(c.step(f).status, iad::Status::Ok);
+}
+
+TEST(Controller, ReportsWhichStageLimitedPerAxis) {
+  auto p = paper_params(iad::ControllerType::ComputedTorque);
+  auto c = *iad::Controller<4>::create(p);
+  iad::SensorFrame<4> f;
+  f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
+  f.has_velocity = true;
+  f.force = Vec<4>(200, 0, 0, 0);
+  bool accel_limited = false, saturated = false;
+  for (int k = 0; k < 2000; ++k) {
+    f.time = k * 0.002;
+    const auto out = c.step(f);
+    accel_limited = accel_limited || out.axes[0].limited.has(iad::Stage::AccelerationLimits);
+    saturated = saturated || out.axes[0].limited.has(iad::Stage::VelocitySaturation);
+    EXPECT_FALSE(out.axes[1].limited.has(iad::Stage::AccelerationLimits));
+    f.position = out.position_reference;
+    f.velocity = out.velocity_desired;
+  }
+  EXPECT_TRUE(accel_limited);  // 200 N / 36 kg = 5.6 m/s² > a+ = 2
+  EXPECT_TRUE(saturated);      // the velocity reaches the polynomial region
+}
+
+TEST(Controller, FirstStepHasNoFeedbackAndStartsAtRest) {
+  auto c = *iad::Controller<4>::create(paper_params(iad::ControllerType::Pid));
+  iad::SensorFrame<4> f;
+  f.time = 5.0;
+  f.position = Vec<4>(1.0, 0.5, 0.1, 0.2);
+  const auto out = c.step(f);
+  EXPECT_EQ(out.velocity_desired, Vec<4>::Zero());
+  EXPECT_EQ(out.position_reference, f.position);
+  EXPECT_NEAR(out.current[0], 0.0, 1e-12);
+  EXPECT_NEAR(out.current[2], 150.0 * 9.81 / 150.0, 1e-9);  // z: gravity feed-forward only
+}
+
+TEST(Controller, CreateRejectsInconsistentParams) {
+  auto p = paper_params(iad::ControllerType::ComputedTorque);
+  p.virtual_limits.enabled = true;
+  p.virtual_limits.lower = Vec<4>(0, 0, 0, -1.047);
+  p.virtual_limits.upper = Vec<4>(0.5, 2.15, 0.52, 1.047);  // bands overlap on x
+  p.virtual_limits.margin = Vec<4>(0.06, 0.06, 0.03, 0.05);
+  p.virtual_limits.band = Vec<4>(0.3, 0.3, 0.1, 0.2);
+  const auto c = iad::Controller<4>::create(p);
+  ASSERT_FALSE(c);
+  EXPECT_NE(c.error().message.find("virtual_limits"), std::string::npos) << c.error().message;
+  p = paper_params(iad::ControllerType::ComputedTorque);
+  p.period = 0.0;
+  EXPECT_FALSE(iad::Controller<4>::create(p));
+}

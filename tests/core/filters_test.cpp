@@ -34,7 +34,8 @@ TEST(Lowpass2, ResetGivesSteadyStateAndStepSettles) {
   EXPECT_NEAR(y[0], 3.0, 1e-14);
   EXPECT_EQ(y[1], 3.0);  // axis off: pass-through
   Vec<2> out;
-  for (int k = 0; k < 1000; ++k) out = f.step(Vec<2>(5.0, -1.0));
+  for (int k = 0; k < 1000; ++k)
+    out = f.step(Vec<2>(5.0, -1.0));
   EXPECT_NEAR(out[0], 5.0, 1e-12);
   EXPECT_EQ(out[1], -1.0);
 }

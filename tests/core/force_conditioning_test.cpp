@@ -77,9 +77,9 @@ TEST(ForceConditioning, NonFiniteForceGivesZeroAndInvalid) {
   ForceConditioningParams<2> p;
   p.lowpass_hz << 20.0, 20.0;
   auto fc = *ForceConditioning<2>::create(p, kT);
-  for (int k = 0; k < 100; ++k) (void)fc.step(Vec<2>(10.0, 10.0), Vec<2>::Zero());
-  const auto out =
-      fc.step(Vec<2>(std::numeric_limits<double>::quiet_NaN(), 10.0), Vec<2>::Zero());
+  for (int k = 0; k < 100; ++k)
+    (void)fc.step(Vec<2>(10.0, 10.0), Vec<2>::Zero());
+  const auto out = fc.step(Vec<2>(std::numeric_limits<double>::quiet_NaN(), 10.0), Vec<2>::Zero());
   EXPECT_EQ(out.force[0], 0.0);
   EXPECT_TRUE(out.flags.invalid.test(0));
   EXPECT_FALSE(out.flags.invalid.test(1));

@@ -46,8 +46,8 @@ TEST(VelocitySaturation, SaturationLevelAtVsat) {
   // §7.4: σ(v_sat) = v_sat - 0.2010 δ (cubic), v_sat - 0.1463 δ (quintic)
   EXPECT_NEAR(shape_velocity(SaturationShape::Cubic, 0.7, 0.7, 0.23).value, 0.7 - 0.2010 * 0.23,
               1e-4 * 0.23);
-  EXPECT_NEAR(shape_velocity(SaturationShape::Quintic, 0.7, 0.7, 0.23).value,
-              0.7 - 0.1463 * 0.23, 1e-4 * 0.23);
+  EXPECT_NEAR(shape_velocity(SaturationShape::Quintic, 0.7, 0.7, 0.23).value, 0.7 - 0.1463 * 0.23,
+              1e-4 * 0.23);
 }
 
 // numerical derivative of σ
@@ -95,16 +95,19 @@ TEST(VelocitySaturation, GridPropertiesForManyParameters) {
           for (double vj : {v1, v2}) {
             // one-sided second derivatives on either side of the junction agree (both 0)
             const double left = (slope_fd(shape, vj - h, vs, d, h / 4) -
-                                 slope_fd(shape, vj - 2 * h, vs, d, h / 4)) / h;
+                                 slope_fd(shape, vj - 2 * h, vs, d, h / 4)) /
+                                h;
             const double right = (slope_fd(shape, vj + 2 * h, vs, d, h / 4) -
-                                  slope_fd(shape, vj + h, vs, d, h / 4)) / h;
+                                  slope_fd(shape, vj + h, vs, d, h / 4)) /
+                                 h;
             EXPECT_NEAR(left, right, 5e-3 / d) << "C2 at " << vj;
           }
         } else {
           // the cubic is only C¹: its curvature jumps at v_1 by -0.8873/δ
           const double h = 1e-4 * d;
           const double right = (slope_fd(SaturationShape::Cubic, v1 + 2 * h, vs, d, h / 4) -
-                                slope_fd(SaturationShape::Cubic, v1 + h, vs, d, h / 4)) / h;
+                                slope_fd(SaturationShape::Cubic, v1 + h, vs, d, h / 4)) /
+                               h;
           EXPECT_NEAR(right * d, -0.8873016, 2e-3);
         }
       }
@@ -140,8 +143,8 @@ TEST(VelocitySaturation, StageAppliesPerAxisAndReportsLimit) {
 
 TEST(VelocitySaturation, NonFiniteInputGivesZeroAndInvalid) {
   auto sat = *VelocitySaturation<1>::create({});
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Vec<1> v;
     v << bad;
     const auto out = sat.apply(v);

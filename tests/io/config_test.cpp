@@ -173,3 +173,10 @@ TEST(Config, ReferenceDocIsUpToDate) {
   EXPECT_EQ(doc, iad::io::config_reference_markdown())
       << "regenerate: iadctl check-config --reference > docs/config_reference.md";
 }
+
+TEST(Config, ShippedVirtualLimitsAreValidWhenEnabled) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "enabled: false", "enabled: true");
+  const auto c = iad::io::parse_config(text, "vl.yaml");
+  EXPECT_TRUE(c) << (c ? "" : c.error().message);
+}
