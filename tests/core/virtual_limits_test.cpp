@@ -1,1 +1,136 @@
+#include "iad/core/virtual_limits.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "iad/core/controller.hpp"
+
+using iad::Vec;
+
+namespace {
+
+iad::ControllerParams<1> x_axis_with_limits() {
+  iad::ControllerParams<1> p;
+  p.admittance.mass.setConstant(36.0);
+  p.admittance.damping.setConstant(60.0);
+  p.input.position_min.setConstant(-1.0);
+  p.input.position_max.setConstant(4.5);
+  p.virtual_limits.enabled = true;
+  p.virtual_limits.lower.setConstant(0.0);
+  p.virtual_limits.upper.setConstant(3.3);
+  p.model.mass.setConstant(507.0);
+  return p;
+}
+
+struct LimitRun {
+  double x_max{-1e9}, x_min{1e9}, a_min{1e9}, a_max{-1e9};
+  double v_end{0.0};
+};
+
+/// Drives the controller on an ideal device (position = reference) with a force sequence.
+template <class ForceFn>
+LimitRun drive(const iad::ControllerParams<1>& p, double x0, int steps, ForceFn force) {
+  auto c = *iad::Controller<1>::create(p);
+  iad::SensorFrame<1> f;
+  f.position.setConstant(x0);
+  f.has_velocity = true;
+  LimitRun r;
+  for (int k = 0; k < steps; ++k) {
+    f.time = k * p.period;
+    f.force.setConstant(force(k));
+    const auto out = c.step(f);
+    r.x_max = std::max(r.x_max, out.position_reference[0]);
+    r.x_min = std::min(r.x_min, out.position_reference[0]);
+    r.a_min = std::min(r.a_min, out.acceleration_desired[0]);
+    r.a_max = std::max(r.a_max, out.acceleration_desired[0]);
+    r.v_end = out.velocity_desired[0];
+    f.position = out.position_reference;
+    f.velocity = out.velocity_desired;
+  }
+  return r;
+}
+
+}  // namespace
+
+// ALGORITHMS (58): E is linear up to v_j²/a_b, then sqrt(2 a_b D - v_j²); C¹ at the junction
+TEST(VirtualLimits, BrakingEnvelopeHandComputed) {
+  iad::VirtualLimitsParams<1> p;
+  p.enabled = true;
+  p.lower.setConstant(0.0);
+  p.upper.setConstant(3.3);
+  const auto vl =
+      *iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0), 0.002);
+  const double ab = 0.8 * 3.0, vj = 0.1, d0 = vj * vj / ab;
+  EXPECT_EQ(vl.envelope(0, -0.01), 0.0);
+  EXPECT_NEAR(vl.envelope(0, 0.5 * d0), ab / vj * 0.5 * d0, 1e-12);
+  EXPECT_NEAR(vl.envelope(0, 0.1), std::sqrt(2.0 * ab * 0.1 - vj * vj), 1e-12);
+  EXPECT_NEAR(vl.envelope(0, d0), vj, 1e-12);
+  const double h = 1e-7;
+  EXPECT_NEAR((vl.envelope(0, d0 + h) - vl.envelope(0, d0 - h)) / (2 * h), ab / vj, 1e-3);
+}
+
+TEST(VirtualLimits, RejectsOverlappingBandsAndZeroApproachSpeed) {
+  iad::VirtualLimitsParams<1> p;
+  p.enabled = true;
+  p.lower.setConstant(0.0);
+  p.upper.setConstant(0.5);
+  EXPECT_FALSE(
+      iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0), 0.002));
+  p.upper.setConstant(3.3);
+  p.approach_speed.setZero();
+  EXPECT_FALSE(
+      iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0), 0.002));
+}
+
+// seeded property: for random force sequences up to 300 N the reference never crosses a bound
+// (x_min + d_0, x_max - d_0) and the desired acceleration stays within [-a⁻, a⁻]
+TEST(VirtualLimits, ReferenceNeverCrossesABoundForRandomForces) {
+  const auto p = x_axis_with_limits();
+  const double hi = 3.3 - 0.06, lo = 0.0 + 0.06;
+  std::mt19937_64 rng(2012);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::uniform_real_distribution<double> amp(-300.0, 300.0);
+    std::uniform_int_distribution<int> hold(1, 1500);
+    std::uniform_real_distribution<double> start(0.1, 3.2);
+    std::vector<double> seq;
+    while (seq.size() < 10000) {
+      const double a = amp(rng);
+      const int n = hold(rng);
+      for (int i = 0; i < n; ++i)
+        seq.push_back(a);
+    }
+    const LimitRun r =
+        drive(p, start(rng), 10000, [&](int k) { return seq[static_cast<std::size_t>(k)]; });
+    ASSERT_LE(r.x_max, hi) << "trial " << trial;
+    ASSERT_GE(r.x_min, lo) << "trial " << trial;
+    ASSERT_GE(r.a_min, -3.0 - 1e-9) << "trial " << trial;
+    ASSERT_LE(r.a_max, 3.0 + 1e-9) << "trial " << trial;
+  }
+}
+
+// ALGORITHMS §9.5 scenarios: a sustained push toward the bound stops the reference inside it
+TEST(VirtualLimits, SustainedPushesStopInsideTheMargin) {
+  const auto p = x_axis_with_limits();
+  for (double push : {40.0, 60.0, 150.0, 300.0}) {
+    const LimitRun r = drive(p, 1.5, 10000, [&](int) { return push; });
+    EXPECT_LE(r.x_max, 3.3 - 0.06) << push;
+    EXPECT_GT(r.x_max, 3.3 - 0.06 - 0.05) << push;  // it does get close: the band is not a wall
+    EXPECT_NEAR(r.v_end, 0.0, 1e-3) << push;
+  }
+}
+
+TEST(VirtualLimits, PullingAwayIsFree) {
+  const auto p = x_axis_with_limits();
+  const LimitRun toward = drive(p, 3.2, 2000, [](int) { return 100.0; });
+  EXPECT_LE(toward.x_max, 3.24);
+  const LimitRun away = drive(p, 3.2, 500, [](int) { return -100.0; });
+  EXPECT_LT(away.x_min, 3.0);  // moved away, not held
+}
+
+TEST(VirtualLimits, EnabledBeyondALimitBlocksMotionTowardIt) {
+  const auto p = x_axis_with_limits();
+  const LimitRun r = drive(p, 3.4, 3000, [](int) { return 200.0; });
+  EXPECT_LE(r.x_max, 3.4 + 1e-12);
+}
