@@ -1,4 +1,5 @@
 #include "iad/core/acceleration_limits.hpp"
+#include "iad/core/fast_math.hpp"
 
 #include <cmath>
 #include <limits>
@@ -23,7 +24,9 @@ Expected<AccelerationLimits<N>> AccelerationLimits<N>::create(const Params& para
 
 namespace {
 // h(z) = 1 - e^{-z}(1 + z) for z > 0, else 0: C¹ ramp from 0 to 1 (strict mode, §8.3)
-double ramp(double z) noexcept { return z <= 0.0 ? 0.0 : 1.0 - std::exp(-z) * (1.0 + z); }
+double ramp(double z) noexcept {
+  return z <= 0.0 ? 0.0 : 1.0 - exp_neg(z) * (1.0 + z);
+}
 }  // namespace
 
 template <int N>
@@ -53,7 +56,7 @@ typename AccelerationLimits<N>::Interval AccelerationLimits<N>::interval(
         out.lo[i] = v <= 0.0 ? -ap : -am;
         break;
       case AccelerationLimitMode::Smooth: {
-        const double zeta = -sign(v) * std::expm1(-params_.gamma[i] * std::fabs(v));
+        const double zeta = sign(v) * one_minus_exp_neg(params_.gamma[i] * std::fabs(v));
         const double mean = 0.5 * (ap + am);
         const double half = 0.5 * (ap - am);
         out.hi[i] = mean + half * zeta;

@@ -1,4 +1,5 @@
 #include "iad/core/admittance.hpp"
+#include "iad/core/fast_math.hpp"
 
 #include <cmath>
 
@@ -12,12 +13,13 @@ void AdmittanceParams<N>::validate(Validator& v) const {
 
 double zoh_factor(double z) noexcept {
   if (std::fabs(z) < 1e-5) return 1.0 - z * (0.5 - z / 6.0);
-  return -std::expm1(-z) / z;
+  return z > 0.0 ? one_minus_exp_neg(z) / z : -std::expm1(-z) / z;
 }
 
 template <int N>
 Admittance<N>::Admittance(const Params& p, double period) : params_(p), period_(period) {
-  for (int i = 0; i < N; ++i) phi_nominal_[i] = zoh_factor(p.damping[i] * period / p.mass[i]);
+  for (int i = 0; i < N; ++i)
+    phi_nominal_[i] = zoh_factor(p.damping[i] * period / p.mass[i]);
 }
 
 template <int N>

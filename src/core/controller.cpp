@@ -11,15 +11,15 @@ void InputLimitsParams<N>::validate(Validator& v, double period) const {
   v.positive("velocity_max", velocity_max);
   for (int i = 0; i < N; ++i) {
     if (!(position_min[i] < position_max[i])) {
-      v.fail(Validator::indexed("position_max", i),
-             "must be > position_min " + format_number(position_min[i]) + " (got " +
-                 format_number(position_max[i]) + ")");
+      v.fail(Validator::indexed("position_max", i), "must be > position_min " +
+                                                        format_number(position_min[i]) + " (got " +
+                                                        format_number(position_max[i]) + ")");
     }
     const double fc = velocity_filter_hz[i];
     if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(Validator::indexed("velocity_filter_hz", i),
-             "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) +
-                 ")");
+      v.fail(
+          Validator::indexed("velocity_filter_hz", i),
+          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
     }
   }
 }
@@ -84,8 +84,9 @@ void ControllerParams<N>::validate(Validator& v) const {
     if (acceleration.mode != AccelerationLimitMode::Off &&
         saturation.shape != SaturationShape::None) {
       for (int i = 0; i < N; ++i) {
-        const double vmax = saturation.limit[i] +
-                            (saturation.shape == SaturationShape::Clamp ? 0.0 : saturation.delta[i]);
+        const double vmax =
+            saturation.limit[i] +
+            (saturation.shape == SaturationShape::Clamp ? 0.0 : saturation.delta[i]);
         const double ab = virtual_limits.braking_fraction * acceleration.decel[i];
         const double vj = virtual_limits.approach_speed[i];
         const double need = (vmax * vmax + vj * vj) / (2.0 * ab);
@@ -105,9 +106,15 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
                           ForceConditioning<N> fc, Admittance<N> adm, VelocitySaturation<N> sat,
                           AccelerationLimits<N> acc, VirtualLimits<N> vl, VelocityController ctl,
                           CommandLimits<N> cmd)
-    : params_(p), model_(std::move(model)), force_(std::move(fc)), admittance_(std::move(adm)),
-      saturation_(std::move(sat)), acceleration_(std::move(acc)), limits_(std::move(vl)),
-      velocity_(std::move(ctl)), command_(std::move(cmd)) {
+    : params_(p),
+      model_(std::move(model)),
+      force_(std::move(fc)),
+      admittance_(std::move(adm)),
+      saturation_(std::move(sat)),
+      acceleration_(std::move(acc)),
+      limits_(std::move(vl)),
+      velocity_(std::move(ctl)),
+      command_(std::move(cmd)) {
   for (int i = 0; i < N; ++i) {
     const double fc_hz = p.input.velocity_filter_hz[i];
     velocity_filter_gain_[i] =
@@ -117,13 +124,22 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
 
 template <int N>
 Controller<N>::Controller(const Controller& other)
-    : params_(other.params_), model_(other.model_->clone()), force_(other.force_),
-      admittance_(other.admittance_), saturation_(other.saturation_),
-      acceleration_(other.acceleration_), limits_(other.limits_), velocity_(other.velocity_),
-      command_(other.command_), enabled_(other.enabled_), last_time_(other.last_time_),
-      position_(other.position_), position_was_valid_(other.position_was_valid_),
+    : params_(other.params_),
+      model_(other.model_->clone()),
+      force_(other.force_),
+      admittance_(other.admittance_),
+      saturation_(other.saturation_),
+      acceleration_(other.acceleration_),
+      limits_(other.limits_),
+      velocity_(other.velocity_),
+      command_(other.command_),
+      enabled_(other.enabled_),
+      last_time_(other.last_time_),
+      position_(other.position_),
+      position_was_valid_(other.position_was_valid_),
       velocity_estimate_(other.velocity_estimate_),
-      velocity_filter_gain_(other.velocity_filter_gain_), last_(other.last_) {}
+      velocity_filter_gain_(other.velocity_filter_gain_),
+      last_(other.last_) {}
 
 template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params) {
@@ -249,8 +265,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
     if (finite_x && x >= lim.position_min[i] && x <= lim.position_max[i]) {
       position_valid.set(i);
     } else {
-      rep[i].fault(Stage::Input,
-                   finite_x ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
+      rep[i].fault(Stage::Input, finite_x ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
       force[i] = nan;  // an axis without position comes to rest
     }
 
@@ -326,8 +341,8 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
     if (fc.flags.invalid.test(i) && !rep[i].faulted.has(Stage::Input)) {
       rep[i].fault(Stage::ForceConditioning, Cause::ForceNotFinite);
     }
-    if (vl.flags.limited.test(i) ||
-        (adm.velocity_limited.test(i) && (vl.velocity_hi[i] < wb[i] || -vl.velocity_lo[i] < wb[i]))) {
+    if (vl.flags.limited.test(i) || (adm.velocity_limited.test(i) &&
+                                     (vl.velocity_hi[i] < wb[i] || -vl.velocity_lo[i] < wb[i]))) {
       rep[i].limit(Stage::VirtualLimits);
     }
     if (adm.accel_limited.test(i)) rep[i].limit(Stage::AccelerationLimits);

@@ -1,4 +1,5 @@
 #include "iad/core/dynamics_model.hpp"
+#include "iad/core/fast_math.hpp"
 
 #include <cmath>
 
@@ -36,8 +37,7 @@ Mat<N> DecoupledAxesModel<N>::mass_matrix(const Vec<N>&) const noexcept {
 }
 
 template <int N>
-Vec<N> DecoupledAxesModel<N>::coriolis(const Vec<N>&, const Vec<N>&,
-                                       const Vec<N>&) const noexcept {
+Vec<N> DecoupledAxesModel<N>::coriolis(const Vec<N>&, const Vec<N>&, const Vec<N>&) const noexcept {
   return Vec<N>::Zero();
 }
 
@@ -50,7 +50,7 @@ template <int N>
 Vec<N> DecoupledAxesModel<N>::friction(const Vec<N>& v) const noexcept {
   Vec<N> tau;
   for (int i = 0; i < N; ++i) {
-    const double smooth = -std::expm1(-params_.friction_alpha[i] * std::fabs(v[i]));
+    const double smooth = one_minus_exp_neg(params_.friction_alpha[i] * std::fabs(v[i]));
     tau[i] = params_.viscous[i] * v[i] + params_.coulomb[i] * sign(v[i]) * smooth;
   }
   return tau;

@@ -74,7 +74,8 @@ void Lowpass2<N>::reset_axis(int i, double x) noexcept {
 
 template <int N>
 void Lowpass2<N>::reset(const Vec<N>& x) noexcept {
-  for (int i = 0; i < N; ++i) reset_axis(i, x[i]);
+  for (int i = 0; i < N; ++i)
+    reset_axis(i, x[i]);
 }
 
 template class Lowpass2<1>;

@@ -6,7 +6,8 @@ namespace iad {
 
 template <int N>
 void ForceConditioningParams<N>::validate(Validator& v, double period) const {
-  v.check(tare_samples >= 0, "tare_samples", "must be >= 0 (got " + std::to_string(tare_samples) + ")");
+  v.check(tare_samples >= 0, "tare_samples",
+          "must be >= 0 (got " + std::to_string(tare_samples) + ")");
   v.finite("bias", bias);
   v.non_negative("deadband", deadband);
   for (int i = 0; i < N; ++i) {
@@ -44,7 +45,7 @@ void ForceConditioning<N>::reset() noexcept {
 
 template <int N>
 typename ForceConditioning<N>::Output ForceConditioning<N>::step(const Vec<N>& force,
-                                                                  const Vec<N>& position) noexcept {
+                                                                 const Vec<N>& position) noexcept {
   Output out;
   Vec<N> f;
   // reject non-finite axes: they contribute zero force

@@ -15,7 +15,9 @@ Validator::Validator(Validator&& other) noexcept
   list_ = other.list_ == &other.own_ ? &own_ : other.list_;
 }
 
-Validator Validator::child(std::string_view name) { return Validator(list_, full(name)); }
+Validator Validator::child(std::string_view name) {
+  return Validator(list_, full(name));
+}
 
 std::string Validator::full(std::string_view key) const {
   if (prefix_.empty()) return std::string(key);

@@ -145,9 +145,9 @@ void ComputedTorqueParams<N>::validate(Validator& v, double period) const {
   for (int i = 0; i < N; ++i) {
     const double fc = model_lowpass_hz[i];
     if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(Validator::indexed("model_lowpass_hz", i),
-             "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) +
-                 ")");
+      v.fail(
+          Validator::indexed("model_lowpass_hz", i),
+          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
     }
   }
 }
@@ -194,13 +194,13 @@ VelocityControlOutput<N> ComputedTorqueController<N>::step(
   return out;
 }
 
-#define IAD_INSTANTIATE(N)                                                             \
+#define IAD_INSTANTIATE(N)                                                                  \
   template Vec<N> model_current<N>(const DynamicsModel<N>&, const VelocityControlInput<N>&, \
-                                   const ModelWeights<N>&, const Vec<N>&) noexcept;    \
-  template class OpenLoopController<N>;                                                \
-  template struct PidParams<N>;                                                        \
-  template class PidController<N>;                                                     \
-  template struct ComputedTorqueParams<N>;                                             \
+                                   const ModelWeights<N>&, const Vec<N>&) noexcept;         \
+  template class OpenLoopController<N>;                                                     \
+  template struct PidParams<N>;                                                             \
+  template class PidController<N>;                                                          \
+  template struct ComputedTorqueParams<N>;                                                  \
   template class ComputedTorqueController<N>;
 IAD_INSTANTIATE(1)
 IAD_INSTANTIATE(2)

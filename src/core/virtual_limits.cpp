@@ -30,15 +30,16 @@ void VirtualLimitsParams<N>::validate(Validator& v) const {
 }
 
 template <int N>
-VirtualLimits<N>::VirtualLimits(const Params& p, const Vec<N>& decel,
-                                const Vec<N>& nominal_damping, double period)
-    : params_(p), period_(period), braking_(p.braking_fraction * decel),
+VirtualLimits<N>::VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping,
+                                double period)
+    : params_(p),
+      period_(period),
+      braking_(p.braking_fraction * decel),
       nominal_damping_(nominal_damping) {}
 
 template <int N>
 Expected<VirtualLimits<N>> VirtualLimits<N>::create(const Params& params, const Vec<N>& decel,
-                                                    const Vec<N>& nominal_damping,
-                                                    double period) {
+                                                    const Vec<N>& nominal_damping, double period) {
   Validator v;
   params.validate(v);
   if (params.enabled) {
@@ -53,9 +54,9 @@ Expected<VirtualLimits<N>> VirtualLimits<N>::create(const Params& params, const 
                    format_number(params.approach_speed[i]) + ")");
       }
       if (params.damping[i] < nominal_damping[i]) {
-        v.fail(Validator::indexed("damping", i),
-               "must be >= the admittance damping " + format_number(nominal_damping[i]) +
-                   " (got " + format_number(params.damping[i]) + ")");
+        v.fail(Validator::indexed("damping", i), "must be >= the admittance damping " +
+                                                     format_number(nominal_damping[i]) + " (got " +
+                                                     format_number(params.damping[i]) + ")");
       }
     }
   }

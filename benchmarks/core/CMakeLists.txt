@@ -1,0 +1,1 @@
+iad_add_benchmark(core_benchmark SOURCES controller_benchmark.cpp LIBS iad::core)
