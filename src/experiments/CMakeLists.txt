@@ -1,9 +1,13 @@
 add_library(iad_experiments
+  registry.cpp
+  reproduce.cpp
   shaping.cpp
+  shaping_experiments.cpp
 )
 add_library(iad::experiments ALIAS iad_experiments)
-target_link_libraries(iad_experiments PUBLIC iad::core PRIVATE iad_options)
-foreach(part ident sim io)
+target_link_libraries(iad_experiments PUBLIC iad::core iad::io PRIVATE iad_options)
+target_compile_definitions(iad_experiments PRIVATE IAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+foreach(part ident sim)
   if(TARGET iad_${part})
     target_link_libraries(iad_experiments PUBLIC iad::${part})
   endif()

@@ -1,6 +1,7 @@
 add_library(iad_io
   config.cpp
   csv_log.cpp
+  json.cpp
   replay.cpp
 )
 add_library(iad::io ALIAS iad_io)

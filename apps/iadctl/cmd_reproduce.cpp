@@ -1,0 +1,70 @@
+/// iadctl reproduce [--out DIR] [--quick] [--only NAME]: every experiment of the paper.
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "iad/experiments/reproduce.hpp"
+
+namespace {
+
+struct Options {
+  std::string config{"configs/iad4.yaml"};
+  std::string out{"out"};
+  bool quick{false};
+  std::vector<std::string> only;
+  int jobs{2};
+  bool no_plots{false};
+  unsigned seed{1};
+  bool list{false};
+};
+
+int run(const Options& o) {
+  if (o.list) {
+    for (const auto& e : iad::experiments::all_experiments()) {
+      std::printf("%-8s %s\n", e.name.c_str(), e.description.c_str());
+    }
+    return iadctl::kExitOk;
+  }
+  const auto config = iad::io::load_config(o.config);
+  if (!config) {
+    std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  iad::experiments::ReproduceOptions r;
+  r.out = o.out;
+  r.quick = o.quick;
+  r.only = o.only;
+  r.jobs = o.jobs;
+  r.plots = !o.no_plots;
+  r.seed = o.seed;
+  r.progress = [](const std::string& s) { std::fprintf(stderr, "  %s\n", s.c_str()); };
+  const auto summary = iad::experiments::reproduce(*config, r);
+  if (!summary) {
+    std::fprintf(stderr, "iadctl reproduce: %s\n", summary.error().message.c_str());
+    return summary.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
+                                                                   : iadctl::kExitFailed;
+  }
+  std::printf("%s\n", summary->table.c_str());
+  std::printf("wrote %s/metrics.json, %s/report.md, %zu figures (%.1f s)\n", o.out.c_str(),
+              o.out.c_str(), summary->figures.size(), summary->seconds);
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "reproduce", "run every experiment of the paper on the simulated IAD and write a report",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--out", o->out, "output folder")->capture_default_str();
+      sub.add_flag("--quick", o->quick, "shorter runs, fewer subjects");
+      sub.add_option("--only", o->only, "run only these experiments (repeatable)");
+      sub.add_option("--jobs", o->jobs, "experiments run in parallel")
+          ->capture_default_str()
+          ->check(CLI::Range(1, 64));
+      sub.add_flag("--no-plots", o->no_plots, "do not draw the figures");
+      sub.add_option("--seed", o->seed, "seed of every random source")->capture_default_str();
+      sub.add_flag("--list", o->list, "list the experiments");
+      return [=] { return run(*o); };
+    }};
+
+}  // namespace
