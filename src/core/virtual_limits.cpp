@@ -120,7 +120,15 @@ typename VirtualLimits<N>::Output VirtualLimits<N>::shape(
       xi_up = clamp(d_up / w, 0.0, 1.0);
       xi_lo = clamp(d_lo / w, 0.0, 1.0);
     }
-    if (xi_up < 1.0 || xi_lo < 1.0) out.flags.limited.set(i);
+    if (xi_up < 1.0 || xi_lo < 1.0) {
+      out.flags.limited.set(i);
+    } else if (valid && gate_up_[i] == 1.0 && gate_lo_[i] == 1.0) {
+      // outside both bands with the gates open (the common case): the force passes, the
+      // damping is nominal, no spring, no hold; only the envelope remains. Same values as below.
+      out.velocity_hi[i] = envelope(i, d_up);
+      out.velocity_lo[i] = -envelope(i, d_lo);
+      continue;
+    }
 
     // force gate toward the near bound, rate limited (55), and the optional spring (56)
     const double s_up = xi_up * xi_up * (3.0 - 2.0 * xi_up);
