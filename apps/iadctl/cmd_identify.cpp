@@ -1,0 +1,270 @@
+/// iadctl identify LOG.csv [--axis x|y|z|theta|all] [--method ls|rls|aml] [--force-constant K]
+///                         [--json] [--out FIT.csv]: m, f_v, f_c per axis from a log (paper
+/// Table 1), with the condition number and the fit. Bad input: a message naming the cause, exit 2.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "iad/core/types.hpp"
+#include "iad/ident/identify.hpp"
+#include "iad/io/csv_log.hpp"
+
+namespace {
+
+struct Options {
+  std::string log;
+  std::string axis{"all"};
+  std::string method{"aml"};
+  double force_constant{0.0};  // K_f [N/A]; 0 = unknown
+  double current_max{30.0};
+  double validation{0.0};
+  bool json{false};
+  std::string out;
+};
+
+struct AxisResult {
+  std::string axis;
+  iad::ident::AxisFit fit;
+};
+
+// The force constant of an axis: --force-constant for every axis. Here the lead adds
+// `--config FILE`: the per-axis K_f of the config when --force-constant is not given.
+std::optional<double> force_constant_for(const Options& o, const std::string& /*axis*/) {
+  if (o.force_constant > 0.0) return o.force_constant;
+  return std::nullopt;
+}
+
+// ---- a small JSON printer: numbers with 17 digits, non-finite as null
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+class JsonObject {
+ public:
+  explicit JsonObject(int indent) : indent_(indent) {}
+  void add(const std::string& key, const std::string& raw) {
+    body_ += (body_.empty() ? "" : ",\n") +
+             std::string(static_cast<std::size_t>(indent_ + 2), ' ') + "\"" + key + "\": " + raw;
+  }
+  void number(const std::string& key, double v) { add(key, json_number(v)); }
+  void string(const std::string& key, const std::string& v) { add(key, "\"" + v + "\""); }
+  void boolean(const std::string& key, bool v) { add(key, v ? "true" : "false"); }
+  std::string str() const {
+    return "{\n" + body_ + "\n" + std::string(static_cast<std::size_t>(indent_), ' ') + "}";
+  }
+
+ private:
+  int indent_;
+  std::string body_;
+};
+
+std::string to_json(const std::vector<AxisResult>& results) {
+  JsonObject root(0);
+  for (const auto& r : results) {
+    const auto& f = r.fit;
+    JsonObject a(2);
+    a.string("method", iad::ident::to_string(f.method));
+    a.number("inertia_A", f.inertia_A);
+    a.number("viscous_A", f.viscous_A);
+    a.number("coulomb_A", f.coulomb_A);
+    a.number("inertia_A_std", f.inertia_A_std);
+    a.number("viscous_A_std", f.viscous_A_std);
+    a.number("coulomb_A_std", f.coulomb_A_std);
+    if (f.mass) a.number("mass", *f.mass);
+    if (f.viscous) a.number("viscous", *f.viscous);
+    if (f.coulomb) a.number("coulomb", *f.coulomb);
+    a.number("condition_number", f.condition_number);
+    a.number("condition_number_raw", f.condition_number_raw);
+    a.boolean("ill_conditioned", f.ill_conditioned);
+    a.number("fit_percent", f.fit_percent);
+    a.number("fit_percent_validation", f.fit_percent_validation);
+    a.number("samples_used", f.samples_used);
+    a.boolean("excitation_ok", f.excitation.ok());
+    root.add(r.axis, a.str());
+  }
+  return root.str();
+}
+
+// ---- the table of the paper's Table 1, one row per axis
+void print_table(const Options& o, const iad::ident::IdentifyOptions& io,
+                 const std::vector<AxisResult>& results) {
+  std::printf("identification of %s: method %s, FIR %d taps %g Hz, v_dead %g, delay %d\n",
+              o.log.c_str(), o.method.c_str(), io.fir_taps, io.cutoff_hz, io.v_dead, io.delay);
+  std::printf("%-6s %20s %20s %18s %10s %12s %9s %8s %8s %9s %8s\n", "axis", "m_I [A s2/m]",
+              "f_vI [A s/m]", "f_cI [A]", "M [kg]", "f_v [N s/m]", "f_c [N]", "cond", "cond_raw",
+              "fit [%]", "samples");
+  for (const auto& r : results) {
+    const auto& f = r.fit;
+    char m[32], v[32], c[32], si_m[16] = "-", si_v[16] = "-", si_c[16] = "-", fit[24];
+    std::snprintf(m, sizeof m, "%.4f +- %.4f", f.inertia_A, f.inertia_A_std);
+    std::snprintf(v, sizeof v, "%.4f +- %.4f", f.viscous_A, f.viscous_A_std);
+    std::snprintf(c, sizeof c, "%.4f +- %.4f", f.coulomb_A, f.coulomb_A_std);
+    if (f.mass) std::snprintf(si_m, sizeof si_m, "%.1f", *f.mass);
+    if (f.viscous) std::snprintf(si_v, sizeof si_v, "%.1f", *f.viscous);
+    if (f.coulomb) std::snprintf(si_c, sizeof si_c, "%.1f", *f.coulomb);
+    if (f.samples_validation > 0) {
+      std::snprintf(fit, sizeof fit, "%.1f/%.1f", f.fit_percent, f.fit_percent_validation);
+    } else {
+      std::snprintf(fit, sizeof fit, "%.1f", f.fit_percent);
+    }
+    std::printf("%-6s %20s %20s %18s %10s %12s %9s %8.2f %8.2f %9s %8d\n", r.axis.c_str(), m, v, c,
+                si_m, si_v, si_c, f.condition_number, f.condition_number_raw, fit, f.samples_used);
+  }
+  if (!results.empty() && !results.front().fit.mass) {
+    std::printf("(SI values need the force constant: --force-constant K [N/A])\n");
+  }
+}
+
+void print_warnings(const iad::ident::IdentifyOptions& io, const std::vector<AxisResult>& results) {
+  iad::ident::ExcitationCriteria c;
+  c.min_sign_changes = io.min_sign_changes;
+  c.v_dead = io.v_dead;
+  c.max_fraction_slow = io.max_fraction_slow;
+  c.current_max = io.current_max;
+  c.max_condition_number = io.max_condition_number;
+  for (const auto& r : results) {
+    if (r.fit.ill_conditioned) {
+      std::fprintf(stderr,
+                   "iadctl identify: warning: axis %s is ILL-CONDITIONED (condition number %.3g > "
+                   "%g): the estimate is unreliable\n",
+                   r.axis.c_str(), r.fit.condition_number, io.max_condition_number);
+    }
+    for (const auto& p : r.fit.excitation.problems(c)) {
+      if (p.rfind("condition number", 0) == 0) continue;  // reported above
+      std::fprintf(stderr, "iadctl identify: warning: axis %s excitation: %s\n", r.axis.c_str(),
+                   p.c_str());
+    }
+  }
+}
+
+int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
+  std::vector<std::string> names{"time"};
+  for (const auto& r : results) {
+    names.push_back(iad::io::axis_column(r.axis, "command_filtered"));
+    names.push_back(iad::io::axis_column(r.axis, "command_model"));
+  }
+  auto w = iad::io::LogWriter::open(path, names);
+  if (!w) {
+    std::fprintf(stderr, "iadctl identify: %s\n", w.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  const auto& t = results.front().fit.time;
+  std::vector<double> row(names.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    row[0] = t[k];
+    for (std::size_t a = 0; a < results.size(); ++a) {
+      row[1 + 2 * a] = results[a].fit.command_filtered[k];
+      row[2 + 2 * a] = results[a].fit.command_model[k];
+    }
+    w->row(row);
+  }
+  if (auto c = w->close(); !c) {
+    std::fprintf(stderr, "iadctl identify: %s\n", c.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  return iadctl::kExitOk;
+}
+
+int run(const Options& o) {
+  const auto method = iad::ident::parse_method(o.method);
+  if (!method) {
+    std::fprintf(stderr, "iadctl identify: %s\n", method.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  iad::io::ReadOptions read;
+  read.required = {"time"};
+  const auto log = iad::io::read_log(o.log, read);
+  if (!log) {
+    std::fprintf(stderr, "iadctl identify: %s\n", log.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+
+  // the axes to identify: one named axis (its columns required), or every axis present
+  std::vector<std::string> axes;
+  if (o.axis == "all") {
+    for (const auto name : iad::kIadAxisNames) {
+      const std::string a(name);
+      if (log->has(iad::io::axis_column(a, "position")) &&
+          log->has(iad::io::axis_column(a, "command"))) {
+        axes.push_back(a);
+      }
+    }
+    if (axes.empty()) {
+      std::fprintf(stderr,
+                   "iadctl identify: %s: no axis has both A_position and A_command columns "
+                   "(A in x, y, z, theta)\n",
+                   o.log.c_str());
+      return iadctl::kExitBadInput;
+    }
+  } else {
+    const std::vector<std::string> cols{iad::io::axis_column(o.axis, "position"),
+                                        iad::io::axis_column(o.axis, "command")};
+    if (auto ok = log->require(cols); !ok) {
+      std::fprintf(stderr, "iadctl identify: %s\n", ok.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    axes.push_back(o.axis);
+  }
+
+  // identify each axis; any bad axis is an error (never a silent estimate)
+  std::vector<AxisResult> results;
+  const auto& time = log->column("time");
+  iad::ident::IdentifyOptions io;
+  for (const auto& a : axes) {
+    io.method = *method;
+    io.current_max = o.current_max;
+    io.validation_fraction = o.validation;
+    io.force_constant = force_constant_for(o, a).value_or(0.0);
+    const auto fit =
+        iad::ident::identify_axis(time, log->column(iad::io::axis_column(a, "position")),
+                                  log->column(iad::io::axis_column(a, "command")), io);
+    if (!fit) {
+      std::fprintf(stderr, "iadctl identify: %s: axis %s: %s\n", o.log.c_str(), a.c_str(),
+                   fit.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    results.push_back({a, *fit});
+  }
+
+  if (o.json) {
+    std::printf("%s\n", to_json(results).c_str());
+  } else {
+    print_table(o, io, results);
+  }
+  print_warnings(io, results);
+  if (!o.out.empty()) return write_fit(o.out, results);
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "identify", "identify inertia, viscous and Coulomb friction per axis from a log",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("LOG", o->log, "log with time, A_position, A_command")->required();
+      sub.add_option("--axis", o->axis, "x, y, z, theta or all (every axis present)")
+          ->check(CLI::IsMember({"x", "y", "z", "theta", "all"}));
+      sub.add_option("--method", o->method, "ls, rls or aml (default: aml, the paper's)")
+          ->check(CLI::IsMember({"ls", "rls", "aml"}));
+      sub.add_option("--force-constant", o->force_constant,
+                     "K_f [N/A] (N m/A for theta): also print mass and friction in SI units")
+          ->check(CLI::PositiveNumber);
+      sub.add_option("--current-max", o->current_max,
+                     "commands at or above it [A] are saturated and excluded; 0 = no check")
+          ->check(CLI::NonNegativeNumber);
+      sub.add_option("--validation", o->validation,
+                     "fraction of the usable samples, at the end of the log, kept for validation")
+          ->check(CLI::Range(0.0, 0.89));
+      sub.add_flag("--json", o->json, "print one JSON object keyed by axis name");
+      sub.add_option("--out", o->out,
+                     "write time, A_command_filtered and A_command_model (paper Fig. 2)");
+      return [o] { return run(*o); };
+    }};
+
+}  // namespace
