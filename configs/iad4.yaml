@@ -81,3 +81,29 @@ controller:
     force_constant: [50, 50, 150, 10]  # K_f 50 N/A (ALG §11.2); z carries its weight, theta N·m/A (assumption)
     current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
     current_rate_max: 0         # no rate limit
+
+  safety:                       # the safety monitor (docs/safety.md); thresholds are assumptions
+    enabled: true               # on: the device is never run unwatched
+    force_saturation: [450, 450, 450, 90]   # 90 % of input.force_max: the sensor's range
+    stale_frames_max: 5         # 10 ms of frames with the same time
+    missed_periods_max: 10      # a 20 ms gap
+    following_error_max: [0.3, 0.3, 0.2, 0.5]  # above the PID error of paper Fig. 7 (±0.2 m/s)
+    following_error_time: 0.5   # s
+    command_saturation_time: 1.0  # s at I_max
+    bound_tolerance: 0.03       # m beyond a virtual bound (ALG §9.5: device overshoot < 0.03 m)
+    overruns_per_second_max: 5  # a non-RT kernel misses a few
+    hands_off_enabled: true     # the device comes to rest when let go
+    hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (ALG §11.3: 0.3-0.5 N)
+    hands_off_time: 0.5         # s
+    stop_settle_time: 0.2       # s at rest before the current is removed (stop category 1)
+    on_force_invalid: hold      # no valid force: the operator's intent is unknown
+    on_force_saturated: hold    # the force is not known beyond the range
+    on_position_invalid: stop   # no position: no feedback, remove power
+    on_encoder_jump: stop       # the position is not trustworthy
+    on_time_invalid: hold       # one bad timestamp: stop moving, keep control
+    on_stale_frame: stop        # the sensor path is dead
+    on_missed_periods: hold     # late frames: stop moving, keep control
+    on_following_error: stop    # the device does not do what is commanded
+    on_command_saturated: hold  # the drive cannot do what is asked
+    on_bound_violation: stop    # the device left the workspace
+    on_overrun: hold            # the computer is late: stop moving, keep control

@@ -69,6 +69,10 @@ void ControllerParams<N>::validate(Validator& v) const {
     Validator c = v.child("drive");
     drive.validate(c);
   }
+  {
+    Validator c = v.child("safety");
+    safety.validate(c);
+  }
 
   // checks that span sections
   if (virtual_limits.enabled) {
@@ -105,7 +109,7 @@ template <int N>
 Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model,
                           ForceConditioning<N> fc, Admittance<N> adm, VelocitySaturation<N> sat,
                           AccelerationLimits<N> acc, VirtualLimits<N> vl, VelocityController ctl,
-                          CommandLimits<N> cmd)
+                          CommandLimits<N> cmd, SafetyMonitor<N> safety)
     : params_(p),
       model_(std::move(model)),
       force_(std::move(fc)),
@@ -114,7 +118,8 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
       acceleration_(std::move(acc)),
       limits_(std::move(vl)),
       velocity_(std::move(ctl)),
-      command_(std::move(cmd)) {
+      command_(std::move(cmd)),
+      safety_(std::move(safety)) {
   for (int i = 0; i < N; ++i) {
     const double fc_hz = p.input.velocity_filter_hz[i];
     velocity_filter_gain_[i] =
@@ -133,13 +138,16 @@ Controller<N>::Controller(const Controller& other)
       limits_(other.limits_),
       velocity_(other.velocity_),
       command_(other.command_),
+      safety_(other.safety_),
       enabled_(other.enabled_),
       last_time_(other.last_time_),
       position_(other.position_),
       position_was_valid_(other.position_was_valid_),
       velocity_estimate_(other.velocity_estimate_),
       velocity_filter_gain_(other.velocity_filter_gain_),
-      last_(other.last_) {}
+      last_(other.last_),
+      following_error_(other.following_error_),
+      command_saturated_(other.command_saturated_) {}
 
 template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params) {
@@ -173,6 +181,8 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   if (!vl) return unexpected(vl.error());
   auto cmd = CommandLimits<N>::create(params.drive, t);
   if (!cmd) return unexpected(cmd.error());
+  auto safety = SafetyMonitor<N>::create(params.safety, t);
+  if (!safety) return unexpected(safety.error());
 
   const Vec<N>& kf = params.drive.force_constant;
   auto make_velocity_controller = [&]() -> Expected<VelocityController> {
@@ -199,7 +209,8 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   if (!ctl) return unexpected(ctl.error());
 
   return Controller(params, std::move(model), std::move(*fc), std::move(*adm), std::move(*sat),
-                    std::move(*acc), std::move(*vl), std::move(*ctl), std::move(*cmd));
+                    std::move(*acc), std::move(*vl), std::move(*ctl), std::move(*cmd),
+                    std::move(*safety));
 }
 
 template <int N>
@@ -223,8 +234,18 @@ void Controller<N>::enable(const SensorFrame<N>& frame) noexcept {
 }
 
 template <int N>
-CommandFrame<N> Controller<N>::held(Cause cause) const noexcept {
+CommandFrame<N> Controller<N>::held(Cause cause) noexcept {
+  // the monitor still sees this frame: a stale or non-finite time is one of its detectors
+  SafetyObservation<N> obs;
+  obs.time_valid = cause != Cause::TimeNotFinite;
+  obs.time_advancing = false;
+  obs.following_error = following_error_;
+  obs.command_saturated = command_saturated_;
+  const bool at_rest = (admittance_.velocity().array() == 0.0).all();
+  const SafetyReport safety = safety_.observe(obs, at_rest);
   CommandFrame<N> out = last_;
+  out.safety = safety;
+  if (safety.mode == SafetyMode::Stopped) out.current.setZero();
   out.frame_cause = cause;
   for (int i = 0; i < N; ++i) {
     out.axes[i] = AxisReport{};
@@ -239,7 +260,13 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   // a frame must be newer than the last; otherwise it is stale and the command is held
   if (!std::isfinite(frame.time)) return held(Cause::TimeNotFinite);
   if (enabled_ && !(frame.time > last_time_)) return held(Cause::TimeNotAdvancing);
-  if (!enabled_) enable(frame);
+  int missed_periods = 0;
+  if (!enabled_) {
+    enable(frame);
+  } else {
+    const double gap = (frame.time - last_time_) / params_.period;
+    if (gap > 1.5) missed_periods = static_cast<int>(std::min(gap, 1e9) + 0.5) - 1;
+  }
   last_time_ = frame.time;
 
   const double t = params_.period;
@@ -251,22 +278,43 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   Vec<N> force = frame.force;
   Vec<N> vhat;
   AxisMask position_valid;
+  SafetyObservation<N> obs;
+  obs.missed_periods = missed_periods;
+  obs.following_error = following_error_;
+  obs.command_saturated = command_saturated_;
+  const SafetyParams<N>& sp = params_.safety;
+  bool hands_off = true;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < N; ++i) {
     const double x = frame.position[i];
     const double f = frame.force[i];
     if (!std::isfinite(f)) {
       rep[i].fault(Stage::Input, Cause::ForceNotFinite);
+      obs.force_invalid.set(i);
     } else if (std::fabs(f) > lim.force_max[i]) {
       rep[i].fault(Stage::Input, Cause::ForceOutOfRange);
+      obs.force_invalid.set(i);
       force[i] = nan;
+    } else {
+      if (std::fabs(f) >= sp.force_saturation[i]) obs.force_saturated.set(i);
+      if (std::fabs(f) >= sp.hands_off_force[i]) hands_off = false;
     }
     const bool finite_x = std::isfinite(x);
     if (finite_x && x >= lim.position_min[i] && x <= lim.position_max[i]) {
       position_valid.set(i);
     } else {
       rep[i].fault(Stage::Input, finite_x ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
+      obs.position_invalid.set(i);
       force[i] = nan;  // an axis without position comes to rest
+    }
+    if (position_valid.test(i) && position_was_valid_.test(i) &&
+        std::fabs(x - position_[i]) > lim.velocity_max[i] * t * (1 + missed_periods)) {
+      obs.encoder_jump.set(i);
+    }
+    if (position_valid.test(i) && params_.virtual_limits.enabled &&
+        (x > params_.virtual_limits.upper[i] + sp.bound_tolerance[i] ||
+         x < params_.virtual_limits.lower[i] - sp.bound_tolerance[i])) {
+      obs.bound_violation.set(i);
     }
 
     bool have_velocity = false;
@@ -297,6 +345,12 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   }
   position_was_valid_ = position_valid;
   const Vec<N>& x = position_;
+  obs.hands_off_now = hands_off;
+
+  // safety monitor: the mode of this period (a latched fault or hands-off brings the
+  // admittance to rest at the deceleration limit; a stop then removes the current)
+  const SafetyReport safety = safety_.observe(obs, (admittance_.velocity().array() == 0.0).all());
+  const bool bring_to_rest = safety.mode != SafetyMode::Normal;
 
   // force conditioning (eqs 7-9)
   const auto fc = force_.step(force, x);
@@ -316,6 +370,20 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   const Vec<N>& wb = saturation_.windup_bound();
   in.velocity_lo = vl.velocity_lo.cwiseMax(-wb);
   in.velocity_hi = vl.velocity_hi.cwiseMin(wb);
+  if (bring_to_rest) {
+    // decelerate as hard as the acceleration interval allows (a⁻ away from v = 0), toward
+    // zero without crossing it
+    for (int i = 0; i < N; ++i) {
+      const double a = vs[i] > 0.0   ? std::max(interval.lo[i], -params_.acceleration.decel[i])
+                       : vs[i] < 0.0 ? std::min(interval.hi[i], params_.acceleration.decel[i])
+                                     : 0.0;
+      in.force[i] = 0.0;
+      in.accel_lo[i] = a;
+      in.accel_hi[i] = a;
+      in.velocity_lo[i] = std::max(in.velocity_lo[i], std::min(0.0, vs[i]));
+      in.velocity_hi[i] = std::min(in.velocity_hi[i], std::max(0.0, vs[i]));
+    }
+  }
   const auto adm = admittance_.step(in);
 
   // shaped desired velocity and the consistent desired acceleration (6), reference (60)
@@ -333,8 +401,9 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, velocity_);
   ctl.current -= vl.force_cancel.cwiseQuotient(params_.drive.force_constant);
 
-  // command limits
-  const auto cmd = command_.step(ctl.current);
+  // command limits; a stopped device gets no current (stop category 1)
+  auto cmd = command_.step(ctl.current);
+  if (safety.mode == SafetyMode::Stopped) cmd.current.setZero();
 
   // per-axis report
   for (int i = 0; i < N; ++i) {
@@ -355,6 +424,18 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
     out.status = worst_of(out.status, rep[i].status);
   }
 
+  // for the monitor's timed detectors, next period
+  following_error_ = {};
+  command_saturated_ = {};
+  for (int i = 0; i < N; ++i) {
+    if (std::isfinite(vhat[i]) &&
+        std::fabs(vd_now.velocity[i] - vhat[i]) > sp.following_error_max[i]) {
+      following_error_.set(i);
+    }
+    if (std::fabs(cmd.current[i]) >= params_.drive.current_max[i]) command_saturated_.set(i);
+  }
+
+  out.safety = safety;
   out.current = cmd.current;
   out.velocity_desired = vd_now.velocity;
   out.acceleration_desired = ad;

@@ -46,6 +46,12 @@ struct EnumNames<AccelerationLimitMode> {
       {"strict", AccelerationLimitMode::Strict}};
 };
 
+template <>
+struct EnumNames<Reaction> {
+  static constexpr std::pair<const char*, Reaction> kList[] = {
+      {"warn", Reaction::Warn}, {"hold", Reaction::Hold}, {"stop", Reaction::Stop}};
+};
+
 template <class E>
 const char* enum_name(E e) {
   for (const auto& [n, v] : EnumNames<E>::kList) {
@@ -415,8 +421,10 @@ std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view 
 Expected<Config> from_diagnostics(std::vector<ConfigDiagnostic> d, Config config) {
   if (d.empty()) return config;
   std::string msg;
-  for (const auto& x : d)
-    msg += (msg.empty() ? "" : "\n") + x.to_string();
+  for (const auto& x : d) {
+    if (!msg.empty()) msg += '\n';
+    msg += x.to_string();
+  }
   return unexpected(ErrorCode::InvalidArgument, msg);
 }
 

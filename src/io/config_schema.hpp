@@ -139,6 +139,51 @@ void visit_controller(V& v, P& p) {
     v.field({"current_rate_max", "A/s", ">= 0; 0: off", "rate limit of the command"},
             p.drive.current_rate_max);
   });
+  v.section("safety", "the safety monitor: detectors and their reactions (docs/safety.md)", [&] {
+    auto& s = p.safety;
+    v.field({"enabled", "", "true, false", "run the monitor"}, s.enabled);
+    v.field({"force_saturation", "N", "> 0", "|f| at or above: the force sensor saturates"},
+            s.force_saturation);
+    v.field({"stale_frames_max", "frames", ">= 1", "frames whose time does not advance"},
+            s.stale_frames_max);
+    v.field({"missed_periods_max", "periods", ">= 1", "periods that may be missing between frames"},
+            s.missed_periods_max);
+    v.field({"following_error_max", "m/s", "> 0", "bound on |v_d - v̂|"}, s.following_error_max);
+    v.field({"following_error_time", "s", "> 0", "how long the bound may be exceeded"},
+            s.following_error_time);
+    v.field({"command_saturation_time", "s", "> 0", "how long a current may stay at its clamp"},
+            s.command_saturation_time);
+    v.field({"bound_tolerance", "m", ">= 0", "how far the device may be beyond a virtual bound"},
+            s.bound_tolerance);
+    v.field({"overruns_per_second_max", "", ">= 0", "loop overruns allowed in one second"},
+            s.overruns_per_second_max);
+    v.field({"hands_off_enabled", "", "true, false", "bring the device to rest when let go"},
+            s.hands_off_enabled);
+    v.field({"hands_off_force", "N", ">= 0", "every |f| below: no hand on the handle"},
+            s.hands_off_force);
+    v.field({"hands_off_time", "s", "> 0", "how long before the device is brought to rest"},
+            s.hands_off_time);
+    v.field({"stop_settle_time", "s", ">= 0", "after a stop ramp, before the current is removed"},
+            s.stop_settle_time);
+    v.field({"on_force_invalid", "", "warn, hold, stop", "force not finite or absurd"},
+            s.on_force_invalid);
+    v.field({"on_force_saturated", "", "warn, hold, stop", "force at the sensor's range"},
+            s.on_force_saturated);
+    v.field({"on_position_invalid", "", "warn, hold, stop", "position not finite or absurd"},
+            s.on_position_invalid);
+    v.field({"on_encoder_jump", "", "warn, hold, stop", "|Δx| > velocity_max T"},
+            s.on_encoder_jump);
+    v.field({"on_time_invalid", "", "warn, hold, stop", "timestamp not finite"}, s.on_time_invalid);
+    v.field({"on_stale_frame", "", "warn, hold, stop", "time not advancing"}, s.on_stale_frame);
+    v.field({"on_missed_periods", "", "warn, hold, stop", "frames missing"}, s.on_missed_periods);
+    v.field({"on_following_error", "", "warn, hold, stop", "the device does not follow"},
+            s.on_following_error);
+    v.field({"on_command_saturated", "", "warn, hold, stop", "a current at its clamp too long"},
+            s.on_command_saturated);
+    v.field({"on_bound_violation", "", "warn, hold, stop", "the device beyond a virtual bound"},
+            s.on_bound_violation);
+    v.field({"on_overrun", "", "warn, hold, stop", "loop overruns"}, s.on_overrun);
+  });
 }
 
 }  // namespace iad::io::schema

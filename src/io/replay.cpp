@@ -31,6 +31,7 @@ Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params
     names.push_back(axis_column(a, "command"));
   }
   names.push_back("status");
+  names.push_back("safety_mode");
   LogTable out(log.source(), names);
 
   const auto& time = log.column("time");
@@ -59,7 +60,8 @@ Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params
       row[j++] = c.acceleration_desired[i];
       row[j++] = c.current[i];
     }
-    row[j] = static_cast<double>(static_cast<int>(c.status));
+    row[j++] = static_cast<double>(static_cast<int>(c.status));
+    row[j] = static_cast<double>(static_cast<int>(c.safety.mode));
     out.add_row(row);
   }
   return out;

@@ -9,6 +9,7 @@ iad_add_test(core_tests
     filters_test.cpp
     force_conditioning_test.cpp
     no_allocation_test.cpp
+    safety_monitor_test.cpp
     velocity_controllers_test.cpp
     velocity_saturation_test.cpp
     virtual_limits_test.cpp

@@ -102,7 +102,9 @@ TEST(Controller, Fig6JerkBasicAgainstExponentialTransition) {
 // seeded property: a_d inside the active interval at v_s, |v_d| <= v_sat, command finite
 TEST(Controller, DesiredAccelerationStaysInTheActiveIntervalForRandomForces) {
   for (auto type : {iad::ControllerType::Pid, iad::ControllerType::ComputedTorque}) {
-    const auto p = paper_params(type);
+    auto p = paper_params(type);
+    p.input.position_min.setConstant(-1e3);  // the ideal device wanders freely
+    p.input.position_max.setConstant(1e3);
     auto c = *iad::Controller<4>::create(p);
     const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);
     std::mt19937_64 rng(42);
@@ -123,6 +125,7 @@ TEST(Controller, DesiredAccelerationStaysInTheActiveIntervalForRandomForces) {
       const auto interval = acc.interval(vs);
       const auto out = c.step(f);
       ASSERT_TRUE(all_finite(out));
+      ASSERT_FALSE(out.safety.any_latched()) << k << " " << iad::to_string(out.safety.first);
       for (int i = 0; i < 4; ++i) {
         if (k > 0) {
           ASSERT_GE(out.acceleration_desired[i], std::min(0.0, interval.lo[i]) - 1e-9) << k;
@@ -203,8 +206,13 @@ TEST(Controller, BadOrStaleTimeHoldsThePreviousCommand) {
     EXPECT_EQ(out.frame_cause,
               std::isfinite(t) ? iad::Cause::TimeNotAdvancing : iad::Cause::TimeNotFinite);
   }
+  // a non-finite time latched a hold; the cause is gone, so the reset is granted
+  EXPECT_TRUE(c.safety().latched.has(iad::Fault::TimeInvalid));
+  EXPECT_TRUE(c.reset_faults());
   f.time = 100 * 0.002;
-  EXPECT_EQ(c.step(f).status, iad::Status::Ok);
+  const auto out = c.step(f);
+  EXPECT_EQ(out.safety.mode, iad::SafetyMode::Normal);
+  EXPECT_EQ(out.frame_cause, iad::Cause::None);
 }
 
 TEST(Controller, ReportsWhichStageLimitedPerAxis) {

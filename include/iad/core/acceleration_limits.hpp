@@ -23,10 +23,14 @@ enum class AccelerationLimitMode : std::uint8_t { Off, Basic, Smooth, Strict };
 
 constexpr const char* to_string(AccelerationLimitMode m) noexcept {
   switch (m) {
-    case AccelerationLimitMode::Off: return "off";
-    case AccelerationLimitMode::Basic: return "basic";
-    case AccelerationLimitMode::Smooth: return "smooth";
-    case AccelerationLimitMode::Strict: return "strict";
+    case AccelerationLimitMode::Off:
+      return "off";
+    case AccelerationLimitMode::Basic:
+      return "basic";
+    case AccelerationLimitMode::Smooth:
+      return "smooth";
+    case AccelerationLimitMode::Strict:
+      return "strict";
   }
   return "unknown";
 }

@@ -49,9 +49,9 @@ class Admittance {
   };
 
   struct Output {
-    Vec<N> velocity;       ///< v_s[k+1]
-    Vec<N> accel_free;     ///< a_free[k], eq (4)
-    Vec<N> accel;          ///< applied acceleration (v_s[k+1] - v_s[k]) / T
+    Vec<N> velocity;            ///< v_s[k+1]
+    Vec<N> accel_free;          ///< a_free[k], eq (4)
+    Vec<N> accel;               ///< applied acceleration (v_s[k+1] - v_s[k]) / T
     AxisMask accel_limited;     ///< a_free was outside [accel_lo, accel_hi]
     AxisMask velocity_limited;  ///< the velocity interval was active
     StageFlags flags;           ///< invalid: non-finite force or damping (zero force used)

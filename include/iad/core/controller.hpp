@@ -25,6 +25,7 @@
 #include "iad/core/expected.hpp"
 #include "iad/core/force_conditioning.hpp"
 #include "iad/core/frames.hpp"
+#include "iad/core/safety_monitor.hpp"
 #include "iad/core/velocity_controllers.hpp"
 #include "iad/core/velocity_saturation.hpp"
 #include "iad/core/virtual_limits.hpp"
@@ -34,18 +35,18 @@ namespace iad {
 /// Plausibility limits of the sensor frame: beyond them a value is rejected as absurd.
 template <int N>
 struct InputLimitsParams {
-  Vec<N> force_max{Vec<N>::Constant(500.0)};      ///< |f| above this is invalid [N], > 0
-  Vec<N> position_min{Vec<N>::Constant(-1e3)};    ///< positions below are invalid [m]
-  Vec<N> position_max{Vec<N>::Constant(1e3)};     ///< positions above are invalid [m]
-  Vec<N> velocity_max{Vec<N>::Constant(10.0)};    ///< |v| above this is invalid [m/s], > 0
-  Vec<N> velocity_filter_hz{Vec<N>::Zero()};      ///< 1st-order low-pass on v̂ [Hz], 0: off
+  Vec<N> force_max{Vec<N>::Constant(500.0)};    ///< |f| above this is invalid [N], > 0
+  Vec<N> position_min{Vec<N>::Constant(-1e3)};  ///< positions below are invalid [m]
+  Vec<N> position_max{Vec<N>::Constant(1e3)};   ///< positions above are invalid [m]
+  Vec<N> velocity_max{Vec<N>::Constant(10.0)};  ///< |v| above this is invalid [m/s], > 0
+  Vec<N> velocity_filter_hz{Vec<N>::Zero()};    ///< 1st-order low-pass on v̂ [Hz], 0: off
 
   void validate(Validator& v, double period) const;
 };
 
 template <int N>
 struct ControllerParams {
-  double period{0.002};                              ///< T [s], > 0 (paper §6: 2 ms)
+  double period{0.002};  ///< T [s], > 0 (paper §6: 2 ms)
   ControllerType type{ControllerType::ComputedTorque};
   InputLimitsParams<N> input;
   ForceConditioningParams<N> force;
@@ -55,8 +56,9 @@ struct ControllerParams {
   VirtualLimitsParams<N> virtual_limits;
   PidParams<N> pid;
   ComputedTorqueParams<N> computed_torque;
-  DecoupledAxesParams<N> model;                      ///< the controller's (identified) model
+  DecoupledAxesParams<N> model;  ///< the controller's (identified) model
   DriveParams<N> drive;
+  SafetyParams<N> safety;
 
   /// Every section, plus the checks that span sections.
   void validate(Validator& v) const;
@@ -70,8 +72,7 @@ class Controller {
   /// Builds the controller with the decoupled-axes model of params.model.
   static Expected<Controller> create(const Params& params);
   /// Builds the controller around another dynamics model (params.model is then ignored).
-  static Expected<Controller> create(const Params& params,
-                                     std::unique_ptr<DynamicsModel<N>> model);
+  static Expected<Controller> create(const Params& params, std::unique_ptr<DynamicsModel<N>> model);
 
   Controller(Controller&&) noexcept = default;
   Controller& operator=(Controller&&) noexcept = default;
@@ -85,6 +86,12 @@ class Controller {
   /// The next step() re-enables the controller at its frame.
   void reset() noexcept { enabled_ = false; }
 
+  /// The caller (the real-time loop) missed `missed` periods; the safety monitor counts them.
+  void notify_overrun(int missed) noexcept { safety_.notify_overrun(missed); }
+  /// Clears latched safety faults unless a cause persists; true when cleared.
+  bool reset_faults() noexcept { return safety_.reset_faults(); }
+  const SafetyReport& safety() const noexcept { return safety_.report(); }
+
   const Params& params() const noexcept { return params_; }
   const DynamicsModel<N>& model() const noexcept { return *model_; }
   /// v_s, the admittance state.
@@ -97,10 +104,11 @@ class Controller {
 
   Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, ForceConditioning<N> fc,
              Admittance<N> adm, VelocitySaturation<N> sat, AccelerationLimits<N> acc,
-             VirtualLimits<N> vl, VelocityController ctl, CommandLimits<N> cmd);
+             VirtualLimits<N> vl, VelocityController ctl, CommandLimits<N> cmd,
+             SafetyMonitor<N> safety);
 
   void enable(const SensorFrame<N>& frame) noexcept;
-  CommandFrame<N> held(Cause cause) const noexcept;
+  CommandFrame<N> held(Cause cause) noexcept;
 
   Params params_;
   std::unique_ptr<DynamicsModel<N>> model_;
@@ -111,6 +119,7 @@ class Controller {
   VirtualLimits<N> limits_;
   VelocityController velocity_;
   CommandLimits<N> command_;
+  SafetyMonitor<N> safety_;
 
   bool enabled_{false};
   double last_time_{0.0};
@@ -119,6 +128,8 @@ class Controller {
   Vec<N> velocity_estimate_{Vec<N>::Zero()};
   Vec<N> velocity_filter_gain_{Vec<N>::Ones()};
   CommandFrame<N> last_;
+  AxisMask following_error_;  // from the previous period, for the monitor
+  AxisMask command_saturated_;
 };
 
 }  // namespace iad

@@ -26,7 +26,9 @@ struct Unexpected {
   E error;
 };
 
-inline Unexpected<Error> unexpected(Error e) { return {std::move(e)}; }
+inline Unexpected<Error> unexpected(Error e) {
+  return {std::move(e)};
+}
 inline Unexpected<Error> unexpected(ErrorCode code, std::string message) {
   return {Error{code, std::move(message)}};
 }

@@ -21,11 +21,11 @@ namespace iad {
 
 template <int N>
 struct ForceConditioningParams {
-  int tare_samples{0};               ///< samples averaged at enable; the mean replaces the bias, >= 0 (0: off)
-  Vec<N> bias{Vec<N>::Zero()};       ///< sensor bias subtracted before anything else [N], finite
-  Vec<N> deadband{Vec<N>::Zero()};   ///< dead band f_db [N], >= 0 (0: off)
-  Vec<N> lowpass_hz{Vec<N>::Zero()}; ///< low-pass cut-off [Hz], >= 0 and < 0.5/T (0: off)
-  int yaw_axis{-1};                  ///< axis whose angle rotates sensor (f_0, f_1); -1: off
+  int tare_samples{0};  ///< samples averaged at enable; the mean replaces the bias, >= 0 (0: off)
+  Vec<N> bias{Vec<N>::Zero()};        ///< sensor bias subtracted before anything else [N], finite
+  Vec<N> deadband{Vec<N>::Zero()};    ///< dead band f_db [N], >= 0 (0: off)
+  Vec<N> lowpass_hz{Vec<N>::Zero()};  ///< low-pass cut-off [Hz], >= 0 and < 0.5/T (0: off)
+  int yaw_axis{-1};                   ///< axis whose angle rotates sensor (f_0, f_1); -1: off
 
   void validate(Validator& v, double period) const;
 };

@@ -3,6 +3,7 @@
 
 #include <array>
 
+#include "iad/core/safety_monitor.hpp"
 #include "iad/core/status.hpp"
 #include "iad/core/types.hpp"
 
@@ -11,24 +12,26 @@ namespace iad {
 /// What the device reports at the start of a period. Frame: device axes (joint space).
 template <int N>
 struct SensorFrame {
-  double time{0.0};                       ///< timestamp of the sample [s], strictly increasing
-  Vec<N> force{Vec<N>::Zero()};           ///< operator force on the handle per axis [N or N·m]
-  Vec<N> position{Vec<N>::Zero()};        ///< encoder position per axis [m or rad]
-  Vec<N> velocity{Vec<N>::Zero()};        ///< measured velocity [m/s or rad/s], if has_velocity
-  bool has_velocity{false};               ///< false: the controller differentiates the position
+  double time{0.0};                 ///< timestamp of the sample [s], strictly increasing
+  Vec<N> force{Vec<N>::Zero()};     ///< operator force on the handle per axis [N or N·m]
+  Vec<N> position{Vec<N>::Zero()};  ///< encoder position per axis [m or rad]
+  Vec<N> velocity{Vec<N>::Zero()};  ///< measured velocity [m/s or rad/s], if has_velocity
+  bool has_velocity{false};         ///< false: the controller differentiates the position
 };
 
 /// What the controller sends to the drives, with what it computed on the way.
 template <int N>
 struct CommandFrame {
-  Vec<N> current{Vec<N>::Zero()};                ///< motor current command per axis [A]
-  Vec<N> velocity_desired{Vec<N>::Zero()};       ///< v_d[k] [m/s or rad/s]
-  Vec<N> acceleration_desired{Vec<N>::Zero()};   ///< a_d[k] = (v_d[k+1] - v_d[k]) / T
-  Vec<N> position_reference{Vec<N>::Zero()};     ///< x_ref, the integral of v_d [m or rad]
-  Vec<N> velocity_measured{Vec<N>::Zero()};      ///< the velocity estimate used by feedback
-  Status status{Status::Ok};                     ///< worst axis status
-  Cause frame_cause{Cause::None};                ///< a cause that concerns the whole frame (time)
-  std::array<AxisReport, N> axes{};              ///< per-axis trace of limits and faults
+  Vec<N> current{Vec<N>::Zero()};               ///< motor current command per axis [A]
+  Vec<N> velocity_desired{Vec<N>::Zero()};      ///< v_d[k] [m/s or rad/s]
+  Vec<N> acceleration_desired{Vec<N>::Zero()};  ///< a_d[k] = (v_d[k+1] - v_d[k]) / T
+  Vec<N> position_reference{Vec<N>::Zero()};    ///< x_ref, the integral of v_d [m or rad]
+  Vec<N> velocity_measured{Vec<N>::Zero()};     ///< the velocity estimate used by feedback
+  Status status{Status::Ok};                    ///< worst axis status
+  Cause frame_cause{Cause::None};               ///< a cause that concerns the whole frame (time)
+  std::array<AxisReport, N> axes{};
+  SafetyReport safety{};  ///< the safety monitor's mode and faults              ///< per-axis trace
+                          ///< of limits and faults
 };
 
 }  // namespace iad

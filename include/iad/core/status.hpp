@@ -16,10 +16,14 @@ enum class Status : std::int8_t {
 
 constexpr const char* to_string(Status s) noexcept {
   switch (s) {
-    case Status::Ok: return "ok";
-    case Status::Saturated: return "saturated";
-    case Status::InvalidInput: return "invalid-input";
-    case Status::Fault: return "fault";
+    case Status::Ok:
+      return "ok";
+    case Status::Saturated:
+      return "saturated";
+    case Status::InvalidInput:
+      return "invalid-input";
+    case Status::Fault:
+      return "fault";
   }
   return "unknown";
 }
@@ -51,27 +55,41 @@ enum class Stage : std::uint16_t {
 
 constexpr const char* to_string(Stage s) noexcept {
   switch (s) {
-    case Stage::Input: return "input";
-    case Stage::ForceConditioning: return "force-conditioning";
-    case Stage::VirtualLimits: return "virtual-limits";
-    case Stage::Admittance: return "admittance";
-    case Stage::AccelerationLimits: return "acceleration-limits";
-    case Stage::VelocitySaturation: return "velocity-saturation";
-    case Stage::VelocityController: return "velocity-controller";
-    case Stage::CommandLimits: return "command-limits";
+    case Stage::Input:
+      return "input";
+    case Stage::ForceConditioning:
+      return "force-conditioning";
+    case Stage::VirtualLimits:
+      return "virtual-limits";
+    case Stage::Admittance:
+      return "admittance";
+    case Stage::AccelerationLimits:
+      return "acceleration-limits";
+    case Stage::VelocitySaturation:
+      return "velocity-saturation";
+    case Stage::VelocityController:
+      return "velocity-controller";
+    case Stage::CommandLimits:
+      return "command-limits";
   }
   return "unknown";
 }
 
-inline constexpr Stage kAllStages[] = {
-    Stage::Input,          Stage::ForceConditioning,  Stage::VirtualLimits,
-    Stage::Admittance,     Stage::AccelerationLimits, Stage::VelocitySaturation,
-    Stage::VelocityController, Stage::CommandLimits};
+inline constexpr Stage kAllStages[] = {Stage::Input,
+                                       Stage::ForceConditioning,
+                                       Stage::VirtualLimits,
+                                       Stage::Admittance,
+                                       Stage::AccelerationLimits,
+                                       Stage::VelocitySaturation,
+                                       Stage::VelocityController,
+                                       Stage::CommandLimits};
 
 /// A set of stages (bit mask).
 struct StageSet {
   std::uint16_t bits{0};
-  constexpr void add(Stage s) noexcept { bits = static_cast<std::uint16_t>(bits | static_cast<std::uint16_t>(s)); }
+  constexpr void add(Stage s) noexcept {
+    bits = static_cast<std::uint16_t>(bits | static_cast<std::uint16_t>(s));
+  }
   constexpr bool has(Stage s) const noexcept { return (bits & static_cast<std::uint16_t>(s)) != 0; }
   constexpr bool empty() const noexcept { return bits == 0; }
 };
@@ -92,16 +110,26 @@ enum class Cause : std::uint8_t {
 
 constexpr const char* to_string(Cause c) noexcept {
   switch (c) {
-    case Cause::None: return "none";
-    case Cause::ForceNotFinite: return "force-not-finite";
-    case Cause::ForceOutOfRange: return "force-out-of-range";
-    case Cause::PositionNotFinite: return "position-not-finite";
-    case Cause::PositionOutOfRange: return "position-out-of-range";
-    case Cause::VelocityNotFinite: return "velocity-not-finite";
-    case Cause::VelocityOutOfRange: return "velocity-out-of-range";
-    case Cause::TimeNotFinite: return "time-not-finite";
-    case Cause::TimeNotAdvancing: return "time-not-advancing";
-    case Cause::CommandNotFinite: return "command-not-finite";
+    case Cause::None:
+      return "none";
+    case Cause::ForceNotFinite:
+      return "force-not-finite";
+    case Cause::ForceOutOfRange:
+      return "force-out-of-range";
+    case Cause::PositionNotFinite:
+      return "position-not-finite";
+    case Cause::PositionOutOfRange:
+      return "position-out-of-range";
+    case Cause::VelocityNotFinite:
+      return "velocity-not-finite";
+    case Cause::VelocityOutOfRange:
+      return "velocity-out-of-range";
+    case Cause::TimeNotFinite:
+      return "time-not-finite";
+    case Cause::TimeNotAdvancing:
+      return "time-not-advancing";
+    case Cause::CommandNotFinite:
+      return "command-not-finite";
   }
   return "unknown";
 }

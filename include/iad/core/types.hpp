@@ -24,13 +24,17 @@ inline constexpr std::array<std::string_view, 4> kIadAxisNames{"x", "y", "z", "t
 inline constexpr int kIadAxes = 4;
 
 /// sign(0) = 0 (ALGORITHMS §0).
-constexpr double sign(double v) noexcept { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+constexpr double sign(double v) noexcept {
+  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+}
 
 constexpr double clamp(double v, double lo, double hi) noexcept {
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
-inline bool all_finite(double v) noexcept { return std::isfinite(v); }
+inline bool all_finite(double v) noexcept {
+  return std::isfinite(v);
+}
 
 template <int N>
 bool all_finite(const Vec<N>& v) noexcept {

@@ -43,19 +43,23 @@ class Validator {
 
   template <int N>
   void positive(std::string_view key, const Vec<N>& v) {
-    for (int i = 0; i < N; ++i) positive(indexed(key, i), v[i]);
+    for (int i = 0; i < N; ++i)
+      positive(indexed(key, i), v[i]);
   }
   template <int N>
   void non_negative(std::string_view key, const Vec<N>& v) {
-    for (int i = 0; i < N; ++i) non_negative(indexed(key, i), v[i]);
+    for (int i = 0; i < N; ++i)
+      non_negative(indexed(key, i), v[i]);
   }
   template <int N>
   void finite(std::string_view key, const Vec<N>& v) {
-    for (int i = 0; i < N; ++i) finite(indexed(key, i), v[i]);
+    for (int i = 0; i < N; ++i)
+      finite(indexed(key, i), v[i]);
   }
   template <int N>
   void in_range(std::string_view key, const Vec<N>& v, double lo, double hi) {
-    for (int i = 0; i < N; ++i) in_range(indexed(key, i), v[i], lo, hi);
+    for (int i = 0; i < N; ++i)
+      in_range(indexed(key, i), v[i], lo, hi);
   }
 
   static std::string indexed(std::string_view key, int i);

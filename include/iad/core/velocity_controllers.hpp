@@ -27,9 +27,12 @@ enum class ControllerType : std::uint8_t { OpenLoop, Pid, ComputedTorque };
 
 constexpr const char* to_string(ControllerType t) noexcept {
   switch (t) {
-    case ControllerType::OpenLoop: return "openloop";
-    case ControllerType::Pid: return "pid";
-    case ControllerType::ComputedTorque: return "ct";
+    case ControllerType::OpenLoop:
+      return "openloop";
+    case ControllerType::Pid:
+      return "pid";
+    case ControllerType::ComputedTorque:
+      return "ct";
   }
   return "unknown";
 }
@@ -117,11 +120,11 @@ class PidController {
 // ------------------------------------------------------------------------------------------
 template <int N>
 struct ComputedTorqueParams {
-  Vec<N> feedback_gain{Vec<N>::Constant(40.0)};  ///< K_fb = m_I K_P [A·s/m], >= 0 (paper: 40)
-  Vec<N> beta_inertia{Vec<N>::Constant(0.9)};    ///< β_m, in [0, 2] (paper §7.1: 0.9)
-  Vec<N> beta_coriolis{Vec<N>::Ones()};          ///< β_c, in [0, 2]
-  Vec<N> beta_gravity{Vec<N>::Ones()};           ///< β_g, in [0, 2]
-  Vec<N> beta_friction{Vec<N>::Constant(0.9)};   ///< β_f, in [0, 2] (paper §7.1: 0.9)
+  Vec<N> feedback_gain{Vec<N>::Constant(40.0)};     ///< K_fb = m_I K_P [A·s/m], >= 0 (paper: 40)
+  Vec<N> beta_inertia{Vec<N>::Constant(0.9)};       ///< β_m, in [0, 2] (paper §7.1: 0.9)
+  Vec<N> beta_coriolis{Vec<N>::Ones()};             ///< β_c, in [0, 2]
+  Vec<N> beta_gravity{Vec<N>::Ones()};              ///< β_g, in [0, 2]
+  Vec<N> beta_friction{Vec<N>::Constant(0.9)};      ///< β_f, in [0, 2] (paper §7.1: 0.9)
   Vec<N> model_lowpass_hz{Vec<N>::Constant(10.0)};  ///< f_ff [Hz], 0: off (paper: "low-pass")
 
   void validate(Validator& v, double period) const;

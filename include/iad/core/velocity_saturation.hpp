@@ -25,10 +25,14 @@ enum class SaturationShape : std::uint8_t { None, Clamp, Cubic, Quintic };
 
 constexpr const char* to_string(SaturationShape s) noexcept {
   switch (s) {
-    case SaturationShape::None: return "none";
-    case SaturationShape::Clamp: return "clamp";
-    case SaturationShape::Cubic: return "cubic";
-    case SaturationShape::Quintic: return "quintic";
+    case SaturationShape::None:
+      return "none";
+    case SaturationShape::Clamp:
+      return "clamp";
+    case SaturationShape::Cubic:
+      return "cubic";
+    case SaturationShape::Quintic:
+      return "quintic";
   }
   return "unknown";
 }
@@ -36,7 +40,7 @@ constexpr const char* to_string(SaturationShape s) noexcept {
 template <int N>
 struct VelocitySaturationParams {
   SaturationShape shape{SaturationShape::Cubic};  ///< paper: 3rd order
-  Vec<N> limit{Vec<N>::Constant(0.7)};   ///< v_sat [m/s], > 0 (paper §5.1: 0.7 m/s)
+  Vec<N> limit{Vec<N>::Constant(0.7)};            ///< v_sat [m/s], > 0 (paper §5.1: 0.7 m/s)
   Vec<N> delta{Vec<N>::Constant(0.23)};  ///< δ [m/s], in [0, √2 v_sat] (paper: 0.23); 0: clamp
   bool anti_windup{true};                ///< clamp the admittance state to ±(v_sat + δ)
 

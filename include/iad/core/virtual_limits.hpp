@@ -76,8 +76,7 @@ class VirtualLimits {
   const Params& params() const noexcept { return params_; }
 
  private:
-  VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping,
-                double period);
+  VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping, double period);
   Params params_;
   double period_;
   Vec<N> braking_;          // a_b

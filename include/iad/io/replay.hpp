@@ -15,7 +15,8 @@ std::vector<std::string> replay_required_columns();
 /// Runs the controller over `log` (which must have replay_required_columns() and the config's
 /// period) and returns every input column plus, per axis, A_velocity_desired,
 /// A_acceleration_desired, A_command, and `status` (the frame's worst Status as an integer:
-/// 0 ok, 1 saturated, -1 invalid input, -2 fault).
+/// 0 ok, 1 saturated, -1 invalid input, -2 fault) and `safety_mode` (0 normal, 1 hands-off,
+/// 2 holding, 3 stopping, 4 stopped).
 Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params);
 
 }  // namespace iad::io

@@ -1,0 +1,221 @@
+#include "iad/core/safety_monitor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "iad/core/controller.hpp"
+
+using iad::Fault;
+using iad::SafetyMode;
+using iad::Vec;
+
+namespace {
+
+iad::ControllerParams<4> params() {
+  iad::ControllerParams<4> p;
+  p.type = iad::ControllerType::ComputedTorque;
+  p.input.position_min.setConstant(-10.0);
+  p.input.position_max.setConstant(10.0);
+  p.model.mass = Vec<4>(507, 356, 150, 30);
+  p.safety.hands_off_enabled = false;
+  return p;
+}
+
+/// An ideal device around the controller: position and velocity follow the reference.
+struct Rig {
+  explicit Rig(const iad::ControllerParams<4>& p) : c(*iad::Controller<4>::create(p)) {
+    f.has_velocity = true;
+  }
+  iad::CommandFrame<4> step(double force_x) {
+    f.time = k++ * 0.002;
+    f.force = Vec<4>(force_x, 0, 0, 0);
+    last = c.step(f);
+    f.position = last.position_reference;
+    f.velocity = last.velocity_desired;
+    return last;
+  }
+  iad::Controller<4> c;
+  iad::SensorFrame<4> f;
+  iad::CommandFrame<4> last;
+  int k{0};
+};
+
+}  // namespace
+
+TEST(SafetyMonitor, NanForceLatchesAHoldThatRampsToRestAtTheDecelerationLimit) {
+  Rig r(params());
+  for (int i = 0; i < 1000; ++i)
+    r.step(150.0);  // moving at about v_sat
+  const double v0 = r.last.velocity_desired[0];
+  ASSERT_GT(v0, 0.5);
+  r.f.force[0] = std::nan("");
+  r.f.time = r.k++ * 0.002;
+  auto out = r.c.step(r.f);
+  EXPECT_TRUE(out.safety.latched.has(Fault::ForceInvalid));
+  EXPECT_EQ(out.safety.mode, SafetyMode::Holding);
+  double v = out.velocity_desired[0];
+  int steps = 0;
+  while (v > 0.0 && steps < 10000) {
+    const auto o = r.step(150.0);  // the operator keeps pushing: the hold ignores it
+    EXPECT_GE((o.velocity_desired[0] - v) / 0.002, -3.0 - 1e-9);  // never harder than a⁻
+    v = o.velocity_desired[0];
+    ++steps;
+  }
+  EXPECT_EQ(v, 0.0);
+  EXPECT_LT(steps * 0.002, v0 / 2.0 + 0.3);  // about v0 / a⁻ plus the transition
+  for (int i = 0; i < 500; ++i)
+    EXPECT_EQ(r.step(150.0).velocity_desired[0], 0.0);
+  EXPECT_TRUE(r.c.reset_faults());  // the force is valid again
+  for (int i = 0; i < 200; ++i)
+    r.step(150.0);
+  EXPECT_GT(r.last.velocity_desired[0], 0.1);  // moves again after the reset
+}
+
+TEST(SafetyMonitor, EncoderJumpStopsThenRemovesTheCurrent) {
+  Rig r(params());
+  for (int i = 0; i < 500; ++i)
+    r.step(100.0);
+  r.f.position[1] += 0.5;  // y jumps 0.5 m in one period
+  r.f.time = r.k++ * 0.002;
+  auto out = r.c.step(r.f);
+  EXPECT_TRUE(out.safety.latched.has(Fault::EncoderJump));
+  EXPECT_EQ(out.safety.mode, SafetyMode::Stopping);
+  int steps = 0;
+  while (r.last.safety.mode != SafetyMode::Stopped && steps < 5000) {
+    r.step(100.0);
+    ++steps;
+  }
+  EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopped);
+  EXPECT_EQ(r.last.current, Vec<4>::Zero());
+  EXPECT_EQ(r.last.velocity_desired, Vec<4>::Zero());
+  for (int i = 0; i < 100; ++i)
+    EXPECT_EQ(r.step(100.0).current, Vec<4>::Zero());
+  EXPECT_TRUE(r.c.reset_faults());
+  EXPECT_EQ(r.c.safety().mode, SafetyMode::Normal);
+}
+
+TEST(SafetyMonitor, ResetIsRefusedWhileTheCausePersists) {
+  Rig r(params());
+  r.step(0.0);
+  for (int i = 0; i < 10; ++i) {
+    r.f.time = r.k++ * 0.002;
+    r.f.force[0] = INFINITY;
+    r.last = r.c.step(r.f);
+  }
+  EXPECT_TRUE(r.last.safety.active.has(Fault::ForceInvalid));
+  EXPECT_FALSE(r.c.reset_faults());
+  r.step(0.0);
+  EXPECT_TRUE(r.c.reset_faults());
+}
+
+TEST(SafetyMonitor, StaleFramesStopAfterTheirCount) {
+  Rig r(params());
+  for (int i = 0; i < 10; ++i)
+    r.step(10.0);
+  const double t = r.f.time;
+  for (int i = 0; i < 4; ++i) {
+    r.f.time = t;
+    EXPECT_FALSE(r.c.step(r.f).safety.latched.has(Fault::StaleFrame)) << i;
+  }
+  r.f.time = t;
+  EXPECT_TRUE(r.c.step(r.f).safety.latched.has(Fault::StaleFrame));
+}
+
+TEST(SafetyMonitor, MissedPeriodsBeyondTheLimitHold) {
+  Rig r(params());
+  for (int i = 0; i < 10; ++i)
+    r.step(10.0);
+  r.k += 5;  // 5 periods missing: tolerated
+  EXPECT_TRUE(r.step(10.0).safety.latched.empty());
+  r.k += 20;  // 20 missing: more than missed_periods_max = 10
+  const auto out = r.step(10.0);
+  EXPECT_TRUE(out.safety.latched.has(Fault::MissedPeriods));
+  EXPECT_EQ(out.safety.mode, SafetyMode::Holding);
+}
+
+TEST(SafetyMonitor, FollowingErrorStopsOnlyAfterItsTime) {
+  Rig r(params());
+  for (int i = 0; i < 600; ++i)
+    r.step(150.0);
+  // the device stops following: the measured velocity stays 0 while v_d is about 0.7
+  int steps = 0;
+  while (!r.last.safety.any_latched() && steps < 1000) {
+    r.f.time = r.k++ * 0.002;
+    r.f.velocity.setZero();
+    r.last = r.c.step(r.f);
+    ++steps;
+  }
+  EXPECT_TRUE(r.last.safety.latched.has(Fault::FollowingError));
+  EXPECT_NEAR(steps * 0.002, 0.5, 0.01);
+}
+
+TEST(SafetyMonitor, BoundViolationStops) {
+  auto p = params();
+  p.virtual_limits.enabled = true;
+  p.virtual_limits.lower = Vec<4>(0, 0, 0, -1.047);
+  p.virtual_limits.upper = Vec<4>(3.3, 2.15, 0.52, 1.047);
+  p.virtual_limits.margin = Vec<4>(0.06, 0.06, 0.03, 0.05);
+  p.virtual_limits.band = Vec<4>(0.3, 0.3, 0.1, 0.4);
+  p.saturation.limit = Vec<4>(0.7, 0.7, 0.35, 0.7);
+  p.saturation.delta = Vec<4>(0.23, 0.23, 0.115, 0.23);
+  Rig r(p);
+  r.f.position = Vec<4>(1, 1, 0.2, 0);
+  r.step(0.0);
+  r.f.position[2] = 0.6;  // z beyond its upper bound by more than 0.03 m (a 0.4 m jump too)
+  r.f.time = r.k++ * 0.002;
+  const auto out = r.c.step(r.f);
+  EXPECT_TRUE(out.safety.latched.has(Fault::BoundViolation));
+  EXPECT_EQ(out.safety.mode, SafetyMode::Stopping);
+}
+
+TEST(SafetyMonitor, OverrunsBeyondTheLimitHold) {
+  Rig r(params());
+  r.step(0.0);
+  r.c.notify_overrun(3);
+  EXPECT_FALSE(r.step(0.0).safety.any_latched());
+  r.c.notify_overrun(3);  // 6 in this second > 5
+  EXPECT_TRUE(r.step(0.0).safety.latched.has(Fault::Overrun));
+}
+
+TEST(SafetyMonitor, WarnReportsWithoutLatching) {
+  auto p = params();
+  p.safety.on_force_saturated = iad::Reaction::Warn;
+  Rig r(p);
+  const auto out = r.step(460.0);  // above force_saturation 450, below force_max 500
+  EXPECT_TRUE(out.safety.active.has(Fault::ForceSaturated));
+  EXPECT_FALSE(out.safety.any_latched());
+  EXPECT_EQ(out.safety.mode, SafetyMode::Normal);
+}
+
+TEST(SafetyMonitor, HandsOffBringsToRestAndAPushResumes) {
+  auto p = params();
+  p.safety.hands_off_enabled = true;
+  Rig r(p);
+  for (int i = 0; i < 500; ++i)
+    r.step(100.0);
+  int steps = 0;
+  while (r.last.safety.mode != SafetyMode::HandsOff && steps < 1000) {
+    r.step(0.5);  // below hands_off_force 1.5 N
+    ++steps;
+  }
+  EXPECT_NEAR(steps * 0.002, 0.5, 0.01);
+  for (int i = 0; i < 1000; ++i)
+    r.step(0.5);
+  EXPECT_EQ(r.last.velocity_desired[0], 0.0);
+  EXPECT_FALSE(r.last.safety.any_latched());
+  r.step(50.0);
+  EXPECT_EQ(r.last.safety.mode, SafetyMode::Normal);
+  for (int i = 0; i < 100; ++i)
+    r.step(50.0);
+  EXPECT_GT(r.last.velocity_desired[0], 0.05);
+}
+
+TEST(SafetyMonitor, RejectsBadParams) {
+  iad::SafetyParams<4> s;
+  s.stale_frames_max = 0;
+  EXPECT_FALSE(iad::SafetyMonitor<4>::create(s, 0.002));
+  s = {};
+  s.following_error_time = 0.0;
+  EXPECT_FALSE(iad::SafetyMonitor<4>::create(s, 0.002));
+}
