@@ -1,0 +1,190 @@
+#pragma once
+/// Operator models: the force a person (or a test rig) applies to the handle, per period,
+/// from the device's true state (ALGORITHMS §12).
+///
+/// <pre>
+///   sine:        f_i(t) = A_i sin(2π f_i t + φ_i)                                  (§12.1-12.3)
+///   rotating:    f = A w(t) [cos 2πt/P, sin 2πt/P, 0, 0],  w: linear ramp-in        (§12.5)
+///   replay:      f(t_k) = recorded sample k (0 after the end)
+///   human:       f = K_h (p_int(t) − p(t − τ_h)) + B_h (ṗ_int(t) − ṗ(t − τ_h)) + n(t)   (§12.4)
+///                n: neuromotor noise, white noise through a 1st-order low-pass at f_n,
+///                stationary standard deviation σ_h; p = structure-side (handle/pen) position
+/// </pre>
+/// The intended point p_int moves along a path with minimum-jerk timing
+/// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ per straight segment (the hand stops at each corner), or around a
+/// circle with a minimum-jerk spin-up and spin-down. Paths are relative to the handle position
+/// when the operator first acts. Subjects differ by parameter sets drawn from seeded ranges.
+/// RT-safe: force() is noexcept and allocation-free; construction allocates.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "iad/core/expected.hpp"
+#include "iad/core/types.hpp"
+#include "iad/core/validation.hpp"
+#include "iad/sim/random.hpp"
+#include "iad/sim/simulated_device.hpp"
+
+namespace iad::sim {
+
+using Point2 = Eigen::Vector2d;
+
+class Operator {
+ public:
+  virtual ~Operator() = default;
+  /// The force over the period starting at s.time, from the true state s [N, N·m per axis].
+  virtual Vec<4> force(const PlantState& s) noexcept = 0;
+};
+
+// ------------------------------------------------------------------------------------------
+struct SineForceParams {
+  Vec<4> amplitude{70.0, 0.0, 0.0, 0.0};       ///< A [N or N·m], in [0, 1000] (§12.1: 70 N on x)
+  Vec<4> frequency_hz{Vec<4>::Constant(0.4)};  ///< f [Hz], in [0, 50] (§12.1: 0.4 Hz)
+  Vec<4> phase{Vec<4>::Zero()};                ///< φ [rad], finite
+
+  void validate(Validator& v) const;
+};
+
+class SineForce final : public Operator {
+ public:
+  static Expected<SineForce> create(const SineForceParams& params);
+  Vec<4> force(const PlantState& s) noexcept override;
+
+ private:
+  explicit SineForce(const SineForceParams& p) : params_(p) {}
+  SineForceParams params_;
+};
+
+// ------------------------------------------------------------------------------------------
+struct RotatingForceParams {
+  double amplitude{35.0};  ///< A [N], in [0, 500] (§12.5: 30-40 N)
+  double period{3.0};      ///< P [s], in [0.2, 60] (§12.5: 2-4 s)
+  double ramp_time{0.0};   ///< linear ramp-in of A [s], in [0, 60]
+  bool clockwise{false};   ///< direction seen from above (+z)
+
+  void validate(Validator& v) const;
+};
+
+class RotatingForce final : public Operator {
+ public:
+  static Expected<RotatingForce> create(const RotatingForceParams& params);
+  Vec<4> force(const PlantState& s) noexcept override;
+
+ private:
+  explicit RotatingForce(const RotatingForceParams& p) : params_(p) {}
+  RotatingForceParams params_;
+};
+
+// ------------------------------------------------------------------------------------------
+/// Replays a force sequence sampled at the control period (the lead's CSV reader fills it).
+class ReplayForce final : public Operator {
+ public:
+  /// samples[k] acts over [kT, (k+1)T); every entry must be finite.
+  static Expected<ReplayForce> create(std::vector<Vec<4>> samples, double period);
+  Vec<4> force(const PlantState& s) noexcept override;
+  std::size_t size() const noexcept { return samples_.size(); }
+
+ private:
+  ReplayForce(std::vector<Vec<4>> samples, double period)
+      : samples_(std::move(samples)), period_(period) {}
+  std::vector<Vec<4>> samples_;
+  double period_;
+};
+
+// ------------------------------------------------------------------------------------------
+/// The intended motion of the hand, sampled at the control period (relative to its start).
+struct IntendedMotion {
+  double period{0.002};
+  std::vector<Point2> position;  ///< p_int[k] [m]
+  std::vector<Point2> velocity;  ///< ṗ_int[k] [m/s]
+  double duration() const noexcept { return static_cast<double>(position.size()) * period; }
+};
+
+/// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its derivative ds/dτ, τ clamped to [0, 1].
+double minimum_jerk(double tau) noexcept;
+double minimum_jerk_rate(double tau) noexcept;
+
+/// Straight segments between vertices, each with minimum-jerk timing over
+/// max(min_segment_time, length / speed), then `hold` seconds at the last vertex.
+Expected<IntendedMotion> polyline_motion(const std::vector<Point2>& vertices, double speed,
+                                         double min_segment_time, double hold, double period);
+
+/// `revolutions` counter-clockwise circles of radius r through the start point (centre at
+/// start − (r, 0)), at period P per revolution, with minimum-jerk spin-up and spin-down of
+/// `spin` seconds each, then `hold` seconds at rest.
+Expected<IntendedMotion> circle_motion(double radius, double revolution_period, int revolutions,
+                                       double spin, double hold, double period);
+
+/// Centreline of the drawing maze (paper Fig. 11, redrawn): a serpentine of 1.5 cm lanes in a
+/// 7 cm × 6 cm field, corridor 0.9 cm, start at (0, 0) [m].
+std::vector<Point2> maze_centreline();
+inline constexpr double kMazeCorridorWidth = 0.009;  ///< [m] (ALGORITHMS §12.4)
+
+/// One virtual subject's arm.
+struct SubjectParams {
+  double stiffness{400.0};         ///< K_h [N/m], in (0, 5000]
+  double damping{60.0};            ///< B_h [N·s/m], in [0, 1000]
+  double delay{0.14};              ///< τ_h [s], in [0, 1]
+  double noise{0.5};               ///< σ_h of the neuromotor noise [N], in [0, 50]
+  double noise_bandwidth_hz{5.0};  ///< f_n [Hz], in (0, 100]
+  double speed{0.03};              ///< mean speed along a maze segment [m/s], in (0, 2]
+
+  void validate(Validator& v) const;
+};
+
+/// Ranges from which subjects are drawn, and the task geometry (ALGORITHMS §12.4-12.5).
+struct HumanParams {
+  double stiffness_min{300.0}, stiffness_max{500.0};  ///< K_h range [N/m] (§12.4: 300-800)
+  double damping_min{50.0}, damping_max{80.0};        ///< B_h range [N·s/m] (§12.4: 40-80)
+  double delay_min{0.12}, delay_max{0.16};            ///< τ_h range [s] (§12.4: ≈ 0.15)
+  double noise_min{0.3}, noise_max{1.0};              ///< σ_h range [N]
+  double speed_min{0.02}, speed_max{0.04};            ///< maze speed range [m/s]
+  double noise_bandwidth_hz{5.0};                     ///< f_n [Hz]
+  double min_segment_time{0.3};                       ///< shortest maze segment [s], in (0, 10]
+  double circle_radius{0.25};                         ///< [m], in (0, 2]
+  double circle_period{4.0};         ///< one revolution [s], in [0.5, 60] (§12.5: 2-4 s)
+  int circle_revolutions{4};         ///< in [1, 100]
+  double circle_spin{1.0};           ///< spin-up and spin-down time [s], in [0, 10]
+  double hold{1.0};                  ///< rest at the end of a task [s], in [0, 60]
+  std::uint64_t subject_seed{1207};  ///< base seed of the subject draws
+
+  void validate(Validator& v) const;
+};
+
+/// Subject `index` (0, 1, ...): uniform draws in the ranges, from subject_seed and index only,
+/// so a subject is the same person whatever the run's seed.
+SubjectParams draw_subject(const HumanParams& params, int index) noexcept;
+
+/// A delayed hand impedance following an intended motion in the x-y plane (axes 0, 1).
+class PathFollowingHuman final : public Operator {
+ public:
+  /// noise_seed seeds the neuromotor noise; period T [s] as the motion's.
+  static Expected<PathFollowingHuman> create(const SubjectParams& subject, IntendedMotion motion,
+                                             std::uint64_t noise_seed);
+  Vec<4> force(const PlantState& s) noexcept override;
+  const SubjectParams& subject() const noexcept { return subject_; }
+  const IntendedMotion& motion() const noexcept { return motion_; }
+  /// The intended point at the last force() call, in device coordinates [m].
+  const Point2& intended() const noexcept { return intended_; }
+
+ private:
+  PathFollowingHuman(const SubjectParams& s, IntendedMotion m, std::uint64_t seed);
+  SubjectParams subject_;
+  IntendedMotion motion_;
+  Rng rng_;
+  std::size_t delay_periods_{0};
+  std::vector<Point2> past_position_;  // ring of the handle's past states
+  std::vector<Point2> past_velocity_;
+  std::size_t head_{0};
+  bool started_{false};
+  Point2 origin_{Point2::Zero()};
+  Point2 intended_{Point2::Zero()};
+  Point2 noise_{Point2::Zero()};
+  double noise_pole_{0.0};
+  double noise_gain_{0.0};
+};
+
+}  // namespace iad::sim

@@ -1,0 +1,126 @@
+#pragma once
+/// The closed-loop runner: a named scenario (operator model or excitation) drives the
+/// simulated IAD through the controller exactly as hardware would be driven:
+///
+/// <pre>
+///   every period k:  f_H = operator.force(state)   apply_operator_force(f_H)
+///                    frame = device.read()   command = controller.step(frame)
+///                    device.write(command)   record(frame, command, state)   device.advance()
+/// </pre>
+/// The controller is iad::Controller<4>::create(controller params); the identify-* scenarios
+/// replace it by the excitation loop of excitation.hpp. Not RT code: the runner allocates its
+/// recording up front and calls the progress callback about every 1 % of the run.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "iad/core/controller.hpp"
+#include "iad/core/expected.hpp"
+#include "iad/sim/excitation.hpp"
+#include "iad/sim/operators.hpp"
+#include "iad/sim/simulated_device.hpp"
+
+namespace iad::sim {
+
+/// Back-and-forth motion of one axis by a sine force (ALGORITHMS §12.3).
+struct BackAndForthParams {
+  double amplitude{40.0};     ///< [N], in [0, 1000] (§12.3: 40 N)
+  double frequency_hz{0.25};  ///< [Hz], in (0, 50] (§12.3: 0.25 Hz)
+
+  void validate(Validator& v) const;
+};
+
+/// The parameters of every operator model (YAML section `operators:`).
+struct OperatorParams {
+  SineForceParams sine;
+  BackAndForthParams back_and_forth;
+  RotatingForceParams rotating;
+  HumanParams human;
+
+  void validate(Validator& v) const;  // keys sine, back_and_forth, rotating, human
+};
+
+/// Everything the simulator needs besides the controller.
+struct SimParams {
+  SimulatedDeviceParams device;  ///< period, substeps, plant, sensors
+  OperatorParams operators;
+  ExcitationParams excitation;
+
+  void validate(Validator& v) const;  // keys device, operators, excitation
+};
+
+struct RunOptions {
+  std::string scenario{"sine"};              ///< a name of list_scenarios()
+  std::optional<ControllerType> controller;  ///< overrides the controller params' type
+  std::optional<double> payload;             ///< overrides plant.payload [kg]
+  std::optional<double> seconds;             ///< overrides the scenario's default duration [s]
+  std::uint64_t seed{1};                     ///< sensor and operator noise
+  int subject{0};                            ///< virtual subject of maze and circles, >= 0
+  std::vector<Vec<4>> replay_force;          ///< force samples at the period, for "replay"
+  std::function<void(double fraction_done)> progress;  ///< optional, about every 1 %
+};
+
+/// Per-period time series, as named columns of equal length (the CSV log of ARCHITECTURE.md
+/// plus the true state). Columns, in order: time, then for each axis A in x, y, z, theta:
+/// A_force, A_position, A_velocity, A_velocity_desired, A_acceleration_desired, A_command
+/// (measured / as the controller sees them; command = the current written [A]), then
+/// A_position_reference, A_drive_position, A_drive_velocity, A_structure_position,
+/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H).
+struct Recording {
+  std::string scenario;
+  std::string controller;  ///< pid, ct, openloop, or excitation
+  std::uint64_t seed{0};
+  int subject{0};
+  double payload{0.0};
+  double period{0.002};
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> columns;
+
+  std::size_t rows() const noexcept { return columns.empty() ? 0 : columns.front().size(); }
+  /// The column of that name, or nullptr.
+  const std::vector<double>* column(std::string_view name) const noexcept;
+};
+
+/// The per-axis column suffixes of a Recording, in order.
+inline constexpr std::array<std::string_view, 13> kRecordingAxisColumns{"force",
+                                                                        "position",
+                                                                        "velocity",
+                                                                        "velocity_desired",
+                                                                        "acceleration_desired",
+                                                                        "command",
+                                                                        "position_reference",
+                                                                        "drive_position",
+                                                                        "drive_velocity",
+                                                                        "structure_position",
+                                                                        "structure_velocity",
+                                                                        "current",
+                                                                        "operator_force"};
+
+struct ScenarioInfo {
+  std::string_view name;
+  std::string_view description;  ///< one line
+  double default_seconds;        ///< 0: from the task (maze, circles, replay, identify)
+};
+
+/// The registry: sine, back-and-forth-x, back-and-forth-y, maze, circles, rotating-force,
+/// replay, identify-x, identify-y, identify-z, identify-theta.
+std::span<const ScenarioInfo> list_scenarios() noexcept;
+
+/// Runs one scenario. Errors: unknown scenario, invalid parameters, replay without samples.
+Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>& controller,
+                                 const RunOptions& options);
+
+/// A controller configuration matched to the simulated plant, for tests and examples: the
+/// paper's values on x and y (ALGORITHMS §10: m 36 kg, c 60 N·s/m, v_sat 0.7, δ 0.23, K_P
+/// 50/60, K_fb 40, β 0.9), scaled placeholders on z and θ, the model = the plant's truth at
+/// zero payload (masses, f_v, f_c, gravity), drives = the plant's K_f and I_max.
+ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& device,
+                                              ControllerType type);
+
+}  // namespace iad::sim

@@ -1,0 +1,134 @@
+#pragma once
+/// SimulatedDevice: the 4-axis IAD (x, y, z [m], θ [rad]) as an iad::Device<4>, with the
+/// plant of plant.hpp per axis, the drives' command delay and the sensors (ALGORITHMS §11.3).
+///
+/// One control period k, as hardware sees it:
+/// <pre>
+///   apply_operator_force(f_H[k])        the force the operator applies over [t_k, t_{k+1})
+///   frame = read()                      encoder  x̃ = q ⌊x_1 / q⌋               (quantised)
+///                                       force    f̃ = r round((f_H + b + β(t) + n_k) / r)
+///   command = controller.step(frame)
+///   write(command)                      u[k] enters the drives' delay line
+///   advance()                           integrates [t_k, t_{k+1}) in S substeps of T/S with
+///                                       i_ref = sat(u[k − D], ±I_max), f_H[k] held (ZOH)
+/// </pre>
+/// n_k ~ N(0, σ²) white per period, β(t) = drift_rate t + random walk of drift_noise [N/√s],
+/// b a constant bias, r the resolution, q the encoder quantum. D = command_delay periods
+/// (ALGORITHMS (66): D = 1). Noise is drawn when the period starts, so read() may be called
+/// any number of times. One seed gives one bit-identical run.
+/// RT-safe: read(), write(), apply_operator_force(), advance() are noexcept, allocation-free.
+
+#include <array>
+#include <cstdint>
+
+#include "iad/core/device.hpp"
+#include "iad/core/expected.hpp"
+#include "iad/core/types.hpp"
+#include "iad/core/validation.hpp"
+#include "iad/sim/plant.hpp"
+#include "iad/sim/random.hpp"
+
+namespace iad::sim {
+
+/// Sensors of one axis. Defaults: x (ALGORITHMS §11.3).
+struct AxisSensorParams {
+  double encoder_resolution{1e-5};  ///< q [m or rad], in [0, 1e-2]; 0: ideal (§11.3: 10 µm)
+  double force_noise{0.3};          ///< σ_n [N or N·m], in [0, 100] (§11.3: 0.3-0.5 N)
+  double force_resolution{0.05};    ///< r [N or N·m], in [0, 10]; 0: continuous (§11.3)
+  double force_bias{0.0};           ///< b [N or N·m], in [-1000, 1000]
+  double force_drift_rate{0.0};     ///< deterministic drift [N/s], in [-10, 10]
+  double force_drift_noise{0.0};    ///< random-walk drift [N/√s], in [0, 10]
+
+  void validate(Validator& v) const;
+};
+
+/// Defaults per axis: x, y, z as §11.3; θ: 1e-5 rad, 0.03 N·m noise, 0.005 N·m resolution.
+AxisSensorParams default_axis_sensor(int axis) noexcept;
+
+/// The mechanics of the four axes.
+struct PlantParams {
+  std::array<AxisPlantParams, 4> axes{default_axis_plant(0), default_axis_plant(1),
+                                      default_axis_plant(2), default_axis_plant(3)};
+  double payload{0.0};   ///< m_p [kg], in [0, 113] (paper §6), on every axis
+  int command_delay{1};  ///< D [periods], in [0, 8] (ALGORITHMS (66): 1)
+
+  void validate(Validator& v) const;  // keys x, y, z, theta, payload, command_delay
+};
+
+struct SensorParams {
+  std::array<AxisSensorParams, 4> axes{default_axis_sensor(0), default_axis_sensor(1),
+                                       default_axis_sensor(2), default_axis_sensor(3)};
+
+  void validate(Validator& v) const;  // keys x, y, z, theta
+};
+
+struct SimulatedDeviceParams {
+  double period{0.002};  ///< T [s], in (0, 1] (paper §6: 2 ms)
+  int substeps{20};      ///< S per period, in [1, 10000] (§11.3: 20)
+  PlantParams plant;
+  SensorParams sensors;
+
+  void validate(Validator& v) const;  // also the plant's stability at h = T / S
+};
+
+/// The true state of the device, for tests and logs (never seen by the controller).
+struct PlantState {
+  double time{0.0};                          ///< t_k [s]
+  double payload{0.0};                       ///< m_p [kg]
+  std::array<AxisState, 4> axes{};           ///< x, y, z, θ
+  Vec<4> operator_force{Vec<4>::Zero()};     ///< f_H applied over the current period [N, N·m]
+  Vec<4> current_reference{Vec<4>::Zero()};  ///< i_ref of the last advance() [A], saturated
+};
+
+class SimulatedDevice final : public Device<4> {
+ public:
+  using Params = SimulatedDeviceParams;
+  static constexpr int kMaxCommandDelay = 8;
+
+  /// Validates and builds the device at rest (every axis in static equilibrium).
+  static Expected<SimulatedDevice> create(const Params& params, std::uint64_t seed);
+
+  SensorFrame<4> read() noexcept override;
+  /// u[k]; non-finite entries count as 0 A.
+  void write(const CommandFrame<4>& command) noexcept override;
+  double period() const noexcept override { return params_.period; }
+
+  /// The operator force over the coming period [N, N·m per axis]; non-finite counts as 0.
+  void apply_operator_force(const Vec<4>& force) noexcept;
+  /// Moves the physics on by one period and draws the sensors' noise for the next one.
+  void advance() noexcept;
+  /// apply_operator_force(force) then advance().
+  void advance(const Vec<4>& force) noexcept {
+    apply_operator_force(force);
+    advance();
+  }
+
+  /// Changes the payload on every axis (kept when m_p < 0 or not finite).
+  void set_payload(double payload) noexcept;
+  PlantState state() const noexcept;
+  double time() const noexcept { return time_; }
+  std::uint64_t periods() const noexcept { return periods_; }
+
+  AxisPlant& axis(int i) noexcept { return axes_[static_cast<std::size_t>(i)]; }
+  const AxisPlant& axis(int i) const noexcept { return axes_[static_cast<std::size_t>(i)]; }
+  const Params& params() const noexcept { return params_; }
+
+ private:
+  SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed);
+  void draw_sensor_noise() noexcept;
+
+  Params params_;
+  std::array<AxisPlant, 4> axes_;
+  Rng rng_;        // white force noise
+  Rng drift_rng_;  // random-walk drift
+  double time_{0.0};
+  std::uint64_t periods_{0};
+  Vec<4> operator_force_{Vec<4>::Zero()};
+  Vec<4> written_{Vec<4>::Zero()};
+  Vec<4> reference_{Vec<4>::Zero()};
+  std::array<Vec<4>, kMaxCommandDelay + 1> delay_line_{};  // [0]: newest
+  Vec<4> noise_{Vec<4>::Zero()};
+  Vec<4> drift_{Vec<4>::Zero()};
+};
+
+}  // namespace iad::sim

@@ -1,0 +1,289 @@
+#include "iad/sim/scenario.hpp"
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+namespace iad::sim {
+
+namespace {
+
+constexpr ScenarioInfo kScenarios[] = {
+    {"sine", "sine force on the axes of operators.sine (default 70 N, 0.4 Hz on x; Fig. 5)", 2.5},
+    {"back-and-forth-x", "40 N sine force at 0.25 Hz on x alone (Figs 7/8, ALGORITHMS 12.3)", 12.0},
+    {"back-and-forth-y", "40 N sine force at 0.25 Hz on y alone (Figs 7/8, ALGORITHMS 12.3)", 12.0},
+    {"maze", "path-following human draws the maze of Fig. 11 (ALGORITHMS 12.4)", 0.0},
+    {"circles", "path-following human traces circles in mid air (paper 7.3, Fig. 12)", 0.0},
+    {"rotating-force", "open-loop rotating force on x-y, 35 N, 3 s period (ALGORITHMS 12.5)", 12.0},
+    {"replay", "replays a recorded operator force sequence", 0.0},
+    {"identify-x", "multisine excitation tracked by a PD loop on x, others held (2.7)", 0.0},
+    {"identify-y", "multisine excitation tracked by a PD loop on y, others held (2.7)", 0.0},
+    {"identify-z", "multisine excitation tracked by a PD loop on z, others held (2.7)", 0.0},
+    {"identify-theta", "multisine excitation tracked by a PD loop on theta, others held (2.7)",
+     0.0},
+};
+
+int identify_axis(std::string_view name) {
+  for (std::size_t i = 0; i < kIadAxisNames.size(); ++i) {
+    if (name == "identify-" + std::string(kIadAxisNames[i])) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+template <class T>
+Expected<std::unique_ptr<Operator>> boxed(Expected<T> op) {
+  if (!op) return unexpected(op.error());
+  return std::unique_ptr<Operator>(std::make_unique<T>(std::move(*op)));
+}
+
+// a silent operator (identification: no human in the loop)
+class NoForce final : public Operator {
+ public:
+  Vec<4> force(const PlantState&) noexcept override { return Vec<4>::Zero(); }
+};
+
+}  // namespace
+
+void BackAndForthParams::validate(Validator& v) const {
+  v.in_range("amplitude", amplitude, 0.0, 1000.0);
+  v.check(frequency_hz > 0.0 && frequency_hz <= 50.0, "frequency_hz",
+          "must be in (0, 50] (got " + format_number(frequency_hz) + ")");
+}
+
+void OperatorParams::validate(Validator& v) const {
+  {
+    Validator c = v.child("sine");
+    sine.validate(c);
+  }
+  {
+    Validator c = v.child("back_and_forth");
+    back_and_forth.validate(c);
+  }
+  {
+    Validator c = v.child("rotating");
+    rotating.validate(c);
+  }
+  {
+    Validator c = v.child("human");
+    human.validate(c);
+  }
+}
+
+void SimParams::validate(Validator& v) const {
+  {
+    Validator c = v.child("device");
+    device.validate(c);
+  }
+  {
+    Validator c = v.child("operators");
+    operators.validate(c);
+  }
+  {
+    Validator c = v.child("excitation");
+    excitation.validate(c);
+  }
+}
+
+const std::vector<double>* Recording::column(std::string_view name) const noexcept {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return &columns[i];
+  }
+  return nullptr;
+}
+
+std::span<const ScenarioInfo> list_scenarios() noexcept {
+  return kScenarios;
+}
+
+ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& device,
+                                              ControllerType type) {
+  ControllerParams<4> p;
+  p.period = device.period;
+  p.type = type;
+  // admittance and shaping: the paper's on x, y; placeholders on z and theta
+  p.admittance.mass = Vec<4>(36.0, 36.0, 36.0, 3.0);
+  p.admittance.damping = Vec<4>(60.0, 60.0, 60.0, 5.0);
+  p.saturation.limit = Vec<4>(0.7, 0.7, 0.3, 1.0);
+  p.saturation.delta = Vec<4>(0.23, 0.23, 0.1, 0.3);
+  p.acceleration.accel = Vec<4>(2.0, 2.0, 1.5, 4.0);
+  p.acceleration.decel = Vec<4>(3.0, 3.0, 2.0, 6.0);
+  p.acceleration.gamma = Vec<4>(25.0, 25.0, 50.0, 15.0);
+  // gains: K_P x 50, y 60, K_fb 40 (paper 7.1); z, theta at the x axis's loop bandwidth
+  p.pid.kp = Vec<4>(50.0, 60.0, 15.0, 30.0);
+  p.pid.gravity_feedforward = true;
+  p.computed_torque.feedback_gain = Vec<4>(40.0, 40.0, 12.0, 24.0);
+  // the model is the plant's truth at zero payload (the identified set of Table 1)
+  for (int i = 0; i < 4; ++i) {
+    const AxisPlantParams& a = device.plant.axes[static_cast<std::size_t>(i)];
+    p.model.mass[i] = a.mass;
+    p.model.viscous[i] = a.viscous;
+    p.model.coulomb[i] = a.coulomb;
+    p.model.gravity[i] = a.gravity;
+    p.model.payload_inertia[i] = a.payload_inertia;
+    p.drive.force_constant[i] = a.force_constant;
+    p.drive.current_max[i] = a.current_max;
+  }
+  p.model.payload = 0.0;
+  return p;
+}
+
+Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>& controller,
+                                 const RunOptions& options) {
+  const ScenarioInfo* info = nullptr;
+  for (const ScenarioInfo& s : kScenarios) {
+    if (s.name == options.scenario) info = &s;
+  }
+  if (info == nullptr) {
+    std::string known;
+    for (const ScenarioInfo& s : kScenarios)
+      known += (known.empty() ? "" : ", ") + std::string(s.name);
+    return unexpected(ErrorCode::InvalidArgument,
+                      "unknown scenario '" + options.scenario + "' (known: " + known + ")");
+  }
+
+  // effective parameters
+  SimParams s = sim;
+  if (options.payload) s.device.plant.payload = *options.payload;
+  {
+    Validator v;
+    s.validate(v);
+    v.check(options.subject >= 0, "subject", "must be >= 0");
+    if (options.seconds) {
+      v.check(*options.seconds > 0.0 && *options.seconds <= 1e6, "seconds",
+              "must be in (0, 1e6] (got " + format_number(*options.seconds) + ")");
+    }
+    if (!v.ok()) return unexpected(v.to_error("simulation"));
+  }
+  ControllerParams<4> cp = controller;
+  if (options.controller) cp.type = *options.controller;
+  const double period = s.device.period;
+  if (std::fabs(cp.period - period) > 1e-12 * period) {
+    return unexpected(ErrorCode::InvalidArgument, "controller period " + format_number(cp.period) +
+                                                      " s differs from the device period " +
+                                                      format_number(period) + " s");
+  }
+
+  auto device = SimulatedDevice::create(s.device, options.seed);
+  if (!device) return unexpected(device.error());
+
+  // the operator (or the excitation loop) and the default duration
+  const std::string_view name = info->name;
+  const int excited_axis = identify_axis(name);
+  double seconds = info->default_seconds;
+  Expected<std::unique_ptr<Operator>> op = std::unique_ptr<Operator>(std::make_unique<NoForce>());
+  if (name == "sine") {
+    op = boxed(SineForce::create(s.operators.sine));
+  } else if (name == "back-and-forth-x" || name == "back-and-forth-y") {
+    SineForceParams p;
+    p.amplitude = Vec<4>::Zero();
+    const int axis = name == "back-and-forth-x" ? 0 : 1;
+    p.amplitude[axis] = s.operators.back_and_forth.amplitude;
+    p.frequency_hz = Vec<4>::Constant(s.operators.back_and_forth.frequency_hz);
+    op = boxed(SineForce::create(p));
+  } else if (name == "maze" || name == "circles") {
+    const HumanParams& h = s.operators.human;
+    const SubjectParams subject = draw_subject(h, options.subject);
+    auto motion =
+        name == "maze"
+            ? polyline_motion(maze_centreline(), subject.speed, h.min_segment_time, h.hold, period)
+            : circle_motion(h.circle_radius, h.circle_period, h.circle_revolutions, h.circle_spin,
+                            h.hold, period);
+    if (!motion) return unexpected(motion.error());
+    seconds = motion->duration();
+    op = boxed(PathFollowingHuman::create(subject, std::move(*motion), options.seed));
+  } else if (name == "rotating-force") {
+    op = boxed(RotatingForce::create(s.operators.rotating));
+  } else if (name == "replay") {
+    if (options.replay_force.empty()) {
+      return unexpected(ErrorCode::InvalidArgument,
+                        "scenario 'replay' needs a force sequence (RunOptions::replay_force)");
+    }
+    seconds = static_cast<double>(options.replay_force.size()) * period;
+    op = boxed(ReplayForce::create(options.replay_force, period));
+  } else if (excited_axis >= 0) {
+    seconds = s.excitation.duration;
+  }
+  if (!op) return unexpected(op.error());
+  if (options.seconds) seconds = *options.seconds;
+
+  // the loop that commands the drives: the admittance controller, or the excitation
+  std::optional<Controller<4>> ctl;
+  std::optional<ExcitationController> excitation;
+  std::string driver;
+  if (excited_axis >= 0) {
+    Vec<4> imax, hold;
+    for (int i = 0; i < 4; ++i) {
+      const AxisPlantParams& a = s.device.plant.axes[static_cast<std::size_t>(i)];
+      imax[i] = a.current_max;
+      hold[i] = a.gravity * a.mass / a.force_constant;  // nominal, zero payload
+    }
+    auto e = ExcitationController::create(s.excitation, excited_axis, imax, hold, period);
+    if (!e) return unexpected(e.error());
+    excitation.emplace(std::move(*e));
+    driver = "excitation";
+  } else {
+    auto c = Controller<4>::create(cp);
+    if (!c) return unexpected(c.error());
+    ctl.emplace(std::move(*c));
+    driver = to_string(cp.type);
+  }
+
+  // the recording, allocated up front
+  const auto n = static_cast<std::size_t>(std::llround(seconds / period));
+  Recording rec;
+  rec.scenario = std::string(name);
+  rec.controller = driver;
+  rec.seed = options.seed;
+  rec.subject = options.subject;
+  rec.payload = s.device.plant.payload;
+  rec.period = period;
+  rec.names.emplace_back("time");
+  for (std::string_view axis : kIadAxisNames) {
+    for (std::string_view col : kRecordingAxisColumns) {
+      rec.names.push_back(std::string(axis) + "_" + std::string(col));
+    }
+  }
+  rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
+
+  SimulatedDevice& dev = *device;
+  Operator& oper = **op;
+  const std::size_t every = n / 100 + 1;
+  constexpr std::size_t kCols = kRecordingAxisColumns.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const PlantState before = dev.state();
+    dev.apply_operator_force(oper.force(before));
+    const SensorFrame<4> frame = dev.read();
+    const CommandFrame<4> cmd = ctl ? ctl->step(frame) : excitation->step(frame);
+    dev.write(cmd);
+    const PlantState st = dev.state();
+
+    rec.columns[0][k] = frame.time;
+    for (int i = 0; i < 4; ++i) {
+      const AxisState& a = st.axes[static_cast<std::size_t>(i)];
+      const double values[kCols] = {frame.force[i],
+                                    frame.position[i],
+                                    cmd.velocity_measured[i],
+                                    cmd.velocity_desired[i],
+                                    cmd.acceleration_desired[i],
+                                    cmd.current[i],
+                                    cmd.position_reference[i],
+                                    a.drive_position,
+                                    a.drive_velocity,
+                                    a.structure_position,
+                                    a.structure_velocity,
+                                    a.current,
+                                    st.operator_force[i]};
+      const std::size_t base = 1 + static_cast<std::size_t>(i) * kCols;
+      for (std::size_t c = 0; c < kCols; ++c)
+        rec.columns[base + c][k] = values[c];
+    }
+    dev.advance();
+    if (options.progress && (k + 1) % every == 0) {
+      options.progress(static_cast<double>(k + 1) / static_cast<double>(n));
+    }
+  }
+  if (options.progress) options.progress(1.0);
+  return rec;
+}
+
+}  // namespace iad::sim

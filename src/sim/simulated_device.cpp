@@ -1,0 +1,197 @@
+#include "iad/sim/simulated_device.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace iad::sim {
+
+void AxisSensorParams::validate(Validator& v) const {
+  v.in_range("encoder_resolution", encoder_resolution, 0.0, 1e-2);
+  v.in_range("force_noise", force_noise, 0.0, 100.0);
+  v.in_range("force_resolution", force_resolution, 0.0, 10.0);
+  v.in_range("force_bias", force_bias, -1000.0, 1000.0);
+  v.in_range("force_drift_rate", force_drift_rate, -10.0, 10.0);
+  v.in_range("force_drift_noise", force_drift_noise, 0.0, 10.0);
+}
+
+AxisSensorParams default_axis_sensor(int axis) noexcept {
+  AxisSensorParams p;
+  if (axis == 3) {
+    p.force_noise = 0.03;
+    p.force_resolution = 0.005;
+  }
+  return p;
+}
+
+void PlantParams::validate(Validator& v) const {
+  for (int i = 0; i < 4; ++i) {
+    Validator c = v.child(kIadAxisNames[static_cast<std::size_t>(i)]);
+    axes[static_cast<std::size_t>(i)].validate(c);
+  }
+  v.in_range("payload", payload, 0.0, 113.0);
+  v.check(command_delay >= 0 && command_delay <= SimulatedDevice::kMaxCommandDelay, "command_delay",
+          "must be in [0, " + std::to_string(SimulatedDevice::kMaxCommandDelay) + "] (got " +
+              std::to_string(command_delay) + ")");
+}
+
+void SensorParams::validate(Validator& v) const {
+  for (int i = 0; i < 4; ++i) {
+    Validator c = v.child(kIadAxisNames[static_cast<std::size_t>(i)]);
+    axes[static_cast<std::size_t>(i)].validate(c);
+  }
+}
+
+void SimulatedDeviceParams::validate(Validator& v) const {
+  v.check(period > 0.0 && period <= 1.0, "period",
+          "must be in (0, 1] s (got " + format_number(period) + ")");
+  v.check(substeps >= 1 && substeps <= 10000, "substeps",
+          "must be in [1, 10000] (got " + std::to_string(substeps) + ")");
+  {
+    Validator c = v.child("plant");
+    plant.validate(c);
+  }
+  {
+    Validator c = v.child("sensors");
+    sensors.validate(c);
+  }
+  if (!v.ok()) return;
+  // stability of the explicit coupling and of the viscous term at h = T / S
+  const double h = period / substeps;
+  for (int i = 0; i < 4; ++i) {
+    const AxisPlantParams& a = plant.axes[static_cast<std::size_t>(i)];
+    const std::string axis = "plant." + std::string(kIadAxisNames[static_cast<std::size_t>(i)]);
+    const double wh = 2.0 * std::numbers::pi * a.mode_frequency_hz * h;
+    v.check(wh < 0.5, axis + ".mode_frequency_hz",
+            "2π f_fl T / substeps must be < 0.5 (got " + format_number(wh) +
+                "): raise substeps or lower the frequency");
+    const double vh = a.viscous * h / (a.drive_fraction * a.mass);
+    v.check(vh < 0.5, axis + ".viscous",
+            "f_v h / m_1 must be < 0.5 (got " + format_number(vh) + "): raise substeps");
+  }
+}
+
+SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed)
+    : params_(p), axes_(axes), rng_(Rng::derive(seed, 1)), drift_rng_(Rng::derive(seed, 3)) {
+  // the drives start holding the static current, so a gravity axis does not drop
+  for (int i = 0; i < 4; ++i)
+    written_[i] = axes_[static_cast<std::size_t>(i)].hold_current();
+  for (Vec<4>& u : delay_line_)
+    u = written_;
+  reference_ = written_;
+  for (int i = 0; i < 4; ++i)
+    drift_[i] = 0.0;
+  draw_sensor_noise();
+}
+
+Expected<SimulatedDevice> SimulatedDevice::create(const Params& params, std::uint64_t seed) {
+  Validator v;
+  params.validate(v);
+  if (!v.ok()) return unexpected(v.to_error("simulated device"));
+  const double h = params.period / params.substeps;
+  std::array<Expected<AxisPlant>, 4> built{
+      AxisPlant::create(params.plant.axes[0], params.plant.payload, h),
+      AxisPlant::create(params.plant.axes[1], params.plant.payload, h),
+      AxisPlant::create(params.plant.axes[2], params.plant.payload, h),
+      AxisPlant::create(params.plant.axes[3], params.plant.payload, h)};
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!built[i]) {
+      return unexpected(ErrorCode::InvalidArgument, "simulated device: plant." +
+                                                        std::string(kIadAxisNames[i]) + ": " +
+                                                        built[i].error().message);
+    }
+  }
+  return SimulatedDevice(params, {*built[0], *built[1], *built[2], *built[3]}, seed);
+}
+
+SensorFrame<4> SimulatedDevice::read() noexcept {
+  SensorFrame<4> f;
+  f.time = time_;
+  f.has_velocity = false;
+  for (int i = 0; i < 4; ++i) {
+    const auto a = static_cast<std::size_t>(i);
+    const AxisSensorParams& s = params_.sensors.axes[a];
+    // incremental encoder on the drive side: counts = floor(x_1 / q)
+    const double x1 = axes_[a].state().drive_position;
+    const double q = s.encoder_resolution;
+    f.position[i] = q > 0.0 ? q * std::floor(x1 / q) : x1;
+    // force sensor: true force + bias + drift + white noise, then resolution
+    const double raw = operator_force_[i] + s.force_bias + drift_[i] + noise_[i];
+    const double r = s.force_resolution;
+    f.force[i] = r > 0.0 ? r * std::round(raw / r) : raw;
+  }
+  return f;
+}
+
+void SimulatedDevice::write(const CommandFrame<4>& command) noexcept {
+  for (int i = 0; i < 4; ++i) {
+    const double u = command.current[i];
+    written_[i] = std::isfinite(u) ? u : 0.0;
+  }
+}
+
+void SimulatedDevice::apply_operator_force(const Vec<4>& force) noexcept {
+  for (int i = 0; i < 4; ++i)
+    operator_force_[i] = std::isfinite(force[i]) ? force[i] : 0.0;
+}
+
+void SimulatedDevice::advance() noexcept {
+  // drives' delay line: the reference of this period is u[k - D]
+  const int delay = params_.plant.command_delay;
+  for (int j = delay; j > 0; --j) {
+    delay_line_[static_cast<std::size_t>(j)] = delay_line_[static_cast<std::size_t>(j - 1)];
+  }
+  delay_line_[0] = written_;
+  const Vec<4>& u = delay_line_[static_cast<std::size_t>(delay)];
+
+  // physics: the axes are decoupled; their substeps run interleaved
+  std::array<double, 4> reference{}, force{};
+  for (int i = 0; i < 4; ++i) {
+    const auto a = static_cast<std::size_t>(i);
+    const double imax = axes_[a].params().current_max;
+    reference_[i] = clamp(u[i], -imax, imax);
+    reference[a] = reference_[i];
+    force[a] = operator_force_[i];
+  }
+  AxisPlant::advance_axes(axes_, reference, force, params_.substeps);
+
+  // clock from the period count, so that it does not drift by rounding
+  ++periods_;
+  time_ = static_cast<double>(periods_) * params_.period;
+  draw_sensor_noise();
+}
+
+void SimulatedDevice::draw_sensor_noise() noexcept {
+  // white noise from one stream, the drift's random walk from another, so that turning the
+  // drift on does not change the noise sequence
+  const double sqrt_t = std::sqrt(params_.period);
+  for (int i = 0; i < 4; ++i) {
+    const AxisSensorParams& s = params_.sensors.axes[static_cast<std::size_t>(i)];
+    noise_[i] = s.force_noise > 0.0 ? s.force_noise * rng_.normal() : 0.0;
+    if (periods_ > 0) {
+      drift_[i] += s.force_drift_rate * params_.period;
+      if (s.force_drift_noise > 0.0)
+        drift_[i] += s.force_drift_noise * sqrt_t * drift_rng_.normal();
+    }
+  }
+}
+
+void SimulatedDevice::set_payload(double payload) noexcept {
+  if (!(payload >= 0.0) || !std::isfinite(payload)) return;
+  params_.plant.payload = payload;
+  for (AxisPlant& a : axes_)
+    a.set_payload(payload);
+}
+
+PlantState SimulatedDevice::state() const noexcept {
+  PlantState s;
+  s.time = time_;
+  s.payload = params_.plant.payload;
+  for (std::size_t i = 0; i < 4; ++i)
+    s.axes[i] = axes_[i].state();
+  s.operator_force = operator_force_;
+  s.current_reference = reference_;
+  return s;
+}
+
+}  // namespace iad::sim

@@ -1,0 +1,231 @@
+// Operator models, intended motions and the identification excitation.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "iad/sim/excitation.hpp"
+#include "iad/sim/operators.hpp"
+#include "no_alloc.hpp"
+
+namespace iad::sim {
+namespace {
+
+constexpr double kT = 0.002;
+constexpr double kPi = std::numbers::pi;
+
+PlantState at(double t, double x = 0.0, double y = 0.0, double vx = 0.0, double vy = 0.0) {
+  PlantState s;
+  s.time = t;
+  s.axes[0].structure_position = x;
+  s.axes[1].structure_position = y;
+  s.axes[0].structure_velocity = vx;
+  s.axes[1].structure_velocity = vy;
+  return s;
+}
+
+TEST(MinimumJerk, GoesFromZeroToOneWithZeroEndRates) {
+  EXPECT_EQ(minimum_jerk(0.0), 0.0);
+  EXPECT_EQ(minimum_jerk(1.0), 1.0);
+  EXPECT_DOUBLE_EQ(minimum_jerk(0.5), 0.5);
+  EXPECT_EQ(minimum_jerk_rate(0.0), 0.0);
+  EXPECT_EQ(minimum_jerk_rate(1.0), 0.0);
+  EXPECT_DOUBLE_EQ(minimum_jerk_rate(0.5), 1.875);  // peak speed 1.875 L / D
+  for (double t = 0.05; t < 1.0; t += 0.05) {
+    const double fd = (minimum_jerk(t + 1e-6) - minimum_jerk(t - 1e-6)) / 2e-6;
+    EXPECT_NEAR(minimum_jerk_rate(t), fd, 1e-6);
+  }
+}
+
+TEST(PolylineMotion, VisitsEveryVertexWithVelocityConsistentWithPosition) {
+  const std::vector<Point2> maze = maze_centreline();
+  auto m = polyline_motion(maze, 0.03, 0.3, 0.5, kT);
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  const Point2 end = maze.back() - maze.front();
+  EXPECT_NEAR((m->position.back() - end).norm(), 0.0, 1e-15);
+  for (const Point2& v : maze) {
+    double nearest = 1.0;
+    for (const Point2& p : m->position)
+      nearest = std::min(nearest, (p - (v - maze[0])).norm());
+    EXPECT_LT(nearest, 1e-6);
+  }
+  for (std::size_t k = 1; k + 1 < m->position.size(); ++k) {
+    const Point2 fd = (m->position[k + 1] - m->position[k - 1]) / (2.0 * kT);
+    ASSERT_LT((fd - m->velocity[k]).norm(), 2e-3) << k;
+  }
+  // the duration is the sum of segment times, at the mean speed
+  double length = 0.0;
+  for (std::size_t s = 0; s + 1 < maze.size(); ++s)
+    length += (maze[s + 1] - maze[s]).norm();
+  EXPECT_GE(m->duration(), length / 0.03 + 0.5);
+}
+
+TEST(CircleMotion, StaysOnTheCircleAndReturnsToTheStart) {
+  auto m = circle_motion(0.25, 3.0, 2, 1.0, 0.0, kT);
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  const Point2 centre(-0.25, 0.0);
+  double angle = 0.0;
+  for (std::size_t k = 0; k < m->position.size(); ++k) {
+    ASSERT_NEAR((m->position[k] - centre).norm(), 0.25, 1e-12);
+    if (k > 0) {
+      const Point2 a = m->position[k - 1] - centre, b = m->position[k] - centre;
+      angle += std::atan2(a[0] * b[1] - a[1] * b[0], a.dot(b));
+    }
+  }
+  EXPECT_NEAR(angle, 4.0 * kPi, 1e-3);
+  EXPECT_LT(m->position.back().norm(), 1e-9);
+  // full speed between the ramps: r ω
+  const std::size_t mid = m->position.size() / 2;
+  EXPECT_NEAR(m->velocity[mid].norm(), 0.25 * 2.0 * kPi / 3.0, 1e-9);
+  EXPECT_NEAR(m->duration(), 2 * 3.0 + 1.0, 2 * kT);
+}
+
+TEST(Subjects, AreDrawnInTheirRangesAndIndependentOfTheRunSeed) {
+  const HumanParams h;
+  std::vector<double> k;
+  for (int i = 0; i < 6; ++i) {
+    const SubjectParams s = draw_subject(h, i);
+    EXPECT_GE(s.stiffness, h.stiffness_min);
+    EXPECT_LT(s.stiffness, h.stiffness_max);
+    EXPECT_GE(s.damping, h.damping_min);
+    EXPECT_LT(s.damping, h.damping_max);
+    EXPECT_GE(s.delay, h.delay_min);
+    EXPECT_LT(s.delay, h.delay_max);
+    EXPECT_EQ(s.stiffness, draw_subject(h, i).stiffness);
+    k.push_back(s.stiffness);
+  }
+  std::sort(k.begin(), k.end());
+  EXPECT_EQ(std::unique(k.begin(), k.end()), k.end());  // six different people
+}
+
+TEST(PathFollowingHuman, PushesTowardsTheIntendedPointWithTheReactionDelay) {
+  SubjectParams s;
+  s.noise = 0.0;
+  s.delay = 0.1;  // 50 periods
+  IntendedMotion m;
+  m.period = kT;
+  m.position.assign(1, Point2(0.0, 0.0));
+  m.velocity.assign(1, Point2::Zero());
+  auto h = PathFollowingHuman::create(s, m, 1);
+  ASSERT_TRUE(h.has_value()) << h.error().message;
+  // at the intended point, at rest: no force
+  EXPECT_EQ(h->force(at(0.0)), Vec<4>::Zero());
+  // the handle jumps 1 cm in x at period 1: the hand answers 50 periods later, with K_h · 1 cm
+  for (int k = 1; k <= 60; ++k) {
+    const Vec<4> f = h->force(at(k * kT, 0.01, 0.0));
+    if (k < 1 + 50) {
+      EXPECT_EQ(f[0], 0.0) << k;
+    } else {
+      EXPECT_NEAR(f[0], -s.stiffness * 0.01, 1e-12) << k;
+    }
+    EXPECT_EQ(f[2], 0.0);
+  }
+}
+
+TEST(PathFollowingHuman, NeuromotorNoiseHasItsStandardDeviationAndSeed) {
+  SubjectParams s;
+  s.noise = 1.5;
+  IntendedMotion m;
+  m.position.assign(1, Point2::Zero());
+  m.velocity.assign(1, Point2::Zero());
+  auto a = PathFollowingHuman::create(s, m, 5);
+  auto b = PathFollowingHuman::create(s, m, 5);
+  auto c = PathFollowingHuman::create(s, m, 6);
+  ASSERT_TRUE(a && b && c);
+  double sum2 = 0.0;
+  const int n = 200000;
+  bool differs = false;
+  for (int k = 0; k < n; ++k) {
+    const Vec<4> fa = a->force(at(k * kT));
+    EXPECT_EQ(fa, b->force(at(k * kT)));
+    differs = differs || fa != c->force(at(k * kT));
+    sum2 += fa[0] * fa[0];
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_NEAR(std::sqrt(sum2 / n), 1.5, 0.05);
+}
+
+TEST(PathFollowingHuman, ForceDoesNotAllocate) {
+  auto motion = circle_motion(0.2, 3.0, 1, 0.5, 0.5, kT);
+  ASSERT_TRUE(motion.has_value());
+  auto h = PathFollowingHuman::create(SubjectParams{}, *motion, 1);
+  ASSERT_TRUE(h.has_value());
+  (void)h->force(at(0.0));
+  test::AllocationCounter counter;
+  double sum = 0.0;
+  for (int k = 1; k < 1000; ++k)
+    sum += h->force(at(k * kT, 0.001 * k))[0];
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+TEST(RotatingForce, HasConstantMagnitudeAndTurnsOncePerPeriod) {
+  RotatingForceParams p;
+  p.amplitude = 30.0;
+  p.period = 2.0;
+  auto op = RotatingForce::create(p);
+  ASSERT_TRUE(op.has_value());
+  for (double t : {0.0, 0.3, 1.1, 1.9}) {
+    const Vec<4> f = op->force(at(t));
+    EXPECT_NEAR(std::hypot(f[0], f[1]), 30.0, 1e-12);
+    EXPECT_NEAR(std::atan2(f[1], f[0]), std::remainder(kPi * t, 2.0 * kPi), 1e-12);
+  }
+  p.ramp_time = 1.0;
+  auto ramped = RotatingForce::create(p);
+  EXPECT_NEAR(ramped->force(at(0.5)).head<2>().norm(), 15.0, 1e-12);
+}
+
+TEST(SineForce, IsTheConfiguredSinePerAxis) {
+  SineForceParams p;
+  p.amplitude = Vec<4>(70.0, 10.0, 0.0, 2.0);
+  p.frequency_hz = Vec<4>(0.4, 1.0, 0.0, 0.5);
+  auto op = SineForce::create(p);
+  ASSERT_TRUE(op.has_value());
+  const Vec<4> f = op->force(at(0.3));
+  EXPECT_DOUBLE_EQ(f[0], 70.0 * std::sin(2.0 * kPi * 0.4 * 0.3));
+  EXPECT_DOUBLE_EQ(f[1], 10.0 * std::sin(2.0 * kPi * 0.3));
+  EXPECT_EQ(f[2], 0.0);
+  p.amplitude[0] = -1.0;
+  EXPECT_FALSE(SineForce::create(p).has_value());
+}
+
+TEST(ReplayForce, PlaysSamplesInOrderThenZero) {
+  std::vector<Vec<4>> samples{Vec<4>(1, 2, 3, 4), Vec<4>(5, 6, 7, 8)};
+  auto op = ReplayForce::create(samples, kT);
+  ASSERT_TRUE(op.has_value());
+  EXPECT_EQ(op->force(at(0.0)), samples[0]);
+  EXPECT_EQ(op->force(at(kT)), samples[1]);
+  EXPECT_EQ(op->force(at(2 * kT)), Vec<4>::Zero());
+  samples[1][2] = std::nan("");
+  EXPECT_FALSE(ReplayForce::create(samples, kT).has_value());
+}
+
+TEST(Multisine, IsScaledToItsBindingBoundAndFadesInAndOut) {
+  const ExcitationParams p;
+  for (int axis = 0; axis < 4; ++axis) {
+    auto m = Multisine::create(p, axis, kT);
+    ASSERT_TRUE(m.has_value()) << m.error().message;
+    double x = 0, v = 0, a = 0;
+    for (int k = 0; k <= 20000; ++k) {
+      const Multisine::Sample s = m->sample(k * kT);
+      x = std::max(x, std::fabs(s.position));
+      v = std::max(v, std::fabs(s.velocity));
+      a = std::max(a, std::fabs(s.acceleration));
+    }
+    const double r =
+        std::max({x / p.stroke_max[axis], v / p.velocity_max[axis], a / p.acceleration_max[axis]});
+    EXPECT_NEAR(r, 1.0, 1e-12) << axis;
+    EXPECT_EQ(m->sample(0.0).position, 0.0);
+    EXPECT_NEAR(m->sample(p.duration).position, 0.0, 1e-12);
+    // the velocity is the derivative of the position
+    for (double t : {1.0, 7.3, 20.0, 39.0}) {
+      const double fd = (m->sample(t + 1e-6).position - m->sample(t - 1e-6).position) / 2e-6;
+      EXPECT_NEAR(m->sample(t).velocity, fd, 1e-6 * std::max(1.0, std::fabs(fd)));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace iad::sim
