@@ -1,0 +1,62 @@
+#pragma once
+/// TelemetryRecord<N>: what the real-time loop logs of one period, as a fixed-size POD.
+///
+/// The loop fills one record per executed period from the SensorFrame it read and the
+/// CommandFrame the controller returned, and pushes it into a preallocated SpscRing; a writer
+/// thread hands it to the consumer (CSV, vector, ...). Axes in device order, SI units.
+/// RT-safe: make_record() is noexcept and never allocates.
+
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "iad/core/frames.hpp"
+#include "iad/core/status.hpp"
+
+namespace iad::rt {
+
+template <int N>
+struct TelemetryRecord {
+  std::int64_t period{0};         ///< index k of the period since the start (skipped periods count)
+  double loop_time{0.0};          ///< deadline of the period since the start [s] (k·T)
+  double wake_latency{0.0};       ///< wake-up time minus deadline [s]; 0 in simulated time
+  double time{0.0};               ///< SensorFrame::time, the device's timestamp [s]
+  std::array<double, N> force{};  ///< handle force [N or N·m]
+  std::array<double, N> position{};              ///< encoder position [m or rad]
+  std::array<double, N> velocity_measured{};     ///< the estimate used by feedback [m/s, rad/s]
+  std::array<double, N> velocity_desired{};      ///< v_d [m/s or rad/s]
+  std::array<double, N> acceleration_desired{};  ///< a_d [m/s² or rad/s²]
+  std::array<double, N> position_reference{};    ///< x_ref [m or rad]
+  std::array<double, N> current{};               ///< motor current command [A]
+  Status status{Status::Ok};                     ///< CommandFrame::status
+  Cause frame_cause{Cause::None};                ///< CommandFrame::frame_cause
+};
+
+static_assert(std::is_trivially_copyable_v<TelemetryRecord<4>>);
+static_assert(std::is_standard_layout_v<TelemetryRecord<4>>);
+
+/// One record from a period's input and output. RT-safe.
+template <int N>
+TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wake_latency,
+                               const SensorFrame<N>& in, const CommandFrame<N>& out) noexcept {
+  TelemetryRecord<N> r;
+  r.period = period;
+  r.loop_time = loop_time;
+  r.wake_latency = wake_latency;
+  r.time = in.time;
+  for (int i = 0; i < N; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    r.force[k] = in.force[i];
+    r.position[k] = in.position[i];
+    r.velocity_measured[k] = out.velocity_measured[i];
+    r.velocity_desired[k] = out.velocity_desired[i];
+    r.acceleration_desired[k] = out.acceleration_desired[i];
+    r.position_reference[k] = out.position_reference[i];
+    r.current[k] = out.current[i];
+  }
+  r.status = out.status;
+  r.frame_cause = out.frame_cause;
+  return r;
+}
+
+}  // namespace iad::rt
