@@ -140,6 +140,30 @@ class Reader {
     out = v;
   }
 
+  void field(const Key& k, std::uint64_t& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    unsigned long long v = 0;
+    if (!n.IsScalar() || n.Scalar().find('-') != std::string::npos ||
+        !YAML::convert<unsigned long long>::decode(n, v)) {
+      error(mark_of(n), path, "expected a non-negative integer" + got(n));
+      return;
+    }
+    out = v;
+  }
+
+  /// A section that may be absent; `present` tells whether it was there.
+  void optional_section(const char* name, const char* doc, bool& present,
+                        const std::function<void()>& fn) {
+    Frame& f = frames_.back();
+    f.used.insert(name);
+    const YAML::Node n = f.node[name];
+    present = n.IsDefined() && !n.IsNull();
+    if (present) section(name, doc, fn);
+  }
+
   void field(const Key& k, bool& out) {
     YAML::Node n;
     if (!lookup(k.name, n)) return;
@@ -309,7 +333,14 @@ class Writer {
   }
   void field(const Key& k, double v) { e_ << YAML::Key << k.name << YAML::Value << shortest(v); }
   void field(const Key& k, int v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  void field(const Key& k, std::uint64_t v) {
+    e_ << YAML::Key << k.name << YAML::Value << static_cast<unsigned long long>(v);
+  }
   void field(const Key& k, bool v) { e_ << YAML::Key << k.name << YAML::Value << v; }
+  void optional_section(const char* name, const char* doc, bool present,
+                        const std::function<void()>& fn) {
+    if (present) section(name, doc, fn);
+  }
   template <int N>
   void field(const Key& k, const Vec<N>& v) {
     e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
@@ -340,6 +371,11 @@ class Reference {
   }
   void field(const Key& k, double v) { row(k, "number", format_number(v)); }
   void field(const Key& k, int v) { row(k, "integer", std::to_string(v)); }
+  void field(const Key& k, std::uint64_t v) { row(k, "integer", std::to_string(v)); }
+  void optional_section(const char* name, const char* doc, bool /*present*/,
+                        const std::function<void()>& fn) {
+    section(name, doc, fn);
+  }
   void field(const Key& k, bool v) { row(k, "boolean", v ? "true" : "false"); }
   template <int N>
   void field(const Key& k, const Vec<N>& v) {
@@ -381,6 +417,12 @@ template <class V, class C>
 void visit_config(V& v, C& c) {
   v.section("controller", "the admittance controller of the device (ARCHITECTURE.md)",
             [&] { schema::visit_controller(v, c.controller); });
+  bool present = c.simulation.has_value();
+  if (!present) c.simulation.emplace();
+  v.optional_section("simulation",
+                     "the simulated device and its operators; optional (a real device has none)",
+                     present, [&] { schema::visit_simulation(v, *c.simulation); });
+  if (!present) c.simulation.reset();
 }
 
 std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view source,
@@ -410,6 +452,16 @@ std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view 
   {
     Validator c = v.child("controller");
     config.controller.validate(c);
+  }
+  if (config.simulation) {
+    Validator c = v.child("simulation");
+    config.simulation->validate(c);
+    // the simulated device runs at the controller's period
+    if (config.simulation->device.period != config.controller.period) {
+      c.fail("device.period", "must equal controller.period " +
+                                  format_number(config.controller.period) + " (got " +
+                                  format_number(config.simulation->device.period) + ")");
+    }
   }
   for (const auto& violation : v.violations()) {
     const Mark m = r.find(violation.path);

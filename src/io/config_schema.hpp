@@ -4,6 +4,7 @@
 /// three cannot disagree. The bounds text documents what the Params' validate() enforces.
 
 #include "iad/core/controller.hpp"
+#include "iad/sim/scenario.hpp"
 
 namespace iad::io::schema {
 
@@ -184,6 +185,121 @@ void visit_controller(V& v, P& p) {
             s.on_bound_violation);
     v.field({"on_overrun", "", "warn, hold, stop", "loop overruns"}, s.on_overrun);
   });
+}
+
+template <class V>
+void visit_axis_plant(V& v, sim::AxisPlantParams& a) {
+  v.field({"mass", "kg", "(0, 1e5]", "moving mass M at zero payload (kg·m² for theta)"}, a.mass);
+  v.field({"drive_fraction", "", "(0, 1)", "m_1 / M: the drive side of the two-mass model"},
+          a.drive_fraction);
+  v.field({"viscous", "N·s/m", "[0, 1e5]", "f_v, on the drive side"}, a.viscous);
+  v.field({"coulomb", "N", "[0, 1e4]", "f_c, on the drive side"}, a.coulomb);
+  v.field({"stiction_ratio", "", "[1, 5]", "f_s / f_c (Stribeck peak)"}, a.stiction_ratio);
+  v.field({"stribeck_velocity", "m/s", "(0, 1]", "v_str of the Stribeck curve"},
+          a.stribeck_velocity);
+  v.field({"stick_velocity", "m/s", "(0, 0.01]", "Karnopp stick band"}, a.stick_velocity);
+  v.field({"mode_frequency_hz", "Hz", "(0, 200]", "flexible mode at zero payload"},
+          a.mode_frequency_hz);
+  v.field({"mode_damping_ratio", "", "[0, 2]", "ζ of the flexible mode"}, a.mode_damping_ratio);
+  v.field({"force_constant", "N/A", "(0, 1e4]", "K_f of the drive (N·m/A for theta)"},
+          a.force_constant);
+  v.field({"current_max", "A", "(0, 1e3]", "the drive's current limit"}, a.current_max);
+  v.field({"current_time_constant", "s", "[0, 0.1]; 0: ideal", "τ_i of the current loop"},
+          a.current_time_constant);
+  v.field({"gravity", "m/s²", "[0, 20]", "g pulling toward -x (z: 9.81)"}, a.gravity);
+  v.field({"payload_inertia", "1 or m²", "[0, 100]", "inertia per kg of payload"},
+          a.payload_inertia);
+  v.field({"initial_position", "m", "finite", "where the axis starts"}, a.initial_position);
+}
+
+template <class V>
+void visit_axis_sensor(V& v, sim::AxisSensorParams& s) {
+  v.field({"encoder_resolution", "m", "[0, 1e-2]; 0: ideal", "encoder quantum q"},
+          s.encoder_resolution);
+  v.field({"force_noise", "N", "[0, 100]", "white noise σ_n of the force sensor"}, s.force_noise);
+  v.field({"force_resolution", "N", "[0, 10]; 0: continuous", "force quantum"}, s.force_resolution);
+  v.field({"force_bias", "N", "[-1000, 1000]", "constant sensor bias"}, s.force_bias);
+  v.field({"force_drift_rate", "N/s", "[-10, 10]", "deterministic bias drift"}, s.force_drift_rate);
+  v.field({"force_drift_noise", "N/√s", "[0, 10]", "random-walk bias drift"}, s.force_drift_noise);
+}
+
+template <class V>
+void visit_simulation(V& v, sim::SimParams& p) {
+  v.section("device", "the simulated IAD (docs/simulator.md)", [&] {
+    v.field({"period", "s", "(0, 1]", "control period of the device"}, p.device.period);
+    v.field({"substeps", "", "[1, 10000]", "integration substeps per period"}, p.device.substeps);
+    v.section("plant", "two-mass axes with friction, flexible mode, current loop (ALG §11)", [&] {
+      v.field({"payload", "kg", "[0, 113]", "payload m_p, on every axis (paper §6)"},
+              p.device.plant.payload);
+      v.field({"command_delay", "periods", "[0, 8]", "computation delay D of the command"},
+              p.device.plant.command_delay);
+      for (std::size_t i = 0; i < 4; ++i) {
+        v.section(kIadAxisNames[i].data(), "one axis of the plant",
+                  [&] { visit_axis_plant(v, p.device.plant.axes[i]); });
+      }
+    });
+    v.section("sensors", "encoders and force sensor", [&] {
+      for (std::size_t i = 0; i < 4; ++i) {
+        v.section(kIadAxisNames[i].data(), "one axis's sensors",
+                  [&] { visit_axis_sensor(v, p.device.sensors.axes[i]); });
+      }
+    });
+  });
+  v.section("operators", "the simulated operators (ALG §12)", [&] {
+    v.section("sine", "a sine force per axis", [&] {
+      v.field({"amplitude", "N", "[0, 1000]", "A"}, p.operators.sine.amplitude);
+      v.field({"frequency_hz", "Hz", "[0, 50]", "f"}, p.operators.sine.frequency_hz);
+      v.field({"phase", "rad", "finite", "φ"}, p.operators.sine.phase);
+    });
+    v.section("back_and_forth", "back-and-forth pushes on one axis (ALG §12.3)", [&] {
+      v.field({"amplitude", "N", "[0, 1000]", "force amplitude"},
+              p.operators.back_and_forth.amplitude);
+      v.field({"frequency_hz", "Hz", "(0, 50]", "frequency"},
+              p.operators.back_and_forth.frequency_hz);
+    });
+    v.section("rotating", "an open-loop rotating force in the xy plane (ALG §12.5)", [&] {
+      v.field({"amplitude", "N", "[0, 500]", "force magnitude"}, p.operators.rotating.amplitude);
+      v.field({"period", "s", "[0.2, 60]", "one revolution"}, p.operators.rotating.period);
+      v.field({"ramp_time", "s", "[0, 60]", "linear ramp-in"}, p.operators.rotating.ramp_time);
+      v.field({"clockwise", "", "true, false", "direction seen from above"},
+              p.operators.rotating.clockwise);
+    });
+    v.section("human", "path-following subjects: ranges their parameters are drawn from", [&] {
+      auto& h = p.operators.human;
+      v.field({"stiffness_min", "N/m", "(0, 5000]", "hand stiffness, lowest"}, h.stiffness_min);
+      v.field({"stiffness_max", "N/m", ">= stiffness_min", "hand stiffness, highest"},
+              h.stiffness_max);
+      v.field({"damping_min", "N·s/m", "[0, 1000]", "hand damping, lowest"}, h.damping_min);
+      v.field({"damping_max", "N·s/m", ">= damping_min", "hand damping, highest"}, h.damping_max);
+      v.field({"delay_min", "s", "[0, 1]", "reaction delay, shortest"}, h.delay_min);
+      v.field({"delay_max", "s", ">= delay_min", "reaction delay, longest"}, h.delay_max);
+      v.field({"noise_min", "N", "[0, 50]", "neuromotor noise σ, lowest"}, h.noise_min);
+      v.field({"noise_max", "N", ">= noise_min", "neuromotor noise σ, highest"}, h.noise_max);
+      v.field({"speed_min", "m/s", "(0, 2]", "maze speed, slowest"}, h.speed_min);
+      v.field({"speed_max", "m/s", ">= speed_min", "maze speed, fastest"}, h.speed_max);
+      v.field({"noise_bandwidth_hz", "Hz", "(0, 100]", "bandwidth of the noise"},
+              h.noise_bandwidth_hz);
+      v.field({"min_segment_time", "s", "(0, 10]", "shortest maze segment"}, h.min_segment_time);
+      v.field({"circle_radius", "m", "(0, 2]", "intended circle radius"}, h.circle_radius);
+      v.field({"circle_period", "s", "[0.5, 60]", "one revolution"}, h.circle_period);
+      v.field({"circle_revolutions", "", "[1, 100]", "revolutions per run"}, h.circle_revolutions);
+      v.field({"circle_spin", "s", "[0, 10]", "spin-up and spin-down time"}, h.circle_spin);
+      v.field({"hold", "s", "[0, 60]", "rest at the end of a task"}, h.hold);
+    });
+  });
+  v.section(
+      "excitation", "identification runs: multisine reference, P/PD tracking (ALG §2.7)", [&] {
+        auto& e = p.excitation;
+        v.field({"duration", "s", "[5, 3600]", "length of the run"}, e.duration);
+        v.field({"fade", "s", "[0, duration/2)", "linear fade-in and fade-out"}, e.fade);
+        v.field({"velocity_max", "m/s", "> 0", "bound on the reference's speed"}, e.velocity_max);
+        v.field({"acceleration_max", "m/s²", "> 0", "bound on its acceleration"},
+                e.acceleration_max);
+        v.field({"stroke_max", "m", "> 0", "bound on its excursion"}, e.stroke_max);
+        v.field({"kv", "A·s/m", ">= 0", "velocity gain of the tracking loop"}, e.kv);
+        v.field({"kx", "A/m", ">= 0", "position gain of the tracking loop"}, e.kx);
+        v.field({"phase_seed", "", "integer", "seed of the multisine phases"}, e.phase_seed);
+      });
 }
 
 }  // namespace iad::io::schema

@@ -1,5 +1,8 @@
 # CLI tests: they run the real iadctl binary. One file per command: <command>_cli_test.cpp
 # (config_cli_test.cpp covers check-config).
+if(NOT TARGET iadctl)
+  return()  # IAD_BUILD_APPS=OFF
+endif()
 include(${PROJECT_SOURCE_DIR}/cmake/iadctl_commands.cmake)
 set(IADCTL_NEEDS_config io)
 file(GLOB IAD_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_cli_test.cpp)

@@ -84,7 +84,7 @@ TEST(Config, UnknownMissingMistypedAndOutOfRangeKeysAreAllReportedWithLines) {
   std::string text = read_file(kConfig);
   text = replace(text, "    gamma: 25 ", "    gama: 25 ");
   text = replace(text, "shape: cubic", "shape: cubical");
-  text = replace(text, "kp: [50, 60, 20, 20]", "kp: [50, 60, 20]");
+  text = replace(text, "kp: [50, 60, 15, 30]", "kp: [50, 60, 15]");
   text = replace(text, "mass: [36, 36, 36, 3.6]", "mass: [36, 0, 36, 3.6]");
   text = replace(text, "ki: 0 ", "ki: zero ");
   text = replace(text, "enabled: false", "enabled: maybe");
@@ -179,4 +179,53 @@ TEST(Config, ShippedVirtualLimitsAreValidWhenEnabled) {
   text = replace(text, "enabled: false", "enabled: true");
   const auto c = iad::io::parse_config(text, "vl.yaml");
   EXPECT_TRUE(c) << (c ? "" : c.error().message);
+}
+
+TEST(Config, SimulationSectionLoadsThePlant) {
+  const auto c = iad::io::load_config(kConfig);
+  ASSERT_TRUE(c);
+  ASSERT_TRUE(c->simulation.has_value());
+  const auto& d = c->simulation->device;
+  EXPECT_EQ(d.substeps, 20);
+  EXPECT_EQ(d.plant.axes[0].mass, 507.0);
+  EXPECT_EQ(d.plant.axes[1].coulomb, 71.0);
+  EXPECT_EQ(d.plant.axes[2].force_constant, 200.0);
+  EXPECT_EQ(d.plant.axes[2].gravity, 9.81);
+  EXPECT_EQ(d.sensors.axes[0].encoder_resolution, 1e-5);
+  EXPECT_EQ(c->simulation->excitation.phase_seed, 2012u);
+  // the controller's drives are the plant's
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(c->controller.drive.force_constant[i],
+              d.plant.axes[static_cast<std::size_t>(i)].force_constant);
+  }
+}
+
+TEST(Config, SimulationErrorsNameTheirKeyAndLine) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "        mass: 356 ", "        mass: -356 ");
+  text = replace(text, "    substeps: 20 ", "    substeps: 0 ");
+  text = replace(text, "      stiffness_max: 500 ", "      stiffnes_max: 500 ");
+  const auto d = iad::io::check_config_text(text, "sim.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "simulation.device.plant.y.mass", ""));
+  EXPECT_TRUE(has_diagnostic(d, "simulation.device.substeps", "must be in [1, 10000]"));
+  EXPECT_TRUE(has_diagnostic(d, "simulation.operators.human.stiffnes_max", "unknown key"));
+  EXPECT_TRUE(has_diagnostic(d, "simulation.operators.human.stiffness_max", "missing key"));
+  for (const auto& x : d)
+    EXPECT_GT(x.line, 0) << x.to_string();
+}
+
+TEST(Config, SimulationPeriodMustEqualTheControllers) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "    period: 0.002               # the controller period",
+                 "    period: 0.001               # the controller period");
+  const auto d = iad::io::check_config_text(text, "sim.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "simulation.device.period", "must equal controller.period"));
+}
+
+TEST(Config, SimulationSectionIsOptional) {
+  std::string text = read_file(kConfig);
+  text = text.substr(0, text.find("\nsimulation:"));
+  const auto c = iad::io::parse_config(text, "real.yaml");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_FALSE(c->simulation.has_value());
 }

@@ -12,12 +12,14 @@
 /// Not RT code.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "iad/core/controller.hpp"
 #include "iad/core/expected.hpp"
+#include "iad/sim/scenario.hpp"
 
 namespace iad::io {
 
@@ -27,6 +29,9 @@ inline constexpr int kAxes = 4;  ///< x, y, z, theta
 struct Config {
   std::string source;  ///< the file it came from
   ControllerParams<kAxes> controller;
+  /// The simulated device and its operators (section `simulation`, optional: a config for a
+  /// real device has none; `iadctl simulate` and `reproduce` need it).
+  std::optional<sim::SimParams> simulation;
 };
 
 /// One problem in a config file.
