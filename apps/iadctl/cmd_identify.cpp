@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "iad/core/types.hpp"
 #include "iad/ident/identify.hpp"
+#include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 
 namespace {
@@ -20,7 +21,11 @@ struct Options {
   std::string axis{"all"};
   std::string method{"aml"};
   double force_constant{0.0};  // K_f [N/A]; 0 = unknown
+  std::string config;          // a config whose drive.force_constant gives K_f per axis
+  iad::Vec<4> config_force_constant{iad::Vec<4>::Zero()};
   double current_max{30.0};
+  int fir_taps{251};
+  double cutoff_hz{10.0};
   double validation{0.0};
   bool json{false};
   std::string out;
@@ -31,10 +36,15 @@ struct AxisResult {
   iad::ident::AxisFit fit;
 };
 
-// The force constant of an axis: --force-constant for every axis. Here the lead adds
-// `--config FILE`: the per-axis K_f of the config when --force-constant is not given.
-std::optional<double> force_constant_for(const Options& o, const std::string& /*axis*/) {
+// The force constant of an axis: --force-constant for every axis, else the per-axis K_f of
+// --config's controller.drive.force_constant, else unknown (results in amperes only).
+std::optional<double> force_constant_for(const Options& o, const std::string& axis) {
   if (o.force_constant > 0.0) return o.force_constant;
+  for (std::size_t i = 0; i < iad::kIadAxisNames.size(); ++i) {
+    if (iad::kIadAxisNames[i] == axis && o.config_force_constant[static_cast<int>(i)] > 0.0) {
+      return o.config_force_constant[static_cast<int>(i)];
+    }
+  }
   return std::nullopt;
 }
 
@@ -172,7 +182,15 @@ int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
   return iadctl::kExitOk;
 }
 
-int run(const Options& o) {
+int run(Options o) {
+  if (!o.config.empty()) {
+    const auto config = iad::io::load_config(o.config);
+    if (!config) {
+      std::fprintf(stderr, "%s\n", config.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    o.config_force_constant = config->controller.drive.force_constant;
+  }
   const auto method = iad::ident::parse_method(o.method);
   if (!method) {
     std::fprintf(stderr, "iadctl identify: %s\n", method.error().message.c_str());
@@ -220,6 +238,8 @@ int run(const Options& o) {
   for (const auto& a : axes) {
     io.method = *method;
     io.current_max = o.current_max;
+    io.fir_taps = o.fir_taps;
+    io.cutoff_hz = o.cutoff_hz;
     io.validation_fraction = o.validation;
     io.force_constant = force_constant_for(o, a).value_or(0.0);
     const auto fit =
@@ -261,6 +281,11 @@ const iadctl::Register reg{
       sub.add_option("--validation", o->validation,
                      "fraction of the usable samples, at the end of the log, kept for validation")
           ->check(CLI::Range(0.0, 0.89));
+      sub.add_option("--fir-taps", o->fir_taps, "length of the zero-phase FIR (odd)")
+          ->capture_default_str();
+      sub.add_option("--cutoff", o->cutoff_hz, "cut-off of the FIR [Hz]")->capture_default_str();
+      sub.add_option("--config", o->config,
+                     "a config: its controller.drive.force_constant gives K_f per axis");
       sub.add_flag("--json", o->json, "print one JSON object keyed by axis name");
       sub.add_option("--out", o->out,
                      "write time, A_command_filtered and A_command_model (paper Fig. 2)");

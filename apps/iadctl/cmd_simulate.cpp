@@ -1,0 +1,181 @@
+/// iadctl simulate --config FILE [--scenario NAME] [--controller pid|ct|openloop] [--payload KG]
+///                 [--seconds S] [--seed N] [--subject K] [--force-log CSV] --out LOG.csv
+/// One closed-loop run of the simulated IAD with an operator model; writes the log and the
+/// effective configuration beside it (LOG.config.yaml).
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "command.hpp"
+#include "iad/io/config.hpp"
+#include "iad/io/csv_log.hpp"
+#include "iad/sim/scenario.hpp"
+
+namespace {
+
+struct Options {
+  std::string config{"configs/iad4.yaml"};
+  std::string scenario{"sine"};
+  std::string controller;
+  double payload{-1.0};
+  double seconds{0.0};
+  std::uint64_t seed{1};
+  int subject{0};
+  std::string force_log;
+  std::string out;
+  bool list{false};
+  bool quiet{false};
+};
+
+std::filesystem::path config_beside(const std::filesystem::path& log) {
+  std::filesystem::path p = log;
+  p.replace_extension(".config.yaml");
+  return p;
+}
+
+/// Reads the operator force of a `replay` run: columns time and A_force (absent axes: zero).
+iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, double period) {
+  iad::io::ReadOptions ro;
+  ro.required = {"time"};
+  ro.period = period;
+  auto t = iad::io::read_log(path, ro);
+  if (!t) return iad::unexpected(t.error());
+  bool any = false;
+  for (const auto a : iad::kIadAxisNames)
+    any = any || t->has(iad::io::axis_column(a, "force"));
+  if (!any) {
+    return iad::unexpected(iad::ErrorCode::ParseError,
+                           path + ": no force column (x_force, y_force, z_force or theta_force)");
+  }
+  std::vector<iad::Vec<4>> force(t->rows(), iad::Vec<4>::Zero());
+  for (int i = 0; i < 4; ++i) {
+    const std::string name =
+        iad::io::axis_column(iad::kIadAxisNames[static_cast<std::size_t>(i)], "force");
+    if (!t->has(name)) continue;
+    const auto& c = t->column(name);
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      if (!std::isfinite(c[k])) {
+        return iad::unexpected(iad::ErrorCode::ParseError,
+                               path + ":" + std::to_string(k + 2) + ": column '" + name +
+                                   "': not finite (a force log drives the plant)");
+      }
+      force[k][i] = c[k];
+    }
+  }
+  return force;
+}
+
+int run(const Options& o) {
+  if (o.list) {
+    for (const auto& s : iad::sim::list_scenarios()) {
+      std::printf("%-16s %s\n", std::string(s.name).c_str(), std::string(s.description).c_str());
+    }
+    return iadctl::kExitOk;
+  }
+  if (o.out.empty()) {
+    std::fprintf(stderr, "iadctl simulate: --out LOG.csv is required\n");
+    return iadctl::kExitBadInput;
+  }
+  auto config = iad::io::load_config(o.config);
+  if (!config) {
+    std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  if (!config->simulation) {
+    std::fprintf(stderr, "iadctl simulate: %s has no 'simulation' section\n", o.config.c_str());
+    return iadctl::kExitBadInput;
+  }
+  iad::sim::RunOptions r;
+  r.scenario = o.scenario;
+  if (!o.controller.empty()) {
+    if (o.controller == "pid") {
+      r.controller = iad::ControllerType::Pid;
+    } else if (o.controller == "ct") {
+      r.controller = iad::ControllerType::ComputedTorque;
+    } else if (o.controller == "openloop") {
+      r.controller = iad::ControllerType::OpenLoop;
+    } else {
+      std::fprintf(stderr, "iadctl simulate: --controller must be pid, ct or openloop (got '%s')\n",
+                   o.controller.c_str());
+      return iadctl::kExitBadInput;
+    }
+    config->controller.type = *r.controller;
+  }
+  if (o.payload >= 0.0) {
+    r.payload = o.payload;
+    config->simulation->device.plant.payload = o.payload;
+  }
+  if (o.seconds > 0.0) r.seconds = o.seconds;
+  r.seed = o.seed;
+  r.subject = o.subject;
+  if (!o.force_log.empty()) {
+    auto f = read_force_log(o.force_log, config->controller.period);
+    if (!f) {
+      std::fprintf(stderr, "iadctl simulate: %s\n", f.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    r.replay_force = std::move(*f);
+  } else if (o.scenario == "replay") {
+    std::fprintf(stderr, "iadctl simulate: the replay scenario needs --force-log CSV\n");
+    return iadctl::kExitBadInput;
+  }
+  const bool tty = !o.quiet && isatty(STDERR_FILENO) != 0;
+  if (tty) {
+    r.progress = [](double fraction) {
+      std::fprintf(stderr, "\r  simulating %3.0f %%", 100.0 * fraction);
+      std::fflush(stderr);
+    };
+  }
+  const auto rec = iad::sim::run_scenario(*config->simulation, config->controller, r);
+  if (tty) std::fprintf(stderr, "\r%24s\r", "");
+  if (!rec) {
+    std::fprintf(stderr, "iadctl simulate: %s\n", rec.error().message.c_str());
+    return rec.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
+                                                               : iadctl::kExitFailed;
+  }
+  iad::io::LogTable table(o.out, rec->names);
+  std::vector<double> row(rec->names.size());
+  for (std::size_t k = 0; k < rec->rows(); ++k) {
+    for (std::size_t c = 0; c < row.size(); ++c)
+      row[c] = rec->columns[c][k];
+    table.add_row(row);
+  }
+  if (auto w = iad::io::write_log(o.out, table); !w) {
+    std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  const auto cfg_path = config_beside(o.out);
+  if (auto w = iad::io::write_config(cfg_path, *config); !w) {
+    std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  std::printf("%s: %zu periods (%.3f s) of '%s' with %s, payload %g kg, seed %llu -> %s, %s\n",
+              o.config.c_str(), rec->rows(), static_cast<double>(rec->rows()) * rec->period,
+              rec->scenario.c_str(), rec->controller.c_str(), rec->payload,
+              static_cast<unsigned long long>(rec->seed), o.out.c_str(), cfg_path.c_str());
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "simulate", "one closed-loop run of the simulated IAD with an operator model",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--scenario", o->scenario, "the operator and task (--list)")
+          ->capture_default_str();
+      sub.add_option("--controller", o->controller, "pid, ct or openloop (default: the config's)");
+      sub.add_option("--payload", o->payload, "payload [kg], 0 to 113 (default: the config's)");
+      sub.add_option("--seconds", o->seconds, "duration [s] (default: the scenario's)");
+      sub.add_option("--seed", o->seed, "seed of the sensor and operator noise")
+          ->capture_default_str();
+      sub.add_option("--subject", o->subject, "simulated subject of maze and circles")
+          ->capture_default_str();
+      sub.add_option("--force-log", o->force_log, "operator force for --scenario replay");
+      sub.add_option("--out", o->out, "the log to write (CSV)");
+      sub.add_flag("--list", o->list, "list the scenarios");
+      sub.add_flag("--quiet", o->quiet, "no progress");
+      return [=] { return run(*o); };
+    }};
+
+}  // namespace

@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "iad/io/config.hpp"
+#include "iad/io/csv_log.hpp"
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+}  // namespace
+
+TEST(SimulateCli, ListNamesTheScenarios) {
+  const auto r = cli::run("simulate --list");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"sine", "back-and-forth-x", "maze", "circles", "identify-x", "replay"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+  }
+}
+
+TEST(SimulateCli, WritesTheLogAndTheEffectiveConfig) {
+  const std::string out = cli::binary("simulate_cli.csv");
+  const auto r = cli::run(
+      "simulate --config configs/iad4.yaml --scenario sine --controller pid "
+      "--payload 50 --seconds 1 --seed 3 --out '" +
+      out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = iad::io::read_log(out, {{}, 0.002});
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_EQ(t->rows(), 500u);  // 1 s at 2 ms
+  for (const char* a : {"x", "y", "z", "theta"}) {
+    for (const char* f :
+         {"force", "position", "velocity", "velocity_desired", "acceleration_desired", "command"}) {
+      EXPECT_TRUE(t->has(std::string(a) + "_" + f)) << a << "_" << f;
+    }
+  }
+  const auto cfg = iad::io::load_config(cli::binary("simulate_cli.config.yaml"));
+  ASSERT_TRUE(cfg) << cfg.error().message;
+  EXPECT_EQ(cfg->controller.type, iad::ControllerType::Pid);
+  EXPECT_EQ(cfg->simulation->device.plant.payload, 50.0);
+}
+
+TEST(SimulateCli, TheSameSeedGivesTheSameLog) {
+  const std::string a = cli::binary("simulate_seed_a.csv"), b = cli::binary("simulate_seed_b.csv");
+  ASSERT_EQ(cli::run("simulate --seconds 0.5 --seed 9 --out '" + a + "'").exit_code, 0);
+  ASSERT_EQ(cli::run("simulate --seconds 0.5 --seed 9 --out '" + b + "'").exit_code, 0);
+  EXPECT_EQ(slurp(a), slurp(b));
+}
+
+TEST(SimulateCli, BadArgumentsExitTwo) {
+  const std::string out = cli::binary("simulate_bad.csv");
+  EXPECT_EQ(cli::run("simulate --scenario nope --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(cli::run("simulate --controller fuzzy --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(cli::run("simulate --payload 500 --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(cli::run("simulate --scenario replay --out '" + out + "'").exit_code, 2);
+  EXPECT_EQ(cli::run("simulate").exit_code, 2);
+}
+
+TEST(SimulateCli, ReplaysAForceLog) {
+  const std::string in = cli::binary("simulate_force_log.csv");
+  {
+    std::ofstream f(in);
+    f << "time,x_force\n";
+    for (int k = 0; k < 250; ++k)
+      f << 0.002 * k << "," << (k < 100 ? 30 : 0) << "\n";
+  }
+  const std::string out = cli::binary("simulate_replay.csv");
+  const auto r =
+      cli::run("simulate --scenario replay --force-log '" + in + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = iad::io::read_log(out);
+  ASSERT_TRUE(t);
+  EXPECT_GT(t->rows(), 200u);
+}
