@@ -96,6 +96,7 @@ controller:
     hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (ALG §11.3: 0.3-0.5 N)
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s at rest before the current is removed (stop category 1)
+    force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
     on_force_invalid: hold      # no valid force: the operator's intent is unknown
     on_force_saturated: hold    # the force is not known beyond the range
     on_position_invalid: stop   # no position: no feedback, remove power
@@ -107,6 +108,7 @@ controller:
     on_command_saturated: hold  # the drive cannot do what is asked
     on_bound_violation: stop    # the device left the workspace
     on_overrun: hold            # the computer is late: stop moving, keep control
+    on_force_stuck: hold        # the operator's intent is unknown
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   device:

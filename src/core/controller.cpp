@@ -346,6 +346,8 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   position_was_valid_ = position_valid;
   const Vec<N>& x = position_;
   obs.hands_off_now = hands_off;
+  obs.force_unchanged = !hands_off && (frame.force.array() == last_force_.array()).all();
+  last_force_ = frame.force;
 
   // safety monitor: the mode of this period (a latched fault or hands-off brings the
   // admittance to rest at the deceleration limit; a stop then removes the current)

@@ -17,6 +17,7 @@ void SafetyParams<N>::validate(Validator& v) const {
           "must be >= 0 (got " + std::to_string(overruns_per_second_max) + ")");
   v.non_negative("hands_off_force", hands_off_force);
   v.positive("hands_off_time", hands_off_time);
+  v.non_negative("force_stuck_time", force_stuck_time);
   v.non_negative("stop_settle_time", stop_settle_time);
 }
 
@@ -45,6 +46,8 @@ Reaction SafetyParams<N>::reaction(Fault f) const noexcept {
       return on_bound_violation;
     case Fault::Overrun:
       return on_overrun;
+    case Fault::ForceStuck:
+      return on_force_stuck;
   }
   return Reaction::Stop;
 }
@@ -91,6 +94,10 @@ SafetyReport SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, bool at_
   saturated_time_ = obs.command_saturated.any() ? saturated_time_ + t : 0.0;
   if (saturated_time_ > params_.command_saturation_time) now.add(Fault::CommandSaturated);
   if (obs.bound_violation.any()) now.add(Fault::BoundViolation);
+  stuck_time_ = obs.force_unchanged ? stuck_time_ + t : 0.0;
+  if (params_.force_stuck_time > 0.0 && stuck_time_ >= params_.force_stuck_time) {
+    now.add(Fault::ForceStuck);
+  }
   // overruns: counted over one-second windows
   overruns_in_window_ += pending_overruns_;
   pending_overruns_ = 0;
@@ -153,6 +160,7 @@ template <int N>
 void SafetyMonitor<N>::reset() noexcept {
   report_ = SafetyReport{};
   stale_count_ = 0;
+  stuck_time_ = 0.0;
   following_time_ = saturated_time_ = hands_off_time_ = settle_time_ = window_time_ = 0.0;
   overruns_in_window_ = pending_overruns_ = 0;
 }

@@ -166,6 +166,9 @@ void visit_controller(V& v, P& p) {
             s.hands_off_time);
     v.field({"stop_settle_time", "s", ">= 0", "after a stop ramp, before the current is removed"},
             s.stop_settle_time);
+    v.field({"force_stuck_time", "s", ">= 0; 0: off",
+             "identical force readings while pushed for this long: the sensor is stuck"},
+            s.force_stuck_time);
     v.field({"on_force_invalid", "", "warn, hold, stop", "force not finite or absurd"},
             s.on_force_invalid);
     v.field({"on_force_saturated", "", "warn, hold, stop", "force at the sensor's range"},
@@ -184,6 +187,8 @@ void visit_controller(V& v, P& p) {
     v.field({"on_bound_violation", "", "warn, hold, stop", "the device beyond a virtual bound"},
             s.on_bound_violation);
     v.field({"on_overrun", "", "warn, hold, stop", "loop overruns"}, s.on_overrun);
+    v.field({"on_force_stuck", "", "warn, hold, stop", "the force reading does not change"},
+            s.on_force_stuck);
   });
 }
 

@@ -1,4 +1,5 @@
 add_library(iad_sim
+  faults.cpp
   excitation.cpp
   operators.cpp
   plant.cpp

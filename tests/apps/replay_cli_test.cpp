@@ -15,7 +15,8 @@ std::string write_log(const std::string& name, int rows, double period,
   out << "time,x_force,x_position,y_force,y_position,z_force,z_position,theta_force,theta_"
          "position\n";
   for (int k = 0; k < rows; ++k) {
-    out << period * k << "," << (k == 7 && !bad_cell.empty() ? bad_cell : "20")
+    const std::string force = std::to_string(20.0 + 0.01 * (k % 7));  // a live sensor
+    out << period * k << "," << (k == 7 && !bad_cell.empty() ? bad_cell : force)
         << ",0,0,0,0,0,0,0\n";
   }
   return path;

@@ -14,7 +14,9 @@ iad::io::LogTable make_log(std::size_t rows, double force_x) {
   std::vector<double> row(names.size(), 0.0);
   for (std::size_t k = 0; k < rows; ++k) {
     row[0] = 0.002 * static_cast<double>(k);
-    row[static_cast<std::size_t>(t.index("x_force"))] = force_x;
+    // a live sensor never repeats itself exactly (the monitor's stuck-sensor detector)
+    row[static_cast<std::size_t>(t.index("x_force"))] =
+        force_x + 0.01 * std::sin(0.7 * static_cast<double>(k));
     t.add_row(row);
   }
   return t;
@@ -38,7 +40,7 @@ TEST(Replay, MatchesTheControllerRunDirectly) {
   for (std::size_t k = 0; k < 500; ++k) {
     iad::SensorFrame<4> f;
     f.time = 0.002 * static_cast<double>(k);
-    f.force[0] = 30.0;
+    f.force[0] = 30.0 + 0.01 * std::sin(0.7 * static_cast<double>(k));
     const auto c = ctl->step(f);
     ASSERT_EQ(out->column("x_velocity_desired")[k], c.velocity_desired[0]);
     ASSERT_EQ(out->column("x_command")[k], c.current[0]);

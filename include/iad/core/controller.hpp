@@ -15,6 +15,7 @@
 /// whose time is not finite or not newer than the last holds the previous command.
 /// RT-safe: step() is noexcept and never allocates, locks, throws or does I/O.
 
+#include <limits>
 #include <memory>
 #include <variant>
 
@@ -130,6 +131,7 @@ class Controller {
   CommandFrame<N> last_;
   AxisMask following_error_;  // from the previous period, for the monitor
   AxisMask command_saturated_;
+  Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
 };
 
 }  // namespace iad

@@ -38,8 +38,9 @@ enum class Fault : std::uint8_t {
   CommandSaturated,  ///< a current at its clamp for longer than its time
   BoundViolation,    ///< the device beyond a virtual bound by more than the tolerance
   Overrun,           ///< the caller reported more loop overruns than allowed in a second
+  ForceStuck,        ///< every force reading identical for force_stuck_time while pushed
 };
-inline constexpr int kFaultCount = 11;
+inline constexpr int kFaultCount = 12;
 
 constexpr const char* to_string(Fault f) noexcept {
   switch (f) {
@@ -65,6 +66,8 @@ constexpr const char* to_string(Fault f) noexcept {
       return "bound-violation";
     case Fault::Overrun:
       return "overrun";
+    case Fault::ForceStuck:
+      return "force-stuck";
   }
   return "unknown";
 }
@@ -136,7 +139,8 @@ struct SafetyParams {
   Vec<N> bound_tolerance{Vec<N>::Constant(0.03)};     ///< beyond a virtual bound [m], >= 0
   int overruns_per_second_max{5};  ///< overruns reported in one second before a fault, >= 0
   Vec<N> hands_off_force{Vec<N>::Constant(1.5)};  ///< all |f_i| below: no hand [N], >= 0
-  double hands_off_time{0.5};                     ///< [s], > 0
+  double force_stuck_time{0.0};  ///< identical force readings while pushed [s], >= 0; 0: off
+  double hands_off_time{0.5};    ///< [s], > 0
   double stop_settle_time{0.2};  ///< after the stop ramp ends, before zero current [s], >= 0
   bool hands_off_enabled{true};
   Reaction on_force_invalid{Reaction::Hold};
@@ -150,6 +154,7 @@ struct SafetyParams {
   Reaction on_command_saturated{Reaction::Hold};
   Reaction on_bound_violation{Reaction::Stop};
   Reaction on_overrun{Reaction::Hold};
+  Reaction on_force_stuck{Reaction::Hold};
 
   void validate(Validator& v) const;
   Reaction reaction(Fault f) const noexcept;
@@ -168,7 +173,8 @@ struct SafetyObservation {
   AxisMask following_error;    ///< |v_d - v̂| beyond its bound this period
   AxisMask command_saturated;  ///< at the current clamp this period
   AxisMask bound_violation;
-  bool hands_off_now{false};  ///< every force below its hands-off threshold this period
+  bool force_unchanged{false};  ///< every force reading equal to the last while one is pushed
+  bool hands_off_now{false};    ///< every force below its hands-off threshold this period
 };
 
 template <int N>
@@ -202,6 +208,7 @@ class SafetyMonitor {
   double saturated_time_{0.0};
   double hands_off_time_{0.0};
   double settle_time_{0.0};
+  double stuck_time_{0.0};
   int overruns_in_window_{0};
   double window_time_{0.0};
   int pending_overruns_{0};

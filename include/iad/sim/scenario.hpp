@@ -23,6 +23,7 @@
 #include "iad/core/controller.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/sim/excitation.hpp"
+#include "iad/sim/faults.hpp"
 #include "iad/sim/operators.hpp"
 #include "iad/sim/simulated_device.hpp"
 
@@ -63,6 +64,7 @@ struct RunOptions {
   std::uint64_t seed{1};                     ///< sensor and operator noise
   int subject{0};                            ///< virtual subject of maze and circles, >= 0
   std::vector<Vec<4>> replay_force;          ///< force samples at the period, for "replay"
+  std::vector<FaultEvent> faults;            ///< injected faults (faults.hpp)
   std::function<void(double fraction_done)> progress;  ///< optional, about every 1 %
 };
 
@@ -71,7 +73,9 @@ struct RunOptions {
 /// A_force, A_position, A_velocity, A_velocity_desired, A_acceleration_desired, A_command
 /// (measured / as the controller sees them; command = the current written [A]), then
 /// A_position_reference, A_drive_position, A_drive_velocity, A_structure_position,
-/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H).
+/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H);
+/// then `status` (the frame's worst Status as an integer), `safety_mode` (SafetyMode as an
+/// integer: 0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped) and `payload` [kg].
 struct Recording {
   std::string scenario;
   std::string controller;  ///< pid, ct, openloop, or excitation
