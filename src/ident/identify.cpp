@@ -1,5 +1,6 @@
 #include "iad/ident/identify.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -21,6 +22,19 @@ struct Prepared {
   std::vector<double> xd, xdd, y;
   std::vector<std::size_t> used;  // indices of the selected samples, increasing
 };
+
+// a[k] delayed by d >= 0 samples, linear interpolation, the start held
+std::vector<double> delayed(const std::vector<double>& a, double d) {
+  const auto whole = static_cast<std::size_t>(std::floor(d));
+  const double frac = d - static_cast<double>(whole);
+  std::vector<double> out(a.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const std::size_t i0 = k >= whole ? k - whole : 0;
+    const std::size_t i1 = i0 > 0 ? i0 - 1 : 0;
+    out[k] = (1.0 - frac) * a[i0] + frac * a[i1];
+  }
+  return out;
+}
 
 Expected<void> check_series(std::span<const double> time, std::span<const double> position,
                             std::span<const double> command, const IdentifyOptions& o,
@@ -89,9 +103,10 @@ Expected<Prepared> prepare(std::span<const double> time, std::span<const double>
   // align the command (eq 12), filter both sides alike (eq 13), differentiate twice (eq 14)
   const std::size_t n = time.size();
   const int delay = o.align_command ? o.delay : 0;
-  const std::vector<double> u_al = o.align_command
-                                       ? align_command(command, o.delay)
-                                       : std::vector<double>(command.begin(), command.end());
+  std::vector<double> u_al = o.align_command ? align_command(command, o.delay)
+                                             : std::vector<double>(command.begin(), command.end());
+  const double lag_samples = o.command_lag / p.period;
+  if (lag_samples > 0.0) u_al = delayed(u_al, lag_samples);
   auto x_f = zero_phase(*h, position, o.zero_phase);
   if (!x_f) return unexpected(x_f.error());
   auto y_f = zero_phase(*h, u_al, o.zero_phase);
@@ -101,7 +116,12 @@ Expected<Prepared> prepare(std::span<const double> time, std::span<const double>
   p.xdd = derivative(p.xd, p.period);
 
   // valid range: filter, derivative and alignment edges removed
-  const std::size_t margin = static_cast<std::size_t>((o.fir_taps - 1) / 2 + 3 + delay);
+  const std::size_t margin = static_cast<std::size_t>((o.fir_taps - 1) / 2 + 3 + delay) +
+                             static_cast<std::size_t>(std::ceil(lag_samples));
+  if (2 * margin + static_cast<std::size_t>(o.min_samples) > n) {
+    return unexpected(bad("too few samples: " + std::to_string(n) + " for the filter edges, " +
+                          "the command lag and min_samples " + std::to_string(o.min_samples)));
+  }
   p.first = margin;
   p.last = n - margin;
 
@@ -159,10 +179,9 @@ double fit_on(const Prepared& p, std::span<const std::size_t> idx, const Vec<3>&
   return fit_percent(y, ym);
 }
 
-// runs a recursive estimator over the normalised rows; returns theta_n and the 3x3 covariance
-template <class Estimator>
-void run_recursive(Estimator& est, const Regressor& phi_n, const Eigen::VectorXd& y, int passes,
-                   Vec<3>& theta_n, Mat<3>& p) {
+// RLS over the normalised rows; returns theta_n and the covariance
+void run_rls(Rls<3>& est, const Regressor& phi_n, const Eigen::VectorXd& y, int passes,
+             Vec<3>& theta_n, Mat<3>& p) {
   for (int pass = 0; pass < passes; ++pass) {
     if (pass > 0) est.reset_covariance();
     for (Eigen::Index k = 0; k < phi_n.rows(); ++k) {
@@ -170,7 +189,40 @@ void run_recursive(Estimator& est, const Regressor& phi_n, const Eigen::VectorXd
     }
   }
   theta_n = est.theta();
-  p = est.covariance().template topLeftCorner<3, 3>();
+  p = est.covariance();
+}
+
+// AML in time order over every sample from the first to the last estimation sample: the
+// estimation samples update, the excluded ones in between only extend the residual history
+// with 0 (skip), so that the MA regressors eps[k - i L] are those of the samples i L periods
+// earlier (eq 21).
+// Returns theta_n and the 3x3 model block of the covariance.
+void run_aml(Aml<3, 2>& est, const Prepared& p, std::span<const std::size_t> idx, const Vec<3>& s,
+             int passes, Vec<3>& theta_n, Mat<3>& cov) {
+  const Vec<3> s_inv = s.cwiseInverse();
+  for (int pass = 0; pass < passes; ++pass) {
+    if (pass > 0) est.reset_covariance();
+    std::size_t next = 0;
+    for (std::size_t k = idx.front(); k <= idx.back(); ++k) {
+      if (idx[next] == k) {
+        (void)est.update(axis_regressor(p.xd[k], p.xdd[k]).cwiseProduct(s_inv), p.y[k]);
+        ++next;
+      } else {
+        est.skip();
+      }
+    }
+  }
+  theta_n = est.theta();
+  cov = est.covariance().topLeftCorner<3, 3>();
+}
+
+// the automatic MA lag spacing: residuals a quarter of the cut-off period apart, so that the
+// residual sequence the MA(2) model sees is sampled at 4 f_cut (its Nyquist band covers the
+// FIR pass and transition bands)
+int residual_lag(const IdentifyOptions& o, double period) {
+  if (o.aml_residual_lag > 0) return o.aml_residual_lag;
+  const double l = std::floor(1.0 / (4.0 * o.cutoff_hz * period));
+  return static_cast<int>(std::clamp(l, 1.0, static_cast<double>(Aml<3, 2>::kMaxResidualLag)));
 }
 
 }  // namespace
@@ -188,6 +240,7 @@ void IdentifyOptions::validate(Validator& v) const {
   v.positive("cutoff_hz", cutoff_hz);
   v.check(delay >= 0 && delay <= 100, "delay",
           "must be in [0, 100] (got " + std::to_string(delay) + ")");
+  v.in_range("command_lag", command_lag, 0.0, 0.05);
   v.non_negative("v_dead", v_dead);
   v.non_negative("current_max", current_max);
   v.non_negative("force_constant", force_constant);
@@ -204,6 +257,10 @@ void IdentifyOptions::validate(Validator& v) const {
   RecursiveParams{forgetting, p0, 0.0}.validate(v);
   v.check(passes >= 1 && passes <= 10, "passes",
           "must be in [1, 10] (got " + std::to_string(passes) + ")");
+  v.check(aml_residual_lag >= 0 && aml_residual_lag <= Aml<3, 2>::kMaxResidualLag,
+          "aml_residual_lag",
+          "must be in [0, " + std::to_string(Aml<3, 2>::kMaxResidualLag) + "] (got " +
+              std::to_string(aml_residual_lag) + ")");
   v.check(min_sign_changes >= 0, "min_sign_changes", "must be >= 0");
   v.in_range("max_fraction_slow", max_fraction_slow, 0.0, 1.0);
 }
@@ -251,12 +308,13 @@ Expected<AxisFit> identify_axis(std::span<const double> time, std::span<const do
     if (o.method == Method::Rls) {
       auto rls = Rls<3>::create(rp);
       if (!rls) return unexpected(rls.error());
-      run_recursive(*rls, phi_n, y, o.passes, theta_n, p_n);
+      run_rls(*rls, phi_n, y, o.passes, theta_n, p_n);
     } else {
-      auto aml = Aml<3, 2>::create(rp);
+      auto aml = Aml<3, 2>::create(rp, residual_lag(o, p.period));
       if (!aml) return unexpected(aml.error());
-      run_recursive(*aml, phi_n, y, o.passes, theta_n, p_n);
+      run_aml(*aml, p, est, s, o.passes, theta_n, p_n);
       fit.noise_model = aml->noise();
+      fit.aml_residual_lag = aml->residual_lag();
     }
     theta = theta_n.cwiseQuotient(s);
     // std devs: sigma^2 P (P ~ (Phi_n^T Phi_n)^-1 for lambda = 1), back to physical units

@@ -1,6 +1,7 @@
 #include "iad/ident/recursive.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace iad::ident {
 
@@ -49,11 +50,14 @@ RecursiveUpdate Rls<N>::update(const Vec<N>& phi, double y) noexcept {
 }
 
 template <int N, int NC>
-Expected<Aml<N, NC>> Aml<N, NC>::create(const Params& params) {
+Expected<Aml<N, NC>> Aml<N, NC>::create(const Params& params, int residual_lag) {
   Validator v;
   params.validate(v);
+  v.check(residual_lag >= 1 && residual_lag <= kMaxResidualLag, "residual_lag",
+          "must be in [1, " + std::to_string(kMaxResidualLag) + "] (got " +
+              std::to_string(residual_lag) + ")");
   if (!v.ok()) return unexpected(v.to_error("AML"));
-  return Aml(params);
+  return Aml(params, residual_lag);
 }
 
 template <int N, int NC>
@@ -65,20 +69,44 @@ void Aml<N, NC>::reset() noexcept {
 template <int N, int NC>
 void Aml<N, NC>::reset_covariance() noexcept {
   p_ = params_.p0 * ExtMat::Identity();
-  residuals_.setZero();
+  history_.setZero();
+  next_ = 0;
+}
+
+template <int N, int NC>
+typename Aml<N, NC>::Ext Aml<N, NC>::regressor(const Vec<N>& phi) const noexcept {
+  Ext psi;
+  psi.template head<N>() = phi;
+  for (int i = 1; i <= NC; ++i) {
+    const int j = next_ - i * lag_;
+    psi[N + i - 1] = history_[j < 0 ? j + kHistory : j];
+  }
+  return psi;
+}
+
+template <int N, int NC>
+void Aml<N, NC>::push_residual(double eps) noexcept {
+  history_[next_] = eps;
+  next_ = next_ + 1 == kHistory ? 0 : next_ + 1;
+}
+
+template <int N, int NC>
+void Aml<N, NC>::skip() noexcept {
+  push_residual(0.0);
 }
 
 template <int N, int NC>
 RecursiveUpdate Aml<N, NC>::update(const Vec<N>& phi, double y) noexcept {
   if (!phi.allFinite() || !std::isfinite(y)) return {0.0, false, Status::InvalidInput};
   // extended regressor with past residuals (eq 21), a-priori error (eq 22)
-  Ext psi;
-  psi.template head<N>() = phi;
-  psi.template tail<NC>() = residuals_;
+  const Ext psi = regressor(phi);
   const double e0 = y - psi.dot(big_theta_);
   const Ext p_psi = p_ * psi;
   const double g = psi.dot(p_psi);
-  if (!(g > params_.min_gain)) return {e0, false, Status::Ok};
+  if (!(g > params_.min_gain)) {
+    push_residual(e0);  // frozen: the residual with Theta unchanged keeps the history in time
+    return {e0, false, Status::Ok};
+  }
   // gain, parameter and covariance update (eq 23-26)
   const double lambda = params_.forgetting;
   const Ext k = p_psi / (lambda + g);
@@ -86,10 +114,7 @@ RecursiveUpdate Aml<N, NC>::update(const Vec<N>& phi, double y) noexcept {
   const ExtMat p_new = (p_ - k * p_psi.transpose()) / lambda;
   p_ = 0.5 * (p_new + p_new.transpose());
   // a-posteriori residual, stored for the next regressors (eq 27)
-  const double eps = y - psi.dot(big_theta_);
-  for (int i = NC - 1; i > 0; --i)
-    residuals_[i] = residuals_[i - 1];
-  residuals_[0] = eps;
+  push_residual(y - psi.dot(big_theta_));
   return {e0, true, Status::Ok};
 }
 

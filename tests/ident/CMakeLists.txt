@@ -6,3 +6,8 @@ iad_add_test(ident_tests
     recursive_test.cpp
     signal_test.cpp
   LIBS iad::ident)
+
+# identification on logs of the simulated device (issue 4 item 5)
+iad_add_test(ident_simulated_tests
+  SOURCES simulated_identify_test.cpp
+  LIBS iad::ident iad::io iad::sim)

@@ -45,6 +45,10 @@ struct IdentifyOptions {
   ZeroPhase zero_phase{ZeroPhase::Centred};  ///< centred (eq 13) or forward-backward
   int delay{1};                ///< D [samples], >= 0: command k acts on [t_{k+D}, t_{k+D+1})
   bool align_command{true};    ///< false: y = u as logged (D unused), e.g. measured current
+  double command_lag{0.0};     ///< extra lag [s] of the applied force behind the aligned
+                               ///< command, e.g. the drive's current-loop time constant; the
+                               ///< regressand is delayed by it (linear interpolation), in
+                               ///< [0, 0.05]; 0 = eq 12 as is
   double v_dead{0.01};         ///< samples with |xd| < v_dead are excluded [m/s or rad/s], >= 0
   double current_max{30.0};    ///< |u| >= current_max is saturated, excluded [A]; 0 = no check
   double force_constant{0.0};  ///< K_f [N/A] for SI results; 0 = unknown
@@ -56,8 +60,10 @@ struct IdentifyOptions {
   double forgetting{1.0};              ///< RLS/AML lambda, in (0, 1]
   double p0{1e4};                      ///< RLS/AML initial covariance (normalised units), > 0
   int passes{1};                       ///< RLS/AML passes over the data, 1..10
-  int min_sign_changes{20};            ///< excitation check (reported, not enforced)
-  double max_fraction_slow{0.2};       ///< excitation check (reported, not enforced)
+  int aml_residual_lag{0};   ///< AML: spacing L of the MA lags [samples], 1..64; 0 = automatic,
+                             ///< L = floor(1 / (4 cutoff_hz T)) (12 at 10 Hz, 2 ms)
+  int min_sign_changes{20};  ///< excitation check (reported, not enforced)
+  double max_fraction_slow{0.2};  ///< excitation check (reported, not enforced)
 
   void validate(Validator& v) const;
 };
@@ -81,6 +87,7 @@ struct AxisFit {
   int samples_validation{0};           ///< validation samples
   ExcitationReport excitation;         ///< checks of ALGORITHMS.md 2.7 (reported)
   Eigen::Matrix<double, 2, 1> noise_model{Eigen::Matrix<double, 2, 1>::Zero()};  ///< AML c_1, c_2
+  int aml_residual_lag{0};  ///< AML: the spacing L of the MA lags used [samples]; 0 otherwise
   /// Paper Fig. 2 over the valid range (edges removed, every sample): time [s], the filtered
   /// aligned command [A] and the model phi^T theta [A].
   std::vector<double> time, command_filtered, command_model;

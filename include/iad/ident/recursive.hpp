@@ -64,23 +64,38 @@ class Rls {
 
 /// AML / extended least squares with an MA(NC) noise model (eq 21-27):
 /// <pre>
-///   Theta = [theta^T, c_1..c_NC]^T,   psi[k] = [phi[k]^T, eps[k-1], ..., eps[k-NC]]^T
+///   Theta = [theta^T, c_1..c_NC]^T,   psi[k] = [phi[k]^T, eps[k-L], ..., eps[k-NC L]]^T
 ///   e0 = y - psi^T Theta,   K = P psi / (lambda + psi^T P psi),   Theta += K e0,
 ///   P = (P - K psi^T P) / lambda,  P = (P + P^T)/2,   eps[k] = y - psi^T Theta  (stored)
 /// </pre>
 /// Init Theta = 0, P = p0 I, eps[k <= 0] = 0. theta() is the model part, noise() the c_i.
+///
+/// L (`residual_lag`, default 1 = eq 21 as printed) is the spacing in samples of the MA lags:
+/// the noise model is e[k] = eta[k] + c_1 eta[k-L] + ... + c_NC eta[k-NC L]. On data low-passed
+/// far below the sampling rate (the FIR of identification), lags of one sample see a residual
+/// that barely changes; L of about 1/(4 f_cut T) lets the MA(NC) model span the filter band
+/// (docs/identification.md). The residuals are kept for every sample in time order: call
+/// update() for every sample used in the estimate and skip() for every sample in between that
+/// is excluded (|xd| < v_dead, saturation), so that eps[k-L] belongs to the sample L periods
+/// earlier. A frozen update (min_gain) stores its a-priori error.
 template <int N, int NC = 2>
 class Aml {
  public:
   using Params = RecursiveParams;
   static constexpr int kSize = N + NC;
+  static constexpr int kMaxResidualLag = 64;  ///< largest residual_lag accepted by create()
   using Ext = Eigen::Matrix<double, kSize, 1>;
   using ExtMat = Eigen::Matrix<double, kSize, kSize>;
 
-  static Expected<Aml> create(const Params& params);
+  /// residual_lag L in [1, kMaxResidualLag].
+  static Expected<Aml> create(const Params& params, int residual_lag = 1);
 
   /// One sample. RT-safe.
   RecursiveUpdate update(const Vec<N>& phi, double y) noexcept;
+  /// A sample excluded from the estimate (|xd| < v_dead, saturated command: the model does not
+  /// hold there): Theta and P unchanged, its residual is unknown and stored as 0 (as eps[k <= 0]),
+  /// so that the MA regressors of the next samples stay time-contiguous. RT-safe.
+  void skip() noexcept;
   /// Theta = 0, P = p0 I, residual history 0.
   void reset() noexcept;
   /// P = p0 I and residual history 0, Theta kept (a new pass over the data).
@@ -91,13 +106,20 @@ class Aml {
   const Ext& extended_theta() const noexcept { return big_theta_; }
   const ExtMat& covariance() const noexcept { return p_; }
   const Params& params() const noexcept { return params_; }
+  int residual_lag() const noexcept { return lag_; }
 
  private:
-  explicit Aml(const Params& params) : params_(params) { reset(); }
+  static constexpr int kHistory = NC * kMaxResidualLag;
+  Aml(const Params& params, int residual_lag) : params_(params), lag_(residual_lag) { reset(); }
+  Ext regressor(const Vec<N>& phi) const noexcept;  // psi[k] (eq 21)
+  void push_residual(double eps) noexcept;
   Params params_;
+  int lag_{1};
   Ext big_theta_{Ext::Zero()};
   ExtMat p_{ExtMat::Identity()};
-  Eigen::Matrix<double, NC, 1> residuals_{Eigen::Matrix<double, NC, 1>::Zero()};  // eps[k-1..]
+  // residual ring buffer: eps[k-j] = history_[(next_ - j) mod kHistory], j = 1..NC L
+  Eigen::Matrix<double, kHistory, 1> history_{Eigen::Matrix<double, kHistory, 1>::Zero()};
+  int next_{0};
 };
 
 extern template class Rls<3>;
