@@ -21,7 +21,11 @@ def load(out, name):
     path = os.path.join(out, name + ".csv")
     if not os.path.exists(path):
         return None
-    return np.genfromtxt(path, delimiter=",", names=True)
+    with open(path) as f:
+        names = f.readline().strip().split(",")
+        # loadtxt is several times faster than genfromtxt on the long series
+        data = np.loadtxt(f, delimiter=",", ndmin=2)
+    return {n: data[:, i] for i, n in enumerate(names)}
 
 
 def save(fig, out, name):
@@ -68,16 +72,200 @@ def shaping(out, name, other, other_label, title):
     save(fig, out, name)
 
 
+def fig2(out):
+    d = load(out, "fig2")
+    if d is None:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(6, 5.5), sharex=True)
+    for ax, a, title in zip(axes, ("x", "y"), ("X axis", "Y axis")):
+        ax.plot(d["time"], d[a + "_measured"], "b-", lw=0.8, label="measured command")
+        ax.plot(d["time"], d[a + "_model"], "r--", lw=0.8, label="reconstructed (identified model)")
+        ax.set_ylabel("Command (A)")
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=7)
+    axes[-1].set_xlabel("Time (s)")
+    fig.suptitle("Fig. 2 Offline measured and estimated torque comparison", fontsize=10)
+    save(fig, out, "fig2")
+
+
+def fig3(out):
+    d = load(out, "fig3")
+    if d is None:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(6, 5.5), sharex=True)
+    for ax, a, title in zip(axes, ("x", "y"), ("X axis", "Y axis")):
+        ax.plot(d["time"], d[a + "_velocity"], "b-", lw=0.6, label="Measured velocity")
+        ax.plot(d["time"], d[a + "_velocity_desired"], "r--", lw=1.0, label="Desired velocity")
+        ax.set_ylabel("Velocity (m/s)")
+        ax.set_ylim(-0.6, 0.6)
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=7)
+    axes[-1].set_xlabel("Time (s)")
+    fig.suptitle("Fig. 3 Open-loop reference velocity tracking (eq. 9)", fontsize=10)
+    save(fig, out, "fig3")
+
+
+def tracking(out, name, command_range, title):
+    d = load(out, name)
+    if d is None:
+        return
+    fig, axes = plt.subplots(3, 2, figsize=(8, 6.5), sharex=True)
+    t = d["time"]
+    for col, (c, label) in enumerate((("ct", "Computed-torque"), ("pid", "PID"))):
+        axes[0, col].plot(t, d[c + "_velocity"], "b-", lw=0.6, label="measured")
+        axes[0, col].plot(t, d[c + "_velocity_desired"], "r--", lw=1.0, label="desired")
+        axes[0, col].set_ylim(-0.6, 0.6)
+        axes[1, col].plot(t, d[c + "_error"], "k-", lw=0.8)
+        axes[1, col].set_ylim(-0.2, 0.2)
+        axes[2, col].plot(t, d[c + "_command"], "g-", lw=0.5)
+        axes[2, col].set_ylim(-command_range, command_range)
+        axes[0, col].set_title(label, fontsize=10)
+        axes[2, col].set_xlabel("Time (s)")
+        for ax in axes[:, col]:
+            ax.grid(True, alpha=0.3)
+    axes[0, 0].set_ylabel("Velocity (m/s)")
+    axes[1, 0].set_ylabel("Velocity error (m/s)")
+    axes[2, 0].set_ylabel("Command (A)")
+    axes[0, 0].legend(loc="upper right", fontsize=7)
+    fig.suptitle(title, fontsize=10)
+    save(fig, out, name)
+
+
+def fig9(out):
+    d = load(out, "fig9")
+    if d is None:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(6, 5.5), sharex=True)
+    for ax, (c, label) in zip(axes, (("ct", "Computed-torque"), ("pid", "PID"))):
+        ax.plot(d["time"], d[c + "_velocity"], "b-", lw=0.6, label="Measured velocity")
+        ax.plot(d["time"], d[c + "_velocity_desired"], "r--", lw=1.0, label="Desired velocity")
+        ax.set_ylim(-0.1, 0.1)
+        ax.set_ylabel("Velocity (m/s)")
+        ax.set_title(label, fontsize=9)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=7)
+    axes[-1].set_xlabel("Time (s)")
+    fig.suptitle("Fig. 9 Y axis velocity tracking comparison at low velocity", fontsize=10)
+    save(fig, out, "fig9")
+
+
+def fig10(out):
+    d = load(out, "fig10")
+    if d is None:
+        return
+    fig, ax = plt.subplots(figsize=(5.5, 4.2))
+    ax.plot(d["pid_time"], d["pid_overshoot_cm"], "bs", ms=5, label="PID")
+    ax.plot(d["ct_time"], d["ct_overshoot_cm"], "ro", ms=5, label="Computed-torque")
+    ax.plot([d["pid_time"].mean()], [d["pid_overshoot_cm"].mean()], "bs", ms=12, mfc="none",
+            mew=2, label="PID average")
+    ax.plot([d["ct_time"].mean()], [d["ct_overshoot_cm"].mean()], "ro", ms=12, mfc="none",
+            mew=2, label="Computed-torque average")
+    for s, x0, y0 in zip(d["subject"], d["pid_time"], d["pid_overshoot_cm"]):
+        ax.annotate("%d" % s, (x0, y0), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel("Overshoots (cm)")
+    ax.set_title("Fig. 10 Distance of overshoots and time to complete the maze", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=7)
+    save(fig, out, "fig10")
+
+
+def fig11(out):
+    d = load(out, "fig11")
+    m = load(out, "fig11_maze")
+    if d is None or m is None:
+        return
+    from matplotlib.patches import Circle, Polygon
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4.2), sharey=True)
+    half = 0.45  # cm: half the 0.9 cm corridor
+    mx, my = 100 * m["x"], 100 * m["y"]
+    for ax, (c, label) in zip(axes, (("pid", "PID"), ("ct", "Computed-torque"))):
+        for i in range(len(mx) - 1):
+            dx, dy = mx[i + 1] - mx[i], my[i + 1] - my[i]
+            n = np.hypot(dx, dy)
+            if n == 0:
+                continue
+            ox, oy = -dy / n * half, dx / n * half
+            ax.add_patch(Polygon([(mx[i] + ox, my[i] + oy), (mx[i + 1] + ox, my[i + 1] + oy),
+                                  (mx[i + 1] - ox, my[i + 1] - oy), (mx[i] - ox, my[i] - oy)],
+                                 closed=True, fc="0.85", ec="none"))
+        for x0, y0 in zip(mx, my):
+            ax.add_patch(Circle((x0, y0), half, fc="0.85", ec="none"))
+        ax.plot(mx, my, "k:", lw=0.6, label="corridor (0.9 cm) centreline")
+        ax.plot(100 * d[c + "_x"], 100 * d[c + "_y"], "b-", lw=0.8, label="pen path, subject 1")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (cm)")
+        ax.set_title(label, fontsize=9)
+        ax.grid(True, alpha=0.2)
+    axes[0].set_ylabel("y (cm)")
+    axes[0].legend(loc="lower left", fontsize=6)
+    fig.suptitle("Fig. 11 Maze trajectory with an example drawing", fontsize=10)
+    save(fig, out, "fig11")
+
+
+def fig12(out):
+    d = load(out, "fig12")
+    if d is None:
+        return
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    n = len(d["subject"])
+    x = np.arange(n + 1)
+    pid = np.append(d["pid_ratio"], d["pid_ratio"].mean())
+    ct = np.append(d["ct_ratio"], d["ct_ratio"].mean())
+    ax.bar(x - 0.2, pid, 0.4, color="tab:blue", label="PID")
+    ax.bar(x + 0.2, ct, 0.4, color="tab:red", label="Computed-torque")
+    ax.set_xticks(x)
+    ax.set_xticklabels(["Subject%d" % s for s in d["subject"]] + ["Average"], rotation=30,
+                       fontsize=8)
+    ax.set_ylim(0.5, 1.0)
+    ax.set_ylabel("Excentricity (short axis / long axis)")
+    ax.set_title("Fig. 12 Comparison of the circle excentricity", fontsize=10)
+    ax.grid(True, axis="y", alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    save(fig, out, "fig12")
+
+
+FIGURES = [
+    (fig2, ()),
+    (fig3, ()),
+    (fig4, ()),
+    (shaping, ("fig5", "cubic", "3rd order polynomial",
+               "Fig. 5 Desired velocity, acceleration and jerk: velocity saturation")),
+    (shaping, ("fig6", "smooth", "proposed transition (eq. 17)",
+               "Fig. 6 Desired velocity, acceleration and jerk: acceleration limits")),
+    (tracking, ("fig7", 20, "Fig. 7 X axis velocity error and command noise: "
+                "computed-torque and PID")),
+    (tracking, ("fig8", 10, "Fig. 8 Y axis velocity error and command noise: "
+                "computed-torque and PID")),
+    (fig9, ()),
+    (fig10, ()),
+    (fig11, ()),
+    (fig12, ()),
+]
+
+
+def draw(job):
+    out, i = job
+    function, args = FIGURES[i]
+    function(out, *args)
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
     out = sys.argv[1]
-    fig4(out)
-    shaping(out, "fig5", "cubic", "3rd order polynomial",
-            "Fig. 5 Desired velocity, acceleration and jerk: velocity saturation")
-    shaping(out, "fig6", "smooth", "proposed transition (eq. 17)",
-            "Fig. 6 Desired velocity, acceleration and jerk: acceleration limits")
+    jobs = [(out, i) for i in range(len(FIGURES))]
+    # two processes: the figures are independent and the machine has two cores
+    try:
+        import multiprocessing
+        with multiprocessing.get_context("fork").Pool(2) as pool:
+            pool.map(draw, jobs, chunksize=1)
+    except (ImportError, OSError):
+        for job in jobs:
+            draw(job)
     return 0
 
 

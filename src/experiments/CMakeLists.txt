@@ -3,6 +3,14 @@ add_library(iad_experiments
   reproduce.cpp
   shaping.cpp
   shaping_experiments.cpp
+  sim_support.cpp
+  table1.cpp
+  fig2.cpp
+  fig3.cpp
+  fig7_8.cpp
+  fig9.cpp
+  fig10.cpp
+  fig12.cpp
 )
 add_library(iad::experiments ALIAS iad_experiments)
 target_link_libraries(iad_experiments PUBLIC iad::core iad::io PRIVATE iad_options)

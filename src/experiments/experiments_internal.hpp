@@ -3,7 +3,14 @@
 #include "iad/experiments/experiment.hpp"
 
 namespace iad::experiments {
+Expected<Result> run_table1(const Context& ctx);
+Expected<Result> run_fig2(const Context& ctx);
+Expected<Result> run_fig3(const Context& ctx);
 Expected<Result> run_fig4(const Context& ctx);
 Expected<Result> run_fig5(const Context& ctx);
 Expected<Result> run_fig6(const Context& ctx);
+Expected<Result> run_fig7_8(const Context& ctx);
+Expected<Result> run_fig9(const Context& ctx);
+Expected<Result> run_fig10(const Context& ctx);
+Expected<Result> run_fig12(const Context& ctx);
 }  // namespace iad::experiments

@@ -4,10 +4,27 @@ namespace iad::experiments {
 
 const std::vector<Experiment>& all_experiments() {
   static const std::vector<Experiment> list = {
+      {"table1", "identification of x and y, AML, beside the plant's truth (paper Table 1)",
+       run_table1},
+      {"fig2", "identification command, measured and reconstructed (paper Fig. 2)", run_fig2},
+      {"fig3", "open-loop (eq. 9) velocity tracking under an operator on x and y (paper Fig. 3)",
+       run_fig3},
       {"fig4", "velocity saturation curves: none, basic, cubic, quintic (paper Fig. 4)", run_fig4},
       {"fig5", "sine force through admittance and velocity saturation: jerk (paper Fig. 5)",
        run_fig5},
       {"fig6", "sine force with asymmetric acceleration limits: jerk (paper Fig. 6)", run_fig6},
+      {"fig7_8",
+       "back-and-forth on x and y, PID against computed torque: error and noise (paper Figs 7, 8)",
+       run_fig7_8},
+      {"fig9", "low-velocity tracking on y, PID against computed torque (paper Fig. 9)", run_fig9},
+      {"fig10",
+       "maze drawing task, six simulated subjects, PID against computed torque (paper Figs 10, "
+       "11)",
+       run_fig10},
+      {"fig12",
+       "circles, short-to-long axis ratio per subject, PID against computed torque "
+       "(paper Fig. 12)",
+       run_fig12},
   };
   return list;
 }

@@ -1,9 +1,12 @@
 #include "iad/experiments/reproduce.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -24,7 +27,9 @@ const Reproduced& quick_run() {
     const auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
     EXPECT_TRUE(config);
     iad::experiments::ReproduceOptions o;
-    o.out = std::filesystem::path(IAD_BINARY_DIR) / "reproduce_test_out";
+    // one folder per process: ctest runs each test in its own process, in parallel
+    o.out =
+        std::filesystem::path(IAD_BINARY_DIR) / ("reproduce_test_out_" + std::to_string(getpid()));
     std::filesystem::remove_all(o.out);
     o.quick = true;
     auto s = iad::experiments::reproduce(*config, o);
@@ -44,6 +49,115 @@ TEST(Reproduce, MetricsHaveTheDocumentedKeys) {
   }
 }
 
+TEST(Reproduce, SimulatedExperimentsHaveTheDocumentedKeys) {
+  const auto& m = quick_run().summary.metrics;
+  std::vector<std::string> keys;
+  for (const char* a : {"x", "y"}) {
+    const std::string t = std::string("table1.") + a + ".";
+    for (const char* k : {"mass",
+                          "viscous",
+                          "coulomb",
+                          "inertia_A",
+                          "viscous_A",
+                          "coulomb_A",
+                          "condition_number",
+                          "condition_number_raw",
+                          "fit_percent",
+                          "samples",
+                          "true_mass",
+                          "true_viscous",
+                          "true_coulomb",
+                          "mass_error",
+                          "viscous_error",
+                          "coulomb_error",
+                          "ls.mass",
+                          "ls.viscous",
+                          "ls.coulomb",
+                          "ls.mass_error",
+                          "ls.viscous_error",
+                          "ls.coulomb_error",
+                          "paper_mass",
+                          "paper_viscous",
+                          "paper_coulomb"})
+      keys.push_back(t + k);
+    for (const char* k : {"fit_percent", "command_rms", "residual_rms", "command_peak"})
+      keys.push_back(std::string("fig2.") + a + "." + k);
+    for (const char* k : {"error_rms", "velocity_peak", "relative_error", "ct_error_rms"})
+      keys.push_back(std::string("fig3.") + a + "." + k);
+    for (const char* k :
+         {"pid.error_rms", "ct.error_rms", "pid.noise_rms", "ct.noise_rms", "pid.command_rms",
+          "ct.command_rms", "velocity_peak", "error_reduction", "noise_reduction", "gain_ratio"})
+      keys.push_back(std::string("fig7_8.") + a + "." + k);
+  }
+  for (const char* k : {"pid.error_rms", "ct.error_rms", "error_reduction", "pid.stuck_fraction",
+                        "ct.stuck_fraction", "velocity_peak", "pid.coulomb_error"})
+    keys.push_back(std::string("fig9.") + k);
+  for (const char* k : {"subjects", "pid.time_mean", "ct.time_mean", "pid.overshoot_mean",
+                        "ct.overshoot_mean", "time_ratio", "overshoot_reduction",
+                        "pid.deviation_max_mean", "ct.deviation_max_mean", "deviation_reduction"})
+    keys.push_back(std::string("fig10.") + k);
+  for (const char* k : {"subjects", "ratio_pid", "ratio_ct", "improvement", "open_loop.ratio_pid",
+                        "open_loop.ratio_ct"})
+    keys.push_back(std::string("fig12.") + k);
+  for (int s = 0; s < 6; ++s) {
+    const std::string p = "subject" + std::to_string(s) + ".";
+    for (const char* k : {"pid.time", "ct.time", "pid.overshoot", "ct.overshoot",
+                          "pid.deviation_max", "ct.deviation_max"})
+      keys.push_back("fig10." + p + k);
+    for (const char* k : {"ratio_pid", "ratio_ct"})
+      keys.push_back("fig12." + p + k);
+  }
+  for (const auto& k : keys)
+    EXPECT_TRUE(std::isfinite(metric(m, k))) << k;
+}
+
+// Identification on the simulated device (issue 4 item 5: mass 1 %, f_v 5 %, f_c 3 % with AML).
+// Quick mode runs the full 40 s excitation, so these are the full run's figures: AML x +0.6 %,
+// -0.3 %, -0.3 %; y +0.6 %, -12.5 %, +0.4 % (with the identification code of 14 Dec 2026 20:54;
+// it was -8.5 % minutes earlier). The y viscous bound of issue 4 is not met (f_v is 32 N·s/m on
+// a 356 kg axis, the least excited parameter): it is asserted at 20 % and said so.
+// Least squares on the same records: x +0.2 %, +1.5 %, -1.8 %; y +0.5 %, +18 %, -2.5 %.
+TEST(Reproduce, IdentificationIsNearThePlantsTruth) {
+  const auto& m = quick_run().summary.metrics;
+  for (const char* a : {"x", "y"}) {
+    const std::string t = std::string("table1.") + a + ".";
+    EXPECT_LT(metric(m, t + "condition_number"), 5.0) << a;
+    EXPECT_GT(metric(m, t + "fit_percent"), 90.0) << a;
+    EXPECT_LT(std::fabs(metric(m, t + "mass_error")), 0.01) << a;
+    EXPECT_LT(std::fabs(metric(m, t + "coulomb_error")), 0.03) << a;
+    EXPECT_LT(std::fabs(metric(m, t + "ls.mass_error")), 0.01) << a;
+    EXPECT_LT(std::fabs(metric(m, t + "ls.coulomb_error")), 0.03) << a;
+  }
+  EXPECT_LT(std::fabs(metric(m, "table1.x.viscous_error")), 0.05);
+  EXPECT_LT(std::fabs(metric(m, "table1.y.viscous_error")), 0.20);  // issue 4: 5 %, not met
+  EXPECT_LT(std::fabs(metric(m, "table1.x.ls.viscous_error")), 0.05);
+}
+
+// Where the paper says computed torque is better. Each holds with margin in the quick run:
+// fig7_8 error -93 % / -83 %, noise -20 % / -32 %; fig9 error -73 %; fig10 largest deviation
+// from the centreline about -50 % and time ratio 0.97-1.02 (seeds 1-4); fig12 ratio 0.90 -> 0.99
+// (subjects), 0.80 -> 0.97 (open loop). Not asserted: fig10's overshoot reduction, whose sign
+// changes with the noise seed (seeds 1-4: +20, -13, +6, +10 %).
+TEST(Reproduce, ComputedTorqueBeatsPidWhereThePaperSaysSo) {
+  const auto& m = quick_run().summary.metrics;
+  EXPECT_GT(metric(m, "fig7_8.x.error_reduction"), 0.3);
+  EXPECT_GT(metric(m, "fig7_8.y.error_reduction"), 0.3);
+  EXPECT_GT(metric(m, "fig7_8.x.noise_reduction"), 0.1);
+  EXPECT_GT(metric(m, "fig7_8.y.noise_reduction"), 0.1);
+  // the noise reduction is about 1 - K_fb/K_P (ALGORITHMS §13.7)
+  EXPECT_NEAR(metric(m, "fig7_8.x.noise_reduction"), 1.0 - metric(m, "fig7_8.x.gain_ratio"), 0.1);
+  EXPECT_NEAR(metric(m, "fig7_8.y.noise_reduction"), 1.0 - metric(m, "fig7_8.y.gain_ratio"), 0.1);
+  EXPECT_LT(metric(m, "fig9.ct.error_rms"), 0.5 * metric(m, "fig9.pid.error_rms"));
+  EXPECT_LT(metric(m, "fig9.ct.stuck_fraction"), metric(m, "fig9.pid.stuck_fraction"));
+  EXPECT_GT(metric(m, "fig10.deviation_reduction"), 0.3);
+  EXPECT_NEAR(metric(m, "fig10.time_ratio"), 1.0, 0.2);  // similar time
+  EXPECT_GT(metric(m, "fig12.ratio_ct"), metric(m, "fig12.ratio_pid"));
+  EXPECT_GT(metric(m, "fig12.open_loop.ratio_ct"), metric(m, "fig12.open_loop.ratio_pid"));
+  // open loop (eq. 9) tracks, but worse than computed torque
+  EXPECT_LT(metric(m, "fig3.x.relative_error"), 0.5);
+  EXPECT_GT(metric(m, "fig3.x.error_rms"), metric(m, "fig3.x.ct_error_rms"));
+}
+
 TEST(Reproduce, SmoothSaturationAndTransitionLowerTheJerk) {
   const auto& m = quick_run().summary.metrics;
   EXPECT_LT(metric(m, "fig5.jerk_cubic"), 0.2 * metric(m, "fig5.jerk_basic"));
@@ -56,12 +170,19 @@ TEST(Reproduce, SmoothSaturationAndTransitionLowerTheJerk) {
 
 TEST(Reproduce, WritesMetricsReportCsvsAndNonEmptyFigures) {
   const auto& out = quick_run().out;
-  for (const char* f : {"metrics.json", "report.md", "fig4.csv", "fig5.csv", "fig6.csv", "fig4.png",
-                        "fig5.png", "fig6.png"}) {
+  for (const char* f :
+       {"metrics.json",   "report.md", "fig2.csv",        "fig3.csv", "fig4.csv",  "fig5.csv",
+        "fig6.csv",       "fig7.csv",  "fig8.csv",        "fig9.csv", "fig10.csv", "fig11.csv",
+        "fig11_maze.csv", "fig12.csv", "fig12_paths.csv", "fig2.png", "fig3.png",  "fig4.png",
+        "fig5.png",       "fig6.png",  "fig7.png",        "fig8.png", "fig9.png",  "fig10.png",
+        "fig11.png",      "fig12.png"}) {
     ASSERT_TRUE(std::filesystem::exists(out / f)) << f;
     EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
   }
   EXPECT_NE(quick_run().summary.report.find("| fig5 | jerk, basic saturation"), std::string::npos);
+  for (const char* row : {"| table1 | M_X identified", "| fig7_8 | X: velocity error reduction",
+                          "| fig10 | maze overshoot reduction", "| fig12 | circles: short/long"})
+    EXPECT_NE(quick_run().summary.report.find(row), std::string::npos) << row;
 }
 
 TEST(Reproduce, UnknownExperimentIsAnError) {

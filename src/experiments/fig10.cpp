@@ -1,0 +1,154 @@
+// Paper Figs 10 and 11: the maze drawing task with six simulated subjects, PID against computed
+// torque: completion time and overshoot distance outside the corridor (ALGORITHMS §12.4).
+#include <algorithm>
+#include <cmath>
+
+#include "experiments_internal.hpp"
+#include "sim_support.hpp"
+
+namespace iad::experiments {
+namespace {
+
+/// Distance from p to the polyline.
+double distance_to(const std::vector<sim::Point2>& line, const sim::Point2& p) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
+    const sim::Point2 d = line[i + 1] - line[i];
+    const double l2 = d.squaredNorm();
+    const double s = l2 > 0.0 ? std::clamp((p - line[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (line[i] + s * d)).norm());
+  }
+  return best;
+}
+
+struct MazeRun {
+  std::vector<double> time, x, y;  ///< pen (handle) path relative to its start [m]
+  double completion{0.0};          ///< [s]
+  double overshoot{0.0};           ///< [m]
+  double deviation_max{0.0};       ///< largest distance from the centreline [m]
+};
+
+Expected<MazeRun> maze(const Context& ctx, ControllerType type, int subject) {
+  SimRun run;
+  run.scenario = "maze";
+  run.controller = type;
+  run.subject = subject;
+  run.seed = ctx.seed + static_cast<std::uint64_t>(subject);
+  auto rec = simulate(ctx, "fig10", run);
+  if (!rec) return unexpected(rec.error());
+  auto t = column(*rec, "time");
+  auto px = column(*rec, "x_structure_position");
+  auto py = column(*rec, "y_structure_position");
+  if (!t || !px || !py) return unexpected(ErrorCode::RunFailed, "fig10: maze columns");
+  const auto line = sim::maze_centreline();
+  const double half = 0.5 * sim::kMazeCorridorWidth;
+  MazeRun m;
+  const std::size_t n = t->size();
+  m.time.assign(t->begin(), t->end());
+  m.x.resize(n);
+  m.y.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    m.x[k] = (*px)[k] - (*px)[0];
+    m.y[k] = (*py)[k] - (*py)[0];
+  }
+  // completion: the pen first within half a corridor of the end of the maze
+  m.completion = m.time.back();
+  const sim::Point2 end = line.back();
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((sim::Point2(m.x[k], m.y[k]) - end).norm() <= half) {
+      m.completion = m.time[k];
+      break;
+    }
+  }
+  // overshoot: length of the path outside the corridor (segment midpoints), up to completion
+  for (std::size_t k = 1; k < n && m.time[k] <= m.completion; ++k) {
+    const sim::Point2 a(m.x[k - 1], m.y[k - 1]), b(m.x[k], m.y[k]);
+    const double d = distance_to(line, 0.5 * (a + b));
+    m.deviation_max = std::max(m.deviation_max, d);
+    if (d > half) m.overshoot += (b - a).norm();
+  }
+  return m;
+}
+
+}  // namespace
+
+Expected<Result> run_fig10(const Context& ctx) {
+  Result r;
+  const int subjects = 6;  // the paper's six; a maze run is short, so quick keeps them all
+  double t_pid = 0.0, t_ct = 0.0, o_pid = 0.0, o_ct = 0.0, d_pid = 0.0, d_ct = 0.0;
+  io::LogTable t10("fig10",
+                   {"subject", "pid_time", "pid_overshoot_cm", "ct_time", "ct_overshoot_cm"});
+  std::vector<MazeRun> example;
+  for (int s = 0; s < subjects; ++s) {
+    auto pid = maze(ctx, ControllerType::Pid, s);
+    if (!pid) return unexpected(pid.error());
+    auto ct = maze(ctx, ControllerType::ComputedTorque, s);
+    if (!ct) return unexpected(ct.error());
+    const std::string k = "subject" + std::to_string(s) + ".";
+    r.metrics.set(k + "pid.time", pid->completion);
+    r.metrics.set(k + "ct.time", ct->completion);
+    r.metrics.set(k + "pid.overshoot", pid->overshoot);
+    r.metrics.set(k + "ct.overshoot", ct->overshoot);
+    r.metrics.set(k + "pid.deviation_max", pid->deviation_max);
+    r.metrics.set(k + "ct.deviation_max", ct->deviation_max);
+    t_pid += pid->completion / subjects;
+    t_ct += ct->completion / subjects;
+    o_pid += pid->overshoot / subjects;
+    o_ct += ct->overshoot / subjects;
+    d_pid += pid->deviation_max / subjects;
+    d_ct += ct->deviation_max / subjects;
+    const double row[] = {static_cast<double>(s + 1), pid->completion, 100.0 * pid->overshoot,
+                          ct->completion, 100.0 * ct->overshoot};
+    t10.add_row(row);
+    if (s == 0) {
+      example.push_back(std::move(*pid));
+      example.push_back(std::move(*ct));
+    }
+  }
+  r.metrics.set("subjects", static_cast<double>(subjects));
+  r.metrics.set("pid.time_mean", t_pid);
+  r.metrics.set("ct.time_mean", t_ct);
+  r.metrics.set("pid.overshoot_mean", o_pid);
+  r.metrics.set("ct.overshoot_mean", o_ct);
+  r.metrics.set("pid.deviation_max_mean", d_pid);
+  r.metrics.set("ct.deviation_max_mean", d_ct);
+  r.metrics.set("deviation_reduction", reduction(d_pid, d_ct));
+  r.metrics.set("time_ratio", t_ct / t_pid);
+  r.metrics.set("overshoot_reduction", o_pid > 0.0 ? reduction(o_pid, o_ct) : std::nan(""));
+  r.series.emplace_back("fig10", std::move(t10));
+
+  // Fig. 11: the maze and subject 1's drawing (every 5th sample)
+  io::LogTable maze_t("fig11_maze", {"x", "y"});
+  for (const auto& p : sim::maze_centreline()) {
+    const double row[] = {p.x(), p.y()};
+    maze_t.add_row(row);
+  }
+  io::LogTable t11("fig11", {"time", "pid_x", "pid_y", "ct_x", "ct_y"});
+  for (std::size_t k = 0; k < example[0].time.size() && k < example[1].time.size(); k += 5) {
+    const double row[] = {example[0].time[k], example[0].x[k], example[0].y[k], example[1].x[k],
+                          example[1].y[k]};
+    t11.add_row(row);
+  }
+  r.series.emplace_back("fig11", std::move(t11));
+  r.series.emplace_back("fig11_maze", std::move(maze_t));
+
+  const std::string humans =
+      "the subjects are delayed-impedance arm models following the centreline with a "
+      "minimum-jerk timing (ALGORITHMS §12.4), standing in for the paper's six people";
+  r.comparisons.push_back({"overshoot_reduction", "maze overshoot reduction, CT vs PID", "fraction",
+                           0.32, 0.25, humans});
+  r.comparisons.push_back(
+      {"time_ratio", "maze completion time, CT / PID", "-", 1.0, 0.1,
+       humans + "; their intended timing is prescribed (minimum jerk), so only the tracking "
+                "changes the time"});
+  r.notes.push_back(
+      "Overshoot = length of the pen (handle) path whose segment midpoints lie more than half "
+      "the 0.9 cm corridor from the centreline, up to completion = the first time the pen is "
+      "within half a corridor of the maze's end; six subjects drawn by draw_subject(0..5). "
+      "The overshoot reduction changes sign with the noise seed (seeds 1-4: +20, -13, +6, "
+      "+10 %); the largest deviation from the centreline is about halved by computed torque "
+      "for every subject and seed tried (deviation_reduction).");
+  return r;
+}
+
+}  // namespace iad::experiments
