@@ -1,5 +1,6 @@
 /// iadctl simulate --config FILE [--scenario NAME] [--controller pid|ct|openloop] [--payload KG]
 ///                 [--seconds S] [--seed N] [--subject K] [--force-log CSV] --out LOG.csv
+///                 [--fault KIND@SECONDS[:DURATION]]...
 /// One closed-loop run of the simulated IAD with an operator model; writes the log and the
 /// effective configuration beside it (LOG.config.yaml).
 #include <unistd.h>
@@ -23,6 +24,7 @@ struct Options {
   std::uint64_t seed{1};
   int subject{0};
   std::string force_log;
+  std::vector<std::string> faults;
   std::string out;
   bool list{false};
   bool quiet{false};
@@ -109,6 +111,14 @@ int run(const Options& o) {
   if (o.seconds > 0.0) r.seconds = o.seconds;
   r.seed = o.seed;
   r.subject = o.subject;
+  for (const auto& spec : o.faults) {
+    auto f = iad::sim::parse_fault(spec);
+    if (!f) {
+      std::fprintf(stderr, "iadctl simulate: %s\n", f.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    r.faults.push_back(*f);
+  }
   if (!o.force_log.empty()) {
     auto f = read_force_log(o.force_log, config->controller.period);
     if (!f) {
@@ -172,6 +182,10 @@ const iadctl::Register reg{
       sub.add_option("--subject", o->subject, "simulated subject of maze and circles")
           ->capture_default_str();
       sub.add_option("--force-log", o->force_log, "operator force for --scenario replay");
+      sub.add_option("--fault", o->faults,
+                     "inject KIND@SECONDS[:DURATION] (repeatable): dropout, nan, spike, "
+                     "stuck-force, encoder-glitch, current-limit, payload-drop, payload-add, "
+                     "overrun, release");
       sub.add_option("--out", o->out, "the log to write (CSV)");
       sub.add_flag("--list", o->list, "list the scenarios");
       sub.add_flag("--quiet", o->quiet, "no progress");

@@ -245,7 +245,12 @@ CommandFrame<N> Controller<N>::held(Cause cause) noexcept {
   const SafetyReport safety = safety_.observe(obs, at_rest);
   CommandFrame<N> out = last_;
   out.safety = safety;
-  if (safety.mode == SafetyMode::Stopped) out.current.setZero();
+  if (safety.mode == SafetyMode::Stopped) {
+    const Vec<N> g = model_->gravity(position_);
+    for (int i = 0; i < N; ++i) {
+      if (g[i] == 0.0) out.current[i] = 0.0;
+    }
+  }
   out.frame_cause = cause;
   for (int i = 0; i < N; ++i) {
     out.axes[i] = AxisReport{};
@@ -405,7 +410,14 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 
   // command limits; a stopped device gets no current (stop category 1)
   auto cmd = command_.step(ctl.current);
-  if (safety.mode == SafetyMode::Stopped) cmd.current.setZero();
+  if (safety.mode == SafetyMode::Stopped) {
+    // an axis that carries a weight (model gravity) keeps holding it at v_d = 0: without a
+    // brake, removing its current would drop the load (stop category 2 on that axis)
+    const Vec<N> g = model_->gravity(x);
+    for (int i = 0; i < N; ++i) {
+      if (g[i] == 0.0) cmd.current[i] = 0.0;
+    }
+  }
 
   // per-axis report
   for (int i = 0; i < N; ++i) {

@@ -5,3 +5,6 @@ iad_add_test(sim_tests
     operators_test.cpp
     plant_test.cpp
   LIBS iad::sim)
+
+# fault injection against the shipped config (needs io to read it)
+iad_add_test(sim_fault_tests SOURCES fault_test.cpp LIBS iad::sim iad::io)
