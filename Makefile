@@ -22,11 +22,15 @@ build: configure
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
+# the main job: every experiment of the paper on the simulated IAD (out/report.md), and the
+# two figures the README shows
 demo: build
-	@$(IADCTL) demo --config configs/iad4.yaml
+	@$(IADCTL) reproduce --config configs/iad4.yaml --out out
+	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png docs/figures/
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done
+	@/usr/bin/python3 benchmarks/ident/peers.py $(BUILD)/benchmarks/ident/ident_benchmark
 
 format:
 	@find include src apps tests benchmarks -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i

@@ -52,10 +52,10 @@ Expected<Result> run_table1(const Context& ctx) {
     r.metrics.set(a + ".paper_coulomb", paper[axis].coulomb);
 
     const std::string truth =
-        "the plant's truth is the paper's identified row; the gap is the identification error "
-        "on a closed-loop, FIR-filtered record of a plant with a flexible mode, Stribeck friction "
-        "and "
-        "quantisation (least squares on the same record: keys " +
+        "the plant's truth is the paper's identified row; the gap is the identification error: "
+        "the drive's 0.5 ms current loop delays the force beyond the one-period alignment of "
+        "eq. 12, which lowers f_v by about M τ_i mean(ẍ²)/mean(ẋ²), a few N·s/m, large against "
+        "y's 32 (docs/identification.md; least squares on the same record: keys " +
         a + ".ls.*)";
     const std::string A = a == "x" ? "X" : "Y";
     r.comparisons.push_back(
