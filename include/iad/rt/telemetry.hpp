@@ -30,6 +30,7 @@ struct TelemetryRecord {
   std::array<double, N> current{};               ///< motor current command [A]
   Status status{Status::Ok};                     ///< CommandFrame::status
   Cause frame_cause{Cause::None};                ///< CommandFrame::frame_cause
+  SafetyMode safety_mode{SafetyMode::Normal};    ///< CommandFrame::safety.mode
 };
 
 static_assert(std::is_trivially_copyable_v<TelemetryRecord<4>>);
@@ -56,6 +57,7 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
   }
   r.status = out.status;
   r.frame_cause = out.frame_cause;
+  r.safety_mode = out.safety.mode;
   return r;
 }
 

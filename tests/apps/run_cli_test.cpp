@@ -1,0 +1,31 @@
+#include <gtest/gtest.h>
+
+#include "cli.hpp"
+#include "iad/io/csv_log.hpp"
+
+TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
+  const std::string out = cli::binary("run_cli.csv");
+  const auto r =
+      cli::run("run --config configs/iad4.yaml --device sim --seconds 0.3 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* s : {"jitter", "p99", "overruns", "step", "telemetry"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
+  }
+  const auto t = iad::io::read_log(out, {{"time", "x_force", "x_command", "safety_mode"}});
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
+}
+
+TEST(RunCli, RealtimeSaysWhetherItWasGranted) {
+  const std::string out = cli::binary("run_cli_rt.csv");
+  const auto r = cli::run("run --realtime --seconds 0.1 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("SCHED_FIFO"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("mlockall"), std::string::npos) << r.output;
+}
+
+TEST(RunCli, BadArgumentsExitTwo) {
+  EXPECT_EQ(cli::run("run --device robot --out /tmp/x.csv").exit_code, 2);
+  EXPECT_EQ(cli::run("run").exit_code, 2);
+  EXPECT_EQ(cli::run("run --config /nonexistent.yaml --out /tmp/x.csv").exit_code, 2);
+}
