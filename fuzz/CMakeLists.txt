@@ -1,0 +1,11 @@
+# libFuzzer targets (clang only): configure with
+#   CXX=clang++-14 cmake -S . -B build-fuzz -DIAD_FUZZ=ON -DIAD_BUILD_TESTS=OFF \
+#     -DIAD_BUILD_BENCHMARKS=OFF -DIAD_BUILD_APPS=OFF
+# or run `make fuzz` (FUZZ_SECONDS per target, default 60).
+foreach(t controller_step config_loader csv_reader)
+  add_executable(fuzz_${t} ${t}_fuzzer.cpp)
+  target_link_libraries(fuzz_${t} PRIVATE iad::io iad_options)
+  target_compile_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${t} PRIVATE IAD_FUZZ_CONFIG="${PROJECT_SOURCE_DIR}/configs/iad4.yaml")
+endforeach()

@@ -1,0 +1,252 @@
+# iadctl configuration of the paper's device: the 4-DOF gantry IAD of Lecours & Gosselin,
+# "Computed-torque control of a four-degree-of-freedom admittance controlled intelligent assist
+# device" (ISER 2012). Axes in this order everywhere: x, y, z (m), theta (rad).
+# Every key is required; docs/config_reference.md lists each with unit, default and bounds.
+# A per-axis value is one number for all axes or a list [x, y, z, theta].
+# Sources: "paper §n" = the paper; "ALG §n" = ALGORITHMS.md; "assumption" = not in the paper,
+# chosen from physics and said so. For theta read m as rad, N as N·m, kg as kg·m².
+
+controller:
+  period: 0.002                 # T = 2 ms (paper §6)
+  type: ct                      # computed torque, the paper's contribution (paper §4.3)
+
+  input:                        # plausibility of the sensor frame (assumption)
+    force_max: [500, 500, 500, 100]          # above any push a person gives the handle
+    position_min: [-0.2, -0.2, -0.2, -1.3]   # beyond the travel: workspace 3.3 x 2.15 x 0.52 m,
+    position_max: [3.5, 2.35, 0.72, 1.3]     #   120 deg, from 0 (ALG §9.6) (paper §6)
+    velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
+    velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
+
+  force:                        # force pre-processing (ALG §1.4, §10)
+    tare_samples: 0             # no tare: the sensor bias below is used
+    bias: 0                     # no known bias
+    deadband: [1, 1, 1, 0.1]    # f_db 1 N (ALG §10, assumption)
+    lowpass_hz: 20              # f_f 20 Hz (ALG §10, assumption)
+    yaw_axis: -1                # forces arrive in the base frame
+
+  admittance:                   # paper eqs. 1-2
+    mass: [36, 36, 36, 3.6]     # m = 36 kg (paper §7.2); theta: same time constant (assumption)
+    damping: [60, 60, 60, 6]    # c = 60 N·s/m (paper §7.2); theta as for mass
+
+  saturation:                   # paper §5.1, Fig. 4
+    shape: cubic                # 3rd order (paper §5.1)
+    limit: [0.7, 0.7, 0.35, 1.0]     # v_sat 0.7 m/s (paper §5.1); z, theta assumption
+    delta: [0.23, 0.23, 0.115, 0.33] # δ 0.23 m/s (paper §5.1); z, theta scaled alike
+    anti_windup: true           # ALG §7.4
+
+  acceleration:                 # paper §5.2, eq. 17
+    mode: smooth                # exponential transition (eq. 17)
+    accel: [2.0, 2.0, 2.0, 3.0] # a+ 2 m/s² (fitted to paper Fig. 6, ALG §12.2)
+    decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6, ALG §12.2)
+    gamma: 25                   # γ 25 s/m (ALG §8.3)
+
+  virtual_limits:               # paper §5.3, ALG §9
+    enabled: false              # paper §5.3 describes them; its experiments do not use them
+    lower: [0, 0, 0, -1.047]       # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6;
+    upper: [3.3, 2.15, 0.52, 1.047] #   ALG §9.6 defaults)
+    margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
+    band: [0.3, 0.3, 0.1, 0.3]              # w (ALG §10); z scaled to the stroke; theta by the band rule (ALG §9.4)
+    damping: [360, 360, 360, 36]            # c_lim (ALG §10)
+    gain_rate: 5                            # r_g 5 1/s (ALG §10)
+    braking_fraction: 0.8                   # a_b = 0.8 a- (ALG §10)
+    approach_speed: 0.1                     # v_j 0.1 m/s (ALG §10)
+    stiffness: 0                            # k_s 0 (ALG §10)
+    hold_bandwidth: 10                      # λ_x 10 1/s (ALG §10)
+    cancel_gated_force: false               # eq. 62 off (ALG §9)
+
+  pid:                          # paper eq. 10
+    kp: [50, 60, 15, 30]        # K_P 0.05 / 0.06 A per mm/s on x / y (paper §7.1); z, theta assumption
+    ki: 0                       # K_I 0 (paper §7.1)
+    kd: 0                       # K_D 0 (paper §7.1)
+    gravity_feedforward: true   # z holds its weight (not in the paper: z is not in its experiments)
+
+  computed_torque:              # paper eqs. 14-16
+    feedback_gain: [40, 40, 12, 24]   # K_fb 0.04 A per mm/s (paper §7.1); z, theta 0.8 K_P alike
+    beta_inertia: 0.9           # β_m 0.9 (paper §7.1)
+    beta_coriolis: 1            # no Coriolis terms on decoupled axes
+    beta_gravity: 1             # full gravity compensation on z
+    beta_friction: 0.9          # β_f 0.9 (paper §7.1)
+    model_lowpass_hz: 10        # f_ff 10 Hz (ALG §10, assumption: paper says "low-pass filtered")
+
+  model:                        # identified model (paper Table 1, ALG §2.8)
+    mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (ALG §11.1)
+    viscous: [369, 32, 300, 20] # x, y: Table 1; z, theta: the simulated plant's (assumption)
+    coulomb: [92, 71, 60, 6]    # x, y: Table 1; z, theta: the simulated plant's (assumption)
+    friction_alpha: 100         # α 100 s/m (ALG §10, eq. 16)
+    gravity: [0, 0, 9.81, 0]    # z points up and carries the weight (ALG §11.1)
+    payload_inertia: [1, 1, 1, 0.09]  # theta: payload at r_p = 0.3 m (ALG §11.1: J = 30 + m_p r_p²)
+    payload: 0                  # the model assumes no payload (paper's identification)
+
+  drive:                        # ALG §11.2
+    force_constant: [50, 50, 200, 5]   # K_f 50 N/A (ALG §11.2); z holds 263 kg at 12.9 A; theta N·m/A (assumption)
+    current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
+    current_rate_max: 0         # no rate limit
+
+  safety:                       # the safety monitor (docs/safety.md); thresholds are assumptions
+    enabled: true               # on: the device is never run unwatched
+    force_saturation: [450, 450, 450, 90]   # 90 % of input.force_max: the sensor's range
+    stale_frames_max: 5         # 10 ms of frames with the same time
+    missed_periods_max: 10      # a 20 ms gap
+    following_error_max: [0.3, 0.3, 0.2, 0.5]  # above the PID error of paper Fig. 7 (±0.2 m/s)
+    following_error_time: 0.5   # s
+    command_saturation_time: 1.0  # s at I_max
+    bound_tolerance: 0.03       # m beyond a virtual bound (ALG §9.5: device overshoot < 0.03 m)
+    overruns_per_second_max: 5  # a non-RT kernel misses a few
+    hands_off_enabled: true     # the device comes to rest when let go
+    hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (ALG §11.3: 0.3-0.5 N)
+    hands_off_time: 0.5         # s
+    stop_settle_time: 0.2       # s at rest before the current is removed (stop category 1)
+    force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
+    on_force_invalid: hold      # no valid force: the operator's intent is unknown
+    on_force_saturated: hold    # the force is not known beyond the range
+    on_position_invalid: stop   # no position: no feedback, remove power
+    on_encoder_jump: stop       # the position is not trustworthy
+    on_time_invalid: hold       # one bad timestamp: stop moving, keep control
+    on_stale_frame: stop        # the sensor path is dead
+    on_missed_periods: hold     # late frames: stop moving, keep control
+    on_following_error: stop    # the device does not do what is commanded
+    on_command_saturated: hold  # the drive cannot do what is asked
+    on_bound_violation: stop    # the device left the workspace
+    on_overrun: hold            # the computer is late: stop moving, keep control
+    on_force_stuck: hold        # the operator's intent is unknown
+
+simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
+  device:
+    period: 0.002               # the controller period (paper §6)
+    substeps: 20                # 0.1 ms integration step (ALG §11.3)
+    plant:
+      payload: 0                # m_p, 0 to 113 kg (paper §6)
+      command_delay: 1          # one period of computation delay (ALG §11.3, eq. 66)
+      x:
+        mass: 507                       # M (paper Table 1, identified; ALG §11.1)
+        drive_fraction: 0.7             # m_1 = 0.7 M (ALG §11.3)
+        viscous: 369                    # f_v (Table 1)
+        coulomb: 92                     # f_c (Table 1)
+        stiction_ratio: 1.3             # f_s = 1.3 f_c (ALG §11.3)
+        stribeck_velocity: 0.01         # v_str (ALG §11.3)
+        stick_velocity: 0.0001          # Karnopp band (ALG §11.3)
+        mode_frequency_hz: 8            # f_fl (ALG §11.3)
+        mode_damping_ratio: 0.04        # ζ (ALG §11.3)
+        force_constant: 50              # K_f (ALG §11.2)
+        current_max: 30                 # I_max (ALG §11.2)
+        current_time_constant: 0.0005   # τ_i (ALG §11.3, eq. 66)
+        gravity: 0                      # horizontal
+        payload_inertia: 1              # translation
+        initial_position: 1.65          # mid-stroke of 3.3 m (paper §6)
+      y:
+        mass: 356                       # M (Table 1 identified; measured 328)
+        drive_fraction: 0.7             # ALG §11.3
+        viscous: 32                     # f_v (Table 1)
+        coulomb: 71                     # f_c (Table 1; measured 51)
+        stiction_ratio: 1.3             # ALG §11.3
+        stribeck_velocity: 0.01         # ALG §11.3
+        stick_velocity: 0.0001          # ALG §11.3
+        mode_frequency_hz: 10           # f_fl (ALG §11.3)
+        mode_damping_ratio: 0.04        # ALG §11.3
+        force_constant: 50              # ALG §11.2
+        current_max: 30                 # ALG §11.2
+        current_time_constant: 0.0005   # ALG §11.3
+        gravity: 0                      # horizontal
+        payload_inertia: 1              # translation
+        initial_position: 1.075         # mid-stroke of 2.15 m (paper §6)
+      z:
+        mass: 150                       # M_Z placeholder (ALG §11.1)
+        drive_fraction: 0.7             # ALG §11.3
+        viscous: 300                    # assumption: ball-screw drive
+        coulomb: 60                     # assumption
+        stiction_ratio: 1.3             # ALG §11.3
+        stribeck_velocity: 0.01         # ALG §11.3
+        stick_velocity: 0.0001          # ALG §11.3
+        mode_frequency_hz: 12           # assumption: stiffer vertical column
+        mode_damping_ratio: 0.04        # ALG §11.3
+        force_constant: 200             # assumption: holds 263 kg at 12.9 A
+        current_max: 30                 # ALG §11.2
+        current_time_constant: 0.0005   # ALG §11.3
+        gravity: 9.81                   # vertical: carries M_Z + m_p (ALG §11.1)
+        payload_inertia: 1              # translation
+        initial_position: 0.26          # mid-stroke of 0.52 m (paper §6)
+      theta:
+        mass: 30                        # J_θ placeholder, kg·m² (ALG §11.1)
+        drive_fraction: 0.7             # ALG §11.3
+        viscous: 20                     # assumption, N·m·s/rad
+        coulomb: 6                      # assumption, N·m
+        stiction_ratio: 1.3             # ALG §11.3
+        stribeck_velocity: 0.02         # assumption, rad/s
+        stick_velocity: 0.0001          # ALG §11.3
+        mode_frequency_hz: 6            # assumption
+        mode_damping_ratio: 0.04        # ALG §11.3
+        force_constant: 5               # assumption, N·m/A
+        current_max: 30                 # ALG §11.2
+        current_time_constant: 0.0005   # ALG §11.3
+        gravity: 0                      # rotation about the vertical
+        payload_inertia: 0.09           # payload at r_p = 0.3 m (ALG §11.1)
+        initial_position: 0             # middle of ±60° (paper §6)
+    sensors:
+      x:
+        encoder_resolution: 1e-05       # 10 µm encoder (ALG §11.3)
+        force_noise: 0.3                # σ_n 0.3-0.5 N (ALG §11.3)
+        force_resolution: 0.05          # resolution (ALG §11.3)
+        force_bias: 0                   # tared sensor
+        force_drift_rate: 0             # no drift unless asked for
+        force_drift_noise: 0            # no drift unless asked for
+      y:
+        encoder_resolution: 1e-05       # ALG §11.3
+        force_noise: 0.3                # ALG §11.3
+        force_resolution: 0.05          # ALG §11.3
+        force_bias: 0                   # tared sensor
+        force_drift_rate: 0             # no drift unless asked for
+        force_drift_noise: 0            # no drift unless asked for
+      z:
+        encoder_resolution: 1e-05       # ALG §11.3
+        force_noise: 0.3                # ALG §11.3
+        force_resolution: 0.05          # ALG §11.3
+        force_bias: 0                   # tared sensor
+        force_drift_rate: 0             # no drift unless asked for
+        force_drift_noise: 0            # no drift unless asked for
+      theta:
+        encoder_resolution: 1e-05       # rad: assumption
+        force_noise: 0.03               # N·m: 0.1 m lever on 0.3 N (assumption)
+        force_resolution: 0.005         # N·m (assumption)
+        force_bias: 0                   # tared sensor
+        force_drift_rate: 0             # no drift unless asked for
+        force_drift_noise: 0            # no drift unless asked for
+  operators:                    # ALG §12
+    sine:
+      amplitude: [70, 0, 0, 0]  # 70 N on x (ALG §12.1)
+      frequency_hz: 0.4         # ALG §12.1
+      phase: 0                  # starts at zero force
+    back_and_forth:
+      amplitude: 40             # N (ALG §12.3)
+      frequency_hz: 0.25        # Hz (ALG §12.3)
+    rotating:
+      amplitude: 35             # N, 30-40 N (ALG §12.5)
+      period: 3                 # s, 2-4 s (ALG §12.5)
+      ramp_time: 0              # full force from the start
+      clockwise: false          # counter-clockwise seen from above
+    human:                      # subjects are drawn from these ranges (ALG §12.4)
+      stiffness_min: 300        # N/m; ALG §12.4 gives 300-800, above 500 the delayed hand loop
+      stiffness_max: 500        #   with m = 36 kg, c = 60 N·s/m is unstable (docs/simulator.md)
+      damping_min: 50           # N·s/m (ALG §12.4: 40-80)
+      damping_max: 80           # N·s/m (ALG §12.4)
+      delay_min: 0.12           # s (ALG §12.4: about 0.15 s)
+      delay_max: 0.16           # s (ALG §12.4)
+      noise_min: 0.3            # N, neuromotor noise (assumption)
+      noise_max: 1.0            # N (assumption)
+      speed_min: 0.02           # m/s along the maze (assumption)
+      speed_max: 0.04           # m/s (assumption)
+      noise_bandwidth_hz: 5     # Hz (assumption)
+      min_segment_time: 0.3     # s (assumption)
+      circle_radius: 0.25       # m (assumption: circles in mid air, paper §7.3)
+      circle_period: 4          # s per turn (ALG §12.5: 2-4 s)
+      circle_revolutions: 4     # turns per run (assumption)
+      circle_spin: 1            # s to spin up and down (assumption)
+      hold: 1                   # s at rest after a task (assumption)
+  excitation:                   # identification runs (ALG §2.7)
+    duration: 40                # s, the length of paper Fig. 2
+    fade: 2                     # s (ALG §2.7)
+    velocity_max: [0.6, 0.6, 0.3, 1.0]       # x, y 0.6 m/s (ALG §2.7); z, theta assumption
+    acceleration_max: [1.5, 1.5, 1.0, 2.0]   # x, y 1.5 m/s² (ALG §2.7); z, theta assumption
+    stroke_max: [1.0, 0.8, 0.2, 0.8]         # x 1.0, y 0.8 m (ALG §2.7); z, theta within the stroke
+    kv: [50, 50, 12.5, 30]      # A·s/m, x, y 50 (ALG §2.7); z, theta scaled to their drives
+    kx: [250, 250, 62.5, 150]   # A/m, x, y 250 (ALG §2.7); z, theta alike
+    phase_seed: 2012            # fixed pseudo-random phases (ALG §2.7)

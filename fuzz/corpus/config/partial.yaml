@@ -1,0 +1,2 @@
+controller:
+  period: 0.002
