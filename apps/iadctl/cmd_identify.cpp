@@ -25,6 +25,7 @@ struct Options {
   iad::Vec<4> config_force_constant{iad::Vec<4>::Zero()};
   double current_max{30.0};
   int fir_taps{251};
+  double command_lag{0.0};
   double cutoff_hz{10.0};
   double validation{0.0};
   bool json{false};
@@ -239,6 +240,7 @@ int run(Options o) {
     io.method = *method;
     io.current_max = o.current_max;
     io.fir_taps = o.fir_taps;
+    io.command_lag = o.command_lag;
     io.cutoff_hz = o.cutoff_hz;
     io.validation_fraction = o.validation;
     io.force_constant = force_constant_for(o, a).value_or(0.0);
@@ -284,6 +286,9 @@ const iadctl::Register reg{
       sub.add_option("--fir-taps", o->fir_taps, "length of the zero-phase FIR (odd)")
           ->capture_default_str();
       sub.add_option("--cutoff", o->cutoff_hz, "cut-off of the FIR [Hz]")->capture_default_str();
+      sub.add_option("--command-lag", o->command_lag,
+                     "the drive's current-loop lag [s] beyond the one-period delay (datasheet)")
+          ->capture_default_str();
       sub.add_option("--config", o->config,
                      "a config: its controller.drive.force_constant gives K_f per axis");
       sub.add_flag("--json", o->json, "print one JSON object keyed by axis name");
