@@ -50,6 +50,14 @@ iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, 
     return iad::unexpected(iad::ErrorCode::ParseError,
                            path + ": no force column (x_force, y_force, z_force or theta_force)");
   }
+  // the recording of a replay holds about 100 doubles per period: bound it (10 minutes)
+  const double seconds = static_cast<double>(t->rows()) * period;
+  if (seconds > 600.0) {
+    return iad::unexpected(iad::ErrorCode::ParseError,
+                           path + ": " + std::to_string(t->rows()) + " rows (" +
+                               std::to_string(static_cast<long long>(seconds)) +
+                               " s): longer than the 600 s a replay may last");
+  }
   std::vector<iad::Vec<4>> force(t->rows(), iad::Vec<4>::Zero());
   for (int i = 0; i < 4; ++i) {
     const std::string name =

@@ -483,6 +483,14 @@ Expected<Config> from_diagnostics(std::vector<ConfigDiagnostic> d, Config config
 Expected<std::string> slurp(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for reading");
+  // a config is a few kB; anything this large is not one (and would take long to parse)
+  constexpr std::uintmax_t kMaxBytes = 1u << 20;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxBytes) {
+    return unexpected(ErrorCode::ParseError, path.string() + ": " + std::to_string(size) +
+                                                 " bytes: larger than 1 MiB, not a config");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
