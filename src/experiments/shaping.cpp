@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace iad::experiments {
 
@@ -20,6 +21,8 @@ Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const Sha
   for (auto* v : {&s.time, &s.force, &s.velocity_desired, &s.acceleration_desired, &s.jerk}) {
     v->reserve(n);
   }
+  std::mt19937_64 rng(in.seed);
+  std::normal_distribution<double> noise(0.0, in.noise_sigma > 0.0 ? in.noise_sigma : 1.0);
   SensorFrame<4> frame;
   frame.has_velocity = true;
   double a_prev = 0.0;
@@ -28,6 +31,7 @@ Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const Sha
     frame.time = t;
     frame.force.setZero();
     frame.force[in.axis] = in.amplitude * std::sin(2.0 * std::numbers::pi * in.frequency * t);
+    if (in.noise_sigma > 0.0) frame.force[in.axis] += noise(rng);
     const CommandFrame<4> c = controller->step(frame);
     const double v = c.velocity_desired[in.axis];
     const double a = c.acceleration_desired[in.axis];

@@ -79,38 +79,35 @@ ControllerParams<4> shaping_params(const Context& ctx) {
   return p;
 }
 
-void add_series(io::LogTable& t, const ShapingSeries& s, std::size_t k, std::vector<double>& row,
-                std::size_t at) {
-  row[at] = s.velocity_desired[k];
-  row[at + 1] = s.acceleration_desired[k];
-  row[at + 2] = s.jerk[k];
-  (void)t;
+/// fig5/fig6's CSV: time, force, and v, a, j of the basic run and of the smooth one.
+io::LogTable shaping_table(const std::string& name, const ShapingSeries& basic,
+                           const std::string& smooth_name, const ShapingSeries& smooth) {
+  io::LogTable t(name,
+                 {"time", "force", "basic_velocity", "basic_acceleration", "basic_jerk",
+                  smooth_name + "_velocity", smooth_name + "_acceleration", smooth_name + "_jerk"});
+  for (std::size_t k = 0; k < basic.time.size(); ++k) {
+    const double row[] = {basic.time[k],
+                          basic.force[k],
+                          basic.velocity_desired[k],
+                          basic.acceleration_desired[k],
+                          basic.jerk[k],
+                          smooth.velocity_desired[k],
+                          smooth.acceleration_desired[k],
+                          smooth.jerk[k]};
+    t.add_row(row);
+  }
+  return t;
 }
 
 /// The jerk with force-sensor noise through the configured pre-processing: what a measured
 /// run adds to the noise-free figure.
-Expected<double> noisy_jerk(ControllerParams<4> p, const ShapingInput& in, double sigma,
+Expected<double> noisy_jerk(const ControllerParams<4>& p, ShapingInput in, double sigma,
                             unsigned seed) {
-  auto controller = Controller<4>::create(p);
-  if (!controller) return unexpected(controller.error());
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
-  SensorFrame<4> f;
-  f.has_velocity = true;
-  double a_prev = 0.0, jmax = 0.0;
-  const auto n = static_cast<int>(std::lround(in.seconds / p.period)) + 1;
-  for (int k = 0; k < n; ++k) {
-    f.time = k * p.period;
-    f.force.setZero();
-    f.force[in.axis] = in.amplitude * std::sin(2.0 * M_PI * in.frequency * f.time) + noise(rng);
-    const auto c = controller->step(f);
-    const double a = c.acceleration_desired[in.axis];
-    if (k > 0) jmax = std::max(jmax, std::fabs(a - a_prev) / p.period);
-    a_prev = a;
-    f.position = c.position_reference;
-    f.velocity = c.velocity_desired + p.period * c.acceleration_desired;
-  }
-  return jmax;
+  in.noise_sigma = sigma;
+  in.seed = seed;
+  auto run = run_shaping(p, in);
+  if (!run) return unexpected(run.error());
+  return run->jerk_max;
 }
 
 }  // namespace
@@ -138,17 +135,7 @@ Expected<Result> run_fig5(const Context& ctx) {
     if (!j) return unexpected(j.error());
     r.metrics.set("jerk_cubic_noisy", *j);
   }
-  io::LogTable t("fig5", {"time", "force", "basic_velocity", "basic_acceleration", "basic_jerk",
-                          "cubic_velocity", "cubic_acceleration", "cubic_jerk"});
-  std::vector<double> row(8);
-  for (std::size_t k = 0; k < runs[0].time.size(); ++k) {
-    row[0] = runs[0].time[k];
-    row[1] = runs[0].force[k];
-    add_series(t, runs[1], k, row, 2);
-    add_series(t, runs[2], k, row, 5);
-    t.add_row(row);
-  }
-  r.series.emplace_back("fig5", std::move(t));
+  r.series.emplace_back("fig5", shaping_table("fig5", runs[1], "cubic", runs[2]));
   r.comparisons.push_back(
       {"jerk_basic", "jerk, basic saturation", "m/s³", 270.0, 0.1,
        "the basic figure is θ a_×/T with θ the sub-sample phase of the "
@@ -192,17 +179,7 @@ Expected<Result> run_fig6(const Context& ctx) {
   r.metrics.set("accel", p.acceleration.accel[0]);
   r.metrics.set("decel", p.acceleration.decel[0]);
   r.metrics.set("gamma", p.acceleration.gamma[0]);
-  io::LogTable t("fig6", {"time", "force", "basic_velocity", "basic_acceleration", "basic_jerk",
-                          "smooth_velocity", "smooth_acceleration", "smooth_jerk"});
-  std::vector<double> row(8);
-  for (std::size_t k = 0; k < runs[0].time.size(); ++k) {
-    row[0] = runs[0].time[k];
-    row[1] = runs[0].force[k];
-    add_series(t, runs[1], k, row, 2);
-    add_series(t, runs[2], k, row, 5);
-    t.add_row(row);
-  }
-  r.series.emplace_back("fig6", std::move(t));
+  r.series.emplace_back("fig6", shaping_table("fig6", runs[1], "smooth", runs[2]));
   r.comparisons.push_back({"jerk_basic", "jerk, basic acceleration limit", "m/s³", 500.0, 0.1,
                            "the basic jump is (a⁻ − a⁺)/T; a⁺ and a⁻ are fitted to the paper's "
                            "plot (ALGORITHMS §12.2)"});

@@ -10,10 +10,12 @@
 namespace iad::experiments {
 
 struct ShapingInput {
-  int axis{0};             ///< the pushed axis
-  double amplitude{70.0};  ///< F [N] of f = F sin(2π f_0 t) (ALGORITHMS §12.1: 70 N)
-  double frequency{0.4};   ///< f_0 [Hz] (ALGORITHMS §12.1: 0.4 Hz)
-  double seconds{2.5};     ///< duration [s] (paper Fig. 5: 2.5 s)
+  int axis{0};              ///< the pushed axis
+  double amplitude{70.0};   ///< F [N] of f = F sin(2π f_0 t) (ALGORITHMS §12.1: 70 N)
+  double frequency{0.4};    ///< f_0 [Hz] (ALGORITHMS §12.1: 0.4 Hz)
+  double seconds{2.5};      ///< duration [s] (paper Fig. 5: 2.5 s)
+  double noise_sigma{0.0};  ///< white force-sensor noise added to the force [N]; 0: none
+  unsigned seed{1};         ///< seed of that noise
 };
 
 struct ShapingSeries {
