@@ -13,6 +13,7 @@
 #include "iad/ident/identify.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
+#include "iad/io/json.hpp"
 
 namespace {
 
@@ -49,58 +50,33 @@ std::optional<double> force_constant_for(const Options& o, const std::string& ax
   return std::nullopt;
 }
 
-// ---- a small JSON printer: numbers with 17 digits, non-finite as null
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
-class JsonObject {
- public:
-  explicit JsonObject(int indent) : indent_(indent) {}
-  void add(const std::string& key, const std::string& raw) {
-    body_ += (body_.empty() ? "" : ",\n") +
-             std::string(static_cast<std::size_t>(indent_ + 2), ' ') + "\"" + key + "\": " + raw;
-  }
-  void number(const std::string& key, double v) { add(key, json_number(v)); }
-  void string(const std::string& key, const std::string& v) { add(key, "\"" + v + "\""); }
-  void boolean(const std::string& key, bool v) { add(key, v ? "true" : "false"); }
-  std::string str() const {
-    return "{\n" + body_ + "\n" + std::string(static_cast<std::size_t>(indent_), ' ') + "}";
-  }
-
- private:
-  int indent_;
-  std::string body_;
-};
-
+// ---- one JSON object keyed by axis name (io::JsonTree nests the dotted keys)
 std::string to_json(const std::vector<AxisResult>& results) {
-  JsonObject root(0);
+  iad::io::JsonTree tree;
   for (const auto& r : results) {
     const auto& f = r.fit;
-    JsonObject a(2);
-    a.string("method", iad::ident::to_string(f.method));
-    a.number("inertia_A", f.inertia_A);
-    a.number("viscous_A", f.viscous_A);
-    a.number("coulomb_A", f.coulomb_A);
-    a.number("inertia_A_std", f.inertia_A_std);
-    a.number("viscous_A_std", f.viscous_A_std);
-    a.number("coulomb_A_std", f.coulomb_A_std);
-    if (f.mass) a.number("mass", *f.mass);
-    if (f.viscous) a.number("viscous", *f.viscous);
-    if (f.coulomb) a.number("coulomb", *f.coulomb);
-    a.number("condition_number", f.condition_number);
-    a.number("condition_number_raw", f.condition_number_raw);
-    a.boolean("ill_conditioned", f.ill_conditioned);
-    a.number("fit_percent", f.fit_percent);
-    a.number("fit_percent_validation", f.fit_percent_validation);
-    a.number("samples_used", f.samples_used);
-    a.boolean("excitation_ok", f.excitation.ok());
-    root.add(r.axis, a.str());
+    const std::string a = r.axis + ".";
+    tree.set(a + "method", std::string(iad::ident::to_string(f.method)));
+    tree.set(a + "inertia_A", f.inertia_A);
+    tree.set(a + "viscous_A", f.viscous_A);
+    tree.set(a + "coulomb_A", f.coulomb_A);
+    tree.set(a + "inertia_A_std", f.inertia_A_std);
+    tree.set(a + "viscous_A_std", f.viscous_A_std);
+    tree.set(a + "coulomb_A_std", f.coulomb_A_std);
+    if (f.mass) tree.set(a + "mass", *f.mass);
+    if (f.viscous) tree.set(a + "viscous", *f.viscous);
+    if (f.coulomb) tree.set(a + "coulomb", *f.coulomb);
+    tree.set(a + "condition_number", f.condition_number);
+    tree.set(a + "condition_number_raw", f.condition_number_raw);
+    tree.set(a + "ill_conditioned", f.ill_conditioned);
+    tree.set(a + "fit_percent", f.fit_percent);
+    tree.set(a + "fit_percent_validation", f.fit_percent_validation);
+    tree.set(a + "samples_used", static_cast<double>(f.samples_used));
+    tree.set(a + "excitation_ok", f.excitation.ok());
   }
-  return root.str();
+  std::string out = tree.dump();
+  if (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
 }
 
 // ---- the table of the paper's Table 1, one row per axis
