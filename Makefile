@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 IADCTL := $(BUILD)/apps/iadctl/iadctl
 
-.PHONY: all deps configure build test demo bench fuzz test-sanitize format format-check clean
+.PHONY: all deps configure build test demo bench sanitize-build fuzz test-sanitize format format-check clean
 
 all: build
 
@@ -33,30 +33,30 @@ bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done
 	@/usr/bin/python3 benchmarks/ident/peers.py $(BUILD)/benchmarks/ident/ident_benchmark
 
-# libFuzzer targets (clang 14), each run for FUZZ_SECONDS on its committed seed corpus
-FUZZ_SECONDS ?= 60
-FUZZ_BUILD ?= build-fuzz
-fuzz:
+# The sanitizer build: clang 14 with AddressSanitizer and UndefinedBehaviorSanitizer at -O1
+# with line tables; the libFuzzer targets live in the same build, so `make fuzz` reuses it.
+SANITIZE_BUILD ?= build-sanitize
+sanitize-build:
 	@IAD_DEPS=fuzz scripts/install-deps
-	@CXX=clang++-14 cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIAD_FUZZ=ON \
-	  -DIAD_SANITIZE=address,undefined -DIAD_BUILD_TESTS=OFF -DIAD_BUILD_BENCHMARKS=OFF \
-	  -DIAD_BUILD_APPS=OFF -DIAD_PARTS="core;ident;sim;io" > /dev/null
-	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_controller_step fuzz_config_loader fuzz_csv_reader
-	@for t in controller_step:controller config_loader:config csv_reader:csv; do \
-	  name=$${t%%:*}; corpus=$${t##*:}; mkdir -p $(FUZZ_BUILD)/corpus/$$corpus; \
-	  echo "== fuzz_$$name ($(FUZZ_SECONDS) s)"; \
-	  $(FUZZ_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=10 -print_final_stats=1 \
-	    $(FUZZ_BUILD)/corpus/$$corpus fuzz/corpus/$$corpus 2>&1 | grep -E "stat::number_of_executed_units|ERROR|SUMMARY|Done" ; \
-	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
-	done
+	@CXX=clang++-14 cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DIAD_SANITIZE=address,undefined \
+	  -DIAD_FUZZ=ON -DIAD_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 
 # the tests under AddressSanitizer and UndefinedBehaviorSanitizer
-SANITIZE_BUILD ?= build-sanitize
-test-sanitize: deps
-	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DIAD_SANITIZE=address,undefined \
-	  -DIAD_BUILD_BENCHMARKS=OFF -DPython3_EXECUTABLE=/usr/bin/python3 > /dev/null
-	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+test-sanitize: sanitize-build
 	@ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j$(JOBS)
+
+# libFuzzer targets, each run for FUZZ_SECONDS on its committed seed corpus
+FUZZ_SECONDS ?= 60
+fuzz: sanitize-build
+	@for t in controller_step:controller config_loader:config csv_reader:csv; do \
+	  name=$${t%%:*}; corpus=$${t##*:}; mkdir -p $(SANITIZE_BUILD)/corpus/$$corpus; \
+	  echo "== fuzz_$$name ($(FUZZ_SECONDS) s)"; \
+	  $(SANITIZE_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=10 -print_final_stats=1 \
+	    $(SANITIZE_BUILD)/corpus/$$corpus fuzz/corpus/$$corpus 2>&1 | grep -E "stat::number_of_executed_units|ERROR|SUMMARY|Done" ; \
+	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
+	done
 
 format:
 	@find include src apps tests benchmarks -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i

@@ -1,7 +1,5 @@
-# libFuzzer targets (clang only): configure with
-#   CXX=clang++-14 cmake -S . -B build-fuzz -DIAD_FUZZ=ON -DIAD_BUILD_TESTS=OFF \
-#     -DIAD_BUILD_BENCHMARKS=OFF -DIAD_BUILD_APPS=OFF
-# or run `make fuzz` (FUZZ_SECONDS per target, default 60).
+# libFuzzer targets (clang only), built in the sanitizer build (`make sanitize-build`, the
+# Makefile has its flags); `make fuzz` runs each for FUZZ_SECONDS (default 60).
 foreach(t controller_step config_loader csv_reader)
   add_executable(fuzz_${t} ${t}_fuzzer.cpp)
   target_link_libraries(fuzz_${t} PRIVATE iad::io iad_options)
