@@ -89,6 +89,8 @@ controller:
     missed_periods_max: 10      # a 20 ms gap
     following_error_max: [0.3, 0.3, 0.2, 0.5]  # above the PID error of paper Fig. 7 (±0.2 m/s)
     following_error_time: 0.5   # s
+    standstill_velocity: 0.005  # m/s: |v_d| at or below is a commanded standstill
+    standstill_window: [0, 0, 0.02, 0]  # m: z must not sink or rise by itself (payload change)
     command_saturation_time: 1.0  # s at I_max
     bound_tolerance: 0.03       # m beyond a virtual bound (ALG §9.5: device overshoot < 0.03 m)
     overruns_per_second_max: 5  # a non-RT kernel misses a few
@@ -97,6 +99,8 @@ controller:
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s at rest before the current is removed (stop category 1)
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
+    brake: [false, false, true, false]  # z has a holding brake; the others stop free
+    brake_engage_time: 0.05     # s from the brake command to zero current (plant: 0.03 s)
     on_force_invalid: hold      # no valid force: the operator's intent is unknown
     on_force_saturated: hold    # the force is not known beyond the range
     on_position_invalid: stop   # no position: no feedback, remove power
@@ -109,6 +113,7 @@ controller:
     on_bound_violation: stop    # the device left the workspace
     on_overrun: hold            # the computer is late: stop moving, keep control
     on_force_stuck: hold        # the operator's intent is unknown
+    on_standstill: stop         # a vertical axis that cannot hold its load: brake
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   device:
@@ -133,6 +138,8 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         gravity: 0                      # horizontal
         payload_inertia: 1              # translation
         initial_position: 1.65          # mid-stroke of 3.3 m (paper §6)
+        brake_force: 0                  # no brake: a horizontal axis stops free
+        brake_delay: 0.03               # unused without a brake
       y:
         mass: 356                       # M (Table 1 identified; measured 328)
         drive_fraction: 0.7             # ALG §11.3
@@ -149,6 +156,8 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         gravity: 0                      # horizontal
         payload_inertia: 1              # translation
         initial_position: 1.075         # mid-stroke of 2.15 m (paper §6)
+        brake_force: 0                  # no brake: a horizontal axis stops free
+        brake_delay: 0.03               # unused without a brake
       z:
         mass: 150                       # M_Z placeholder (ALG §11.1)
         drive_fraction: 0.7             # ALG §11.3
@@ -165,6 +174,8 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         gravity: 9.81                   # vertical: carries M_Z + m_p (ALG §11.1)
         payload_inertia: 1              # translation
         initial_position: 0.26          # mid-stroke of 0.52 m (paper §6)
+        brake_force: 4000               # assumption: 1.5 times the weight at full payload
+        brake_delay: 0.03               # assumption: a spring-applied brake
       theta:
         mass: 30                        # J_θ placeholder, kg·m² (ALG §11.1)
         drive_fraction: 0.7             # ALG §11.3
@@ -181,6 +192,8 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         gravity: 0                      # rotation about the vertical
         payload_inertia: 0.09           # payload at r_p = 0.3 m (ALG §11.1)
         initial_position: 0             # middle of ±60° (paper §6)
+        brake_force: 0                  # no brake: a horizontal axis stops free
+        brake_delay: 0.03               # unused without a brake
     sensors:
       x:
         encoder_resolution: 1e-05       # 10 µm encoder (ALG §11.3)

@@ -125,6 +125,7 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
     velocity_filter_gain_[i] =
         fc_hz > 0.0 ? -std::expm1(-2.0 * std::numbers::pi * fc_hz * p.period) : 1.0;
   }
+  standstill_decay_ = std::exp(-p.period / p.safety.following_error_time);
 }
 
 template <int N>
@@ -147,7 +148,14 @@ Controller<N>::Controller(const Controller& other)
       velocity_filter_gain_(other.velocity_filter_gain_),
       last_(other.last_),
       following_error_(other.following_error_),
-      command_saturated_(other.command_saturated_) {}
+      command_saturated_(other.command_saturated_),
+      standstill_moved_(other.standstill_moved_),
+      standstill_travel_(other.standstill_travel_),
+      standstill_decay_(other.standstill_decay_),
+      runaway_(other.runaway_),
+      last_force_(other.last_force_),
+      rest_time_(other.rest_time_),
+      brake_time_(other.brake_time_) {}
 
 template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params) {
@@ -230,7 +238,47 @@ void Controller<N>::enable(const SensorFrame<N>& frame) noexcept {
   command_.reset();
   last_ = CommandFrame<N>{};
   last_.position_reference = position_;
+  rest_time_.setZero();
+  brake_time_.setZero();
+  standstill_travel_.setZero();
+  following_error_ = standstill_moved_ = runaway_ = AxisMask{};
   enabled_ = true;
+}
+
+template <int N>
+void Controller<N>::apply_brakes(CommandFrame<N>& out, SafetyMode mode, double dt) noexcept {
+  const SafetyParams<N>& sp = params_.safety;
+  const bool latched =
+      mode == SafetyMode::Holding || mode == SafetyMode::Stopping || mode == SafetyMode::Stopped;
+  const bool stopped = mode == SafetyMode::Stopped;
+  const Vec<N>& vs = admittance_.velocity();
+  constexpr double eps = 1e-9;  // the timers add up periods
+  bool have_gravity = false;
+  Vec<N> g;
+  if (!latched) runaway_ = AxisMask{};
+  for (int i = 0; i < N; ++i) {
+    const bool at_rest = latched && vs[i] == 0.0;
+    // an axis that moves by itself (standstill or following error) is braked at once
+    if (at_rest && (standstill_moved_.test(i) || following_error_.test(i))) runaway_.set(i);
+    const bool brake =
+        sp.brake[i] && at_rest && (rest_time_[i] >= sp.stop_settle_time - eps || runaway_.test(i));
+    const bool brake_holds = brake && brake_time_[i] >= sp.brake_engage_time - eps;
+    rest_time_[i] = at_rest ? rest_time_[i] + dt : 0.0;
+    brake_time_[i] = brake ? brake_time_[i] + dt : 0.0;
+    if (brake) out.brake.set(i);
+    if (!stopped) continue;
+    if (sp.brake[i]) {
+      if (brake_holds) out.current[i] = 0.0;
+      continue;
+    }
+    // an axis without a brake that carries a weight (model gravity) keeps holding it at
+    // v_d = 0: removing its current would drop the load
+    if (!have_gravity) {
+      g = model_->gravity(position_);
+      have_gravity = true;
+    }
+    if (g[i] == 0.0) out.current[i] = 0.0;
+  }
 }
 
 template <int N>
@@ -240,17 +288,14 @@ CommandFrame<N> Controller<N>::held(Cause cause) noexcept {
   obs.time_valid = cause != Cause::TimeNotFinite;
   obs.time_advancing = false;
   obs.following_error = following_error_;
+  obs.standstill_moved = standstill_moved_;
   obs.command_saturated = command_saturated_;
   const bool at_rest = (admittance_.velocity().array() == 0.0).all();
   const SafetyReport safety = safety_.observe(obs, at_rest);
   CommandFrame<N> out = last_;
   out.safety = safety;
-  if (safety.mode == SafetyMode::Stopped) {
-    const Vec<N> g = model_->gravity(position_);
-    for (int i = 0; i < N; ++i) {
-      if (g[i] == 0.0) out.current[i] = 0.0;
-    }
-  }
+  out.brake = AxisMask{};
+  apply_brakes(out, safety.mode, params_.period);  // a held frame is a period of the caller's
   out.frame_cause = cause;
   for (int i = 0; i < N; ++i) {
     out.axes[i] = AxisReport{};
@@ -286,6 +331,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   SafetyObservation<N> obs;
   obs.missed_periods = missed_periods;
   obs.following_error = following_error_;
+  obs.standstill_moved = standstill_moved_;
   obs.command_saturated = command_saturated_;
   const SafetyParams<N>& sp = params_.safety;
   bool hands_off = true;
@@ -408,16 +454,8 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, velocity_);
   ctl.current -= vl.force_cancel.cwiseQuotient(params_.drive.force_constant);
 
-  // command limits; a stopped device gets no current (stop category 1)
-  auto cmd = command_.step(ctl.current);
-  if (safety.mode == SafetyMode::Stopped) {
-    // an axis that carries a weight (model gravity) keeps holding it at v_d = 0: without a
-    // brake, removing its current would drop the load (stop category 2 on that axis)
-    const Vec<N> g = model_->gravity(x);
-    for (int i = 0; i < N; ++i) {
-      if (g[i] == 0.0) cmd.current[i] = 0.0;
-    }
-  }
+  // command limits
+  const auto cmd = command_.step(ctl.current);
 
   // per-axis report
   for (int i = 0; i < N; ++i) {
@@ -440,17 +478,34 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 
   // for the monitor's timed detectors, next period
   following_error_ = {};
+  standstill_moved_ = {};
   command_saturated_ = {};
+  const double decay = standstill_decay_;
   for (int i = 0; i < N; ++i) {
-    if (std::isfinite(vhat[i]) &&
-        std::fabs(vd_now.velocity[i] - vhat[i]) > sp.following_error_max[i]) {
+    const double vd = vd_now.velocity[i];
+    if (std::isfinite(vhat[i]) && std::fabs(vhat[i] - vd) > sp.following_error_max[i]) {
       following_error_.set(i);
+    }
+    // standstill monitoring: the travel e since |v_d| fell to the standstill velocity (exact
+    // for a velocity error constant over the period; a leak against creep)
+    if (sp.standstill_window[i] > 0.0 && std::isfinite(vhat[i]) &&
+        std::fabs(vd) <= sp.standstill_velocity[i]) {
+      standstill_travel_[i] =
+          decay * standstill_travel_[i] + (1.0 - decay) * sp.following_error_time * (vhat[i] - vd);
+      if (std::fabs(standstill_travel_[i]) > sp.standstill_window[i]) {
+        standstill_moved_.set(i);
+        standstill_travel_[i] = 0.0;  // re-armed where the axis is now
+      }
+    } else {
+      standstill_travel_[i] = 0.0;
     }
     if (std::fabs(cmd.current[i]) >= params_.drive.current_max[i]) command_saturated_.set(i);
   }
 
   out.safety = safety;
   out.current = cmd.current;
+  // brakes, and a stopped device's current removed (stop category 1)
+  apply_brakes(out, safety.mode, t);
   out.velocity_desired = vd_now.velocity;
   out.acceleration_desired = ad;
   out.position_reference = limits_.reference();

@@ -11,6 +11,8 @@ void SafetyParams<N>::validate(Validator& v) const {
           "must be >= 1 (got " + std::to_string(missed_periods_max) + ")");
   v.positive("following_error_max", following_error_max);
   v.positive("following_error_time", following_error_time);
+  v.non_negative("standstill_velocity", standstill_velocity);
+  v.non_negative("standstill_window", standstill_window);
   v.positive("command_saturation_time", command_saturation_time);
   v.non_negative("bound_tolerance", bound_tolerance);
   v.check(overruns_per_second_max >= 0, "overruns_per_second_max",
@@ -19,6 +21,7 @@ void SafetyParams<N>::validate(Validator& v) const {
   v.positive("hands_off_time", hands_off_time);
   v.non_negative("force_stuck_time", force_stuck_time);
   v.non_negative("stop_settle_time", stop_settle_time);
+  v.in_range("brake_engage_time", brake_engage_time, 0.0, 1.0);
 }
 
 template <int N>
@@ -48,6 +51,8 @@ Reaction SafetyParams<N>::reaction(Fault f) const noexcept {
       return on_overrun;
     case Fault::ForceStuck:
       return on_force_stuck;
+    case Fault::Standstill:
+      return on_standstill;
   }
   return Reaction::Stop;
 }
@@ -91,6 +96,7 @@ SafetyReport SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, bool at_
   if (obs.missed_periods > params_.missed_periods_max) now.add(Fault::MissedPeriods);
   following_time_ = obs.following_error.any() ? following_time_ + t : 0.0;
   if (following_time_ > params_.following_error_time) now.add(Fault::FollowingError);
+  if (obs.standstill_moved.any()) now.add(Fault::Standstill);
   saturated_time_ = obs.command_saturated.any() ? saturated_time_ + t : 0.0;
   if (saturated_time_ > params_.command_saturation_time) now.add(Fault::CommandSaturated);
   if (obs.bound_violation.any()) now.add(Fault::BoundViolation);

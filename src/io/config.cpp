@@ -199,6 +199,34 @@ class Reader {
     }
   }
 
+  template <std::size_t N>
+  void field(const Key& k, std::array<bool, N>& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    const auto read_bool = [&](const YAML::Node& e, const std::string& at, bool& b) {
+      if (!e.IsScalar() || !YAML::convert<bool>::decode(e, b)) {
+        error(mark_of(e), at, "expected true or false" + got(e));
+      }
+    };
+    if (n.IsScalar()) {
+      bool b = false;
+      read_bool(n, path, b);
+      out.fill(b);
+      return;
+    }
+    if (!n.IsSequence() || n.size() != N) {
+      error(mark_of(n), path,
+            "expected true, false or a list of " + std::to_string(N) + " (x, y, z, theta)" +
+                (n.IsSequence() ? " (got " + std::to_string(n.size()) + " values)" : got(n)));
+      return;
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+      read_bool(n[i], Validator::indexed(path, static_cast<int>(i)), out[i]);
+    }
+  }
+
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E& out) {
@@ -348,6 +376,13 @@ class Writer {
       e_ << shortest(v[i]);
     e_ << YAML::EndSeq;
   }
+  template <std::size_t N>
+  void field(const Key& k, const std::array<bool, N>& v) {
+    e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (bool b : v)
+      e_ << b;
+    e_ << YAML::EndSeq;
+  }
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E v) { e_ << YAML::Key << k.name << YAML::Value << enum_name(v); }
@@ -392,6 +427,13 @@ class Reference {
       d += "]";
     }
     row(k, "per axis", d);
+  }
+  template <std::size_t N>
+  void field(const Key& k, const std::array<bool, N>& v) {
+    std::string d = "[";
+    for (std::size_t i = 0; i < N; ++i)
+      d += std::string(i ? ", " : "") + (v[i] ? "true" : "false");
+    row(k, "per axis, boolean", d + "]");
   }
   template <class E>
   requires std::is_enum_v<E>

@@ -152,6 +152,13 @@ void visit_controller(V& v, P& p) {
     v.field({"following_error_max", "m/s", "> 0", "bound on |v_d - v̂|"}, s.following_error_max);
     v.field({"following_error_time", "s", "> 0", "how long the bound may be exceeded"},
             s.following_error_time);
+    v.field({"standstill_velocity", "m/s", ">= 0",
+             "|v_d| at or below: the axis is commanded to stand still"},
+            s.standstill_velocity);
+    v.field({"standstill_window", "m", ">= 0; 0: off",
+             "how far an axis at standstill may move (v̂ - v_d integrated, leak "
+             "following_error_time)"},
+            s.standstill_window);
     v.field({"command_saturation_time", "s", "> 0", "how long a current may stay at its clamp"},
             s.command_saturation_time);
     v.field({"bound_tolerance", "m", ">= 0", "how far the device may be beyond a virtual bound"},
@@ -166,6 +173,12 @@ void visit_controller(V& v, P& p) {
             s.hands_off_time);
     v.field({"stop_settle_time", "s", ">= 0", "after a stop ramp, before the current is removed"},
             s.stop_settle_time);
+    v.field({"brake", "", "true, false",
+             "the axis has a holding brake: commanded once at rest in a latched mode"},
+            s.brake);
+    v.field({"brake_engage_time", "s", "[0, 1]",
+             "from the brake command to zero current on a stopped axis"},
+            s.brake_engage_time);
     v.field({"force_stuck_time", "s", ">= 0; 0: off",
              "identical force readings while pushed for this long: the sensor is stuck"},
             s.force_stuck_time);
@@ -189,6 +202,8 @@ void visit_controller(V& v, P& p) {
     v.field({"on_overrun", "", "warn, hold, stop", "loop overruns"}, s.on_overrun);
     v.field({"on_force_stuck", "", "warn, hold, stop", "the force reading does not change"},
             s.on_force_stuck);
+    v.field({"on_standstill", "", "warn, hold, stop", "an axis at standstill moves by itself"},
+            s.on_standstill);
   });
 }
 
@@ -215,6 +230,9 @@ void visit_axis_plant(V& v, sim::AxisPlantParams& a) {
   v.field({"payload_inertia", "1 or m²", "[0, 100]", "inertia per kg of payload"},
           a.payload_inertia);
   v.field({"initial_position", "m", "finite", "where the axis starts"}, a.initial_position);
+  v.field({"brake_force", "N", "[0, 1e5]; 0: none", "holding force of the brake (drive side)"},
+          a.brake_force);
+  v.field({"brake_delay", "s", "[0, 1]", "engage and release time of the brake"}, a.brake_delay);
 }
 
 template <class V>

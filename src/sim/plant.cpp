@@ -28,6 +28,8 @@ void AxisPlantParams::validate(Validator& v) const {
   v.in_range("gravity", gravity, 0.0, 20.0);
   v.in_range("payload_inertia", payload_inertia, 0.0, 100.0);
   v.finite("initial_position", initial_position);
+  v.in_range("brake_force", brake_force, 0.0, 1e5);
+  v.in_range("brake_delay", brake_delay, 0.0, 1.0);
 }
 
 AxisPlantParams default_axis_plant(int axis) noexcept {
@@ -46,6 +48,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.mode_frequency_hz = 12.0;
       p.force_constant = 200.0;
       p.gravity = 9.81;
+      p.brake_force = 4000.0;  // 1.5 times the weight at full payload, (150 + 113) g
       break;
     case 3:  // theta: placeholder J = 30 kg m^2 + m_p r_p^2, r_p = 0.3 m
       p.mass = 30.0;
@@ -113,6 +116,18 @@ void AxisPlant::set_payload(double payload) noexcept {
   inv_m2_ = 1.0 / m2_;
 }
 
+void AxisPlant::command_brake(bool engage) noexcept {
+  if (params_.brake_force <= 0.0) return;
+  if (engage != brake_commanded_) brake_timer_ = 0.0;
+  brake_commanded_ = engage;
+}
+
+void AxisPlant::advance_brake(int substeps) noexcept {
+  if (brake_commanded_ == state_.brake_engaged) return;
+  brake_timer_ += h_ * substeps;
+  if (brake_timer_ >= params_.brake_delay - 1e-12) state_.brake_engaged = brake_commanded_;
+}
+
 double AxisPlant::friction(double v) const noexcept {
   if (v == 0.0) return 0.0;
   const double fc = params_.coulomb;
@@ -144,7 +159,7 @@ double AxisPlant::hold_current() const noexcept {
 struct AxisPlant::Kernel {
   double x1, v1, x2, v2, i;
   bool stuck;
-  double iref, fh, h, kf, vstick, w1, w2, k, d, fs, inv_m1, inv_m2, decay;
+  double iref, fh, h, kf, vstick, w1, w2, k, d, fs, fb, inv_m1, inv_m2, decay;
   const AxisPlant* plant;
 
   Kernel(const AxisPlant& p, double current_reference, double operator_force) noexcept
@@ -160,6 +175,7 @@ struct AxisPlant::Kernel {
         k(p.k_),
         d(p.d_),
         fs(p.fs_),
+        fb(p.state_.brake_engaged ? p.params_.brake_force : 0.0),
         inv_m1(p.inv_m1_),
         inv_m2(p.inv_m2_),
         decay(p.current_decay_),
@@ -171,6 +187,7 @@ struct AxisPlant::Kernel {
     const double g = p.params_.gravity;
     w1 = p.m1_ * g;
     w2 = ((1.0 - p.params_.drive_fraction) * p.params_.mass + p.payload_) * g;
+    fs += fb;  // an engaged brake raises the breakaway force
   }
 
   void substep() noexcept {
@@ -189,7 +206,7 @@ struct AxisPlant::Kernel {
         stuck = false;
       }
     } else {
-      v1n = v1 + h * (fa - plant->friction(v1)) * inv_m1;
+      v1n = v1 + h * (fa - plant->friction(v1) - (v1 > 0.0 ? fb : -fb)) * inv_m1;
       stuck = false;
       // a sign change within the substep under a force below breakaway is a stick event
       if (v1n * v1 < 0.0 && std::fabs(fa) <= fs) {
@@ -222,6 +239,7 @@ struct AxisPlant::Kernel {
 };
 
 void AxisPlant::advance(double current_reference, double operator_force, int substeps) noexcept {
+  advance_brake(substeps);
   Kernel kernel(*this, current_reference, operator_force);
   for (int n = 0; n < substeps; ++n)
     kernel.substep();
@@ -233,6 +251,8 @@ void AxisPlant::advance_axes(std::array<AxisPlant, 4>& axes,
                              const std::array<double, 4>& operator_force, int substeps) noexcept {
   // the axes are independent: interleaving their substeps gives the same numbers as four
   // advance() calls, with four dependency chains in flight instead of one
+  for (auto& a : axes)
+    a.advance_brake(substeps);
   Kernel k0(axes[0], current_reference[0], operator_force[0]);
   Kernel k1(axes[1], current_reference[1], operator_force[1]);
   Kernel k2(axes[2], current_reference[2], operator_force[2]);

@@ -355,7 +355,8 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
                                     a.structure_position,
                                     a.structure_velocity,
                                     a.current,
-                                    st.operator_force[i]};
+                                    st.operator_force[i],
+                                    a.brake_engaged ? 1.0 : 0.0};
       const std::size_t base = 1 + static_cast<std::size_t>(i) * kCols;
       for (std::size_t c = 0; c < kCols; ++c)
         rec.columns[base + c][k] = values[c];

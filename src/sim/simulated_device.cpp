@@ -127,6 +127,7 @@ void SimulatedDevice::write(const CommandFrame<4>& command) noexcept {
   for (int i = 0; i < 4; ++i) {
     const double u = command.current[i];
     written_[i] = std::isfinite(u) ? u : 0.0;
+    axes_[static_cast<std::size_t>(i)].command_brake(command.brake.test(i));
   }
 }
 

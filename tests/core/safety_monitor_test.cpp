@@ -219,3 +219,103 @@ TEST(SafetyMonitor, RejectsBadParams) {
   s.following_error_time = 0.0;
   EXPECT_FALSE(iad::SafetyMonitor<4>::create(s, 0.002));
 }
+
+namespace {
+
+/// z carries a weight (model gravity) and has a holding brake.
+iad::ControllerParams<4> braked_z() {
+  auto p = params();
+  p.model.gravity = Vec<4>(0, 0, 9.81, 0);
+  p.safety.brake = {false, false, true, false};
+  p.safety.standstill_window = Vec<4>(0, 0, 0.02, 0);
+  return p;
+}
+
+}  // namespace
+
+TEST(SafetyMonitor, StandstillStopsAnAxisThatMovesByItselfAndBrakesItAtOnce) {
+  Rig r(braked_z());
+  for (int i = 0; i < 200; ++i)
+    r.step(80.0);  // x moves, z stands still
+  ASSERT_GT(r.last.velocity_desired[0], 0.1);
+  ASSERT_TRUE(r.last.safety.latched.empty());
+  // z sinks at 0.4 m/s while commanded to stand still
+  int k = 0;
+  while (!r.last.safety.latched.has(Fault::Standstill) && k < 500) {
+    r.f.time = r.k++ * 0.002;
+    r.f.force = Vec<4>(80, 0, 0, 0);
+    r.f.position[0] = r.last.position_reference[0];
+    r.f.velocity[0] = r.last.velocity_desired[0];
+    r.f.velocity[2] = -0.4;
+    r.f.position[2] -= 0.4 * 0.002;
+    r.last = r.c.step(r.f);
+    ++k;
+  }
+  ASSERT_TRUE(r.last.safety.latched.has(Fault::Standstill));
+  // e = 0.4 τ (1 - e^{-t/τ}) reaches 0.02 m at t = 0.051 s (τ = 0.5 s); one period late
+  EXPECT_NEAR(k * 0.002, -0.5 * std::log(1.0 - 0.02 / (0.4 * 0.5)) + 0.002, 0.0041);
+  EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopping);
+  const auto next = r.step(0.0);
+  EXPECT_TRUE(next.brake.test(2)) << "z moved by itself: braked at once";
+  EXPECT_FALSE(next.brake.test(0)) << "x has no brake";
+}
+
+TEST(SafetyMonitor, AStopBrakesAWeightCarryingAxisBeforeItsCurrentIsRemoved) {
+  for (bool has_brake : {true, false}) {
+    auto p = braked_z();
+    p.safety.brake[2] = has_brake;
+    Rig r(p);
+    for (int i = 0; i < 300; ++i)
+      r.step(80.0);
+    r.f.position[1] += 0.5;  // y jumps: a stop
+    r.f.time = r.k++ * 0.002;
+    r.last = r.c.step(r.f);
+    ASSERT_EQ(r.last.safety.mode, SafetyMode::Stopping);
+    const double hold = 150.0 * 9.81 / p.drive.force_constant[2];
+    int periods_braked = -1;
+    for (int i = 0; i < 2000; ++i) {
+      const auto out = r.step(80.0);
+      if (out.brake.test(2) && periods_braked < 0) periods_braked = 0;
+      if (periods_braked >= 0) ++periods_braked;
+      if (out.safety.mode != SafetyMode::Stopped) continue;
+      EXPECT_EQ(out.current[0], 0.0);
+      EXPECT_EQ(out.current[1], 0.0);
+      if (!has_brake) {
+        EXPECT_NEAR(out.current[2], hold, 1e-6) << "no brake: z keeps holding its weight";
+      } else if (periods_braked * 0.002 <= p.safety.brake_engage_time) {
+        EXPECT_NEAR(out.current[2], hold, 1e-6) << "the drive holds until the brake does";
+      } else {
+        EXPECT_EQ(out.current[2], 0.0) << "braked: z's current removed";
+      }
+    }
+    EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopped);
+    EXPECT_EQ(r.last.brake.test(2), has_brake);
+    EXPECT_FALSE(r.last.brake.test(0));
+    if (has_brake) {
+      EXPECT_GT(periods_braked * 0.002, p.safety.brake_engage_time);
+    }
+    ASSERT_TRUE(r.c.reset_faults());
+    const auto resumed = r.step(0.0);
+    EXPECT_FALSE(resumed.brake.test(2)) << "released when the fault is reset";
+    EXPECT_NEAR(resumed.current[2], hold, 1e-6);
+  }
+}
+
+TEST(SafetyMonitor, AHoldBrakesTheAxisButKeepsItsCurrent) {
+  auto p = braked_z();
+  p.safety.on_encoder_jump = iad::Reaction::Hold;
+  Rig r(p);
+  r.step(0.0);
+  r.f.position[1] += 0.5;
+  r.f.time = r.k++ * 0.002;
+  r.last = r.c.step(r.f);
+  ASSERT_EQ(r.last.safety.mode, SafetyMode::Holding);
+  bool braked = false;
+  for (int i = 0; i < 500; ++i) {
+    const auto out = r.step(0.0);
+    braked = braked || out.brake.test(2);
+    EXPECT_GT(out.current[2], 0.0);
+  }
+  EXPECT_TRUE(braked);
+  EXPECT_TRUE(r.last.brake.test(2));
+}

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -78,6 +79,23 @@ TEST(Config, ScalarBroadcastsAndListGivesPerAxis) {
   auto c = iad::io::parse_config(text, "t.yaml");
   ASSERT_TRUE(c) << c.error().message;
   EXPECT_EQ(c->controller.admittance.mass, iad::Vec<4>::Constant(40.0));
+}
+
+TEST(Config, PerAxisBooleansTakeOneValueOrAListOfFour) {
+  const std::string shipped = "brake: [false, false, true, false]";
+  auto c = iad::io::parse_config(replace(read_file(kConfig), shipped, "brake: true"), "t.yaml");
+  ASSERT_TRUE(c) << c.error().message;
+  EXPECT_EQ(c->controller.safety.brake, (std::array<bool, 4>{true, true, true, true}));
+  c = iad::io::parse_config(read_file(kConfig), "t.yaml");
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->controller.safety.brake, (std::array<bool, 4>{false, false, true, false}));
+  auto d = iad::io::check_config_text(
+      replace(read_file(kConfig), shipped, "brake: [false, true, false]"), "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.brake", "list of 4 (x, y, z, theta) (got 3"));
+  d = iad::io::check_config_text(
+      replace(read_file(kConfig), shipped, "brake: [false, false, yes please, false]"), "b.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.brake[2]", "expected true or false"));
+  EXPECT_EQ(d.size(), 1u);
 }
 
 TEST(Config, UnknownMissingMistypedAndOutOfRangeKeysAreAllReportedWithLines) {

@@ -19,9 +19,8 @@ struct Case {
   double payload;
   SafetyMode expected;    ///< the mode at the end of the run (at least this severe)
   double detection_time;  ///< how long the monitor may take to react [s]
-  /// z carries a weight the controller does not know (payload change, weak drive): it sinks
-  /// until a detector latches; only the detection is checked on z (online payload handling is
-  /// a later issue)
+  /// z carries a weight the controller does not know (payload change, weak drive): it moves
+  /// by itself until the standstill monitor latches a stop and its brake holds it
   bool z_unmodelled_weight{false};
 };
 
@@ -85,22 +84,21 @@ TEST_P(Faults, ReactionAndLimitsHold) {
       ASSERT_LE(std::fabs(ad[k]), p.acceleration.decel[i] + 1e-9) << a << " t=" << time[k];
       ASSERT_GE(xr[k], lo + p.virtual_limits.margin[i] - 1e-9) << a;
       ASSERT_LE(xr[k], hi - p.virtual_limits.margin[i] + 1e-9) << a;
-      if (!(i == 2 && c.z_unmodelled_weight)) {
-        ASSERT_GE(x[k], lo - tol) << a << " t=" << time[k];
-        ASSERT_LE(x[k], hi + tol) << a << " t=" << time[k];
-      }
+      ASSERT_GE(x[k], lo - tol) << a << " t=" << time[k];
+      ASSERT_LE(x[k], hi + tol) << a << " t=" << time[k];
       if (std::fabs(time[k] - fault_at) < 1e-9) {
         s_fault = xr[k];
         v_fault = std::fabs(vd[k]);
       }
     }
     speed_at_fault = std::max(speed_at_fault, v_fault);
-    if (severity(c.expected) >= 1 && !(i == 2 && c.z_unmodelled_weight)) {
-      // at rest, within the distance of detection at full speed plus braking at the smallest
-      // deceleration the interval allows (a⁺ near zero speed)
+    if (severity(c.expected) >= 1 && !(i == 2 && c.z_unmodelled_weight)) {  // z: below
+      // at rest, within the distance of detection (speeding up at a⁺ until the monitor
+      // reacts) plus braking at the smallest deceleration the interval allows (a⁺ near zero)
       EXPECT_EQ(vd[n - 1], 0.0) << a;
-      const double allowed =
-          v_fault * c.detection_time + v_fault * v_fault / (2.0 * p.acceleration.accel[i]) + 0.01;
+      const double a_plus = p.acceleration.accel[i];
+      const double v_max = std::min(p.saturation.limit[i], v_fault + a_plus * c.detection_time);
+      const double allowed = v_max * c.detection_time + v_max * v_max / (2.0 * a_plus) + 0.01;
       double travelled = 0.0;
       for (std::size_t k = 0; k < n; ++k) {
         if (time[k] >= fault_at) travelled = std::max(travelled, std::fabs(xr[k] - s_fault));
@@ -112,9 +110,25 @@ TEST_P(Faults, ReactionAndLimitsHold) {
     EXPECT_GT(speed_at_fault, 0.1) << "the device was moving when the fault came";
   }
   if (c.z_unmodelled_weight) {
-    // the sinking z is detected (a following error or the bound latches); that it is not yet
-    // held is a known limitation, written in docs/safety.md
-    EXPECT_GE(severity(static_cast<SafetyMode>(static_cast<int>(mode[n - 1]))), 2);
+    // z moves by itself: the standstill monitor stops the device, z's brake holds it within
+    // the standstill window plus what it travels while the brake engages (below 1 m/s: the
+    // 113 kg over z's velocity loop, or a drive at 30 %), and it stays there, stopped
+    const auto& z = *rec->column("z_structure_position");
+    const auto& brake = *rec->column("z_brake");
+    const auto& plant_z = cfg.simulation->device.plant.axes[2];
+    const double allowed =
+        p.safety.standstill_window[2] + 1.0 * (plant_z.brake_delay + 5 * p.period);
+    const double start = c.kind == FaultKind::PayloadDrop ? 0.0 : fault_at;
+    double z0 = 0.0, travelled = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (time[k] <= start) z0 = z[k];
+      if (time[k] >= start) travelled = std::max(travelled, std::fabs(z[k] - z0));
+    }
+    EXPECT_LE(travelled, allowed) << "z moved by itself";
+    EXPECT_EQ(static_cast<SafetyMode>(static_cast<int>(mode[n - 1])), SafetyMode::Stopped);
+    EXPECT_EQ(brake[n - 1], 1.0) << "z's brake holds it";
+    EXPECT_LT(std::fabs((*rec->column("z_structure_velocity"))[n - 1]), 1e-3);
+    EXPECT_NEAR(z[n - 1], z[n - 500], 1e-3) << "z does not creep in the last second";
   }
   const auto end_mode = static_cast<SafetyMode>(static_cast<int>(mode[n - 1]));
   EXPECT_GE(severity(end_mode), severity(c.expected))
@@ -136,10 +150,10 @@ INSTANTIATE_TEST_SUITE_P(
         Case{FaultKind::Spike, "back-and-forth-x", 0, SafetyMode::Holding, 0.01},
         Case{FaultKind::StuckForce, "back-and-forth-x", 0, SafetyMode::Holding, 0.25},
         Case{FaultKind::EncoderGlitch, "back-and-forth-x", 0, SafetyMode::Stopping, 0.01},
-        Case{FaultKind::CurrentLimit, "back-and-forth-x", 0, SafetyMode::Holding, 1.2, true},
-        Case{FaultKind::PayloadDrop, "back-and-forth-x", 113, SafetyMode::Holding, 1.2,
+        Case{FaultKind::CurrentLimit, "back-and-forth-x", 0, SafetyMode::Stopping, 0.15, true},
+        Case{FaultKind::PayloadDrop, "back-and-forth-x", 113, SafetyMode::Stopping, 0.15,
              true},  // z from the start
-        Case{FaultKind::PayloadAdd, "back-and-forth-x", 0, SafetyMode::Holding, 1.2, true},
+        Case{FaultKind::PayloadAdd, "back-and-forth-x", 0, SafetyMode::Stopping, 0.15, true},
         Case{FaultKind::Overrun, "back-and-forth-x", 0, SafetyMode::Holding, 0.06},
         Case{FaultKind::Release, "back-and-forth-x", 0, SafetyMode::HandsOff, 0.55}),
     [](const auto& param_info) {

@@ -243,6 +243,38 @@ TEST(AxisPlant, GravityAxisHoldsAtRestWithItsHoldCurrentAndFallsWithout) {
   }
 }
 
+TEST(AxisPlant, BrakeActsAfterItsDelayHoldsTheWeightAndSlipsBeyondItsForce) {
+  AxisPlantParams p = default_axis_plant(2);
+  ASSERT_GT(p.brake_force, p.gravity * (p.mass + 113.0));
+  AxisPlant plant = make(p, 113.0);
+  plant.command_brake(true);
+  run(plant, plant.hold_current(), 0.0, p.brake_delay - 2 * kPeriod);
+  EXPECT_FALSE(plant.state().brake_engaged);
+  run(plant, plant.hold_current(), 0.0, 2 * kPeriod);
+  EXPECT_TRUE(plant.state().brake_engaged);
+  const double held_at = plant.state().drive_position;
+  run(plant, 0.0, 0.0, 2.0);  // no current: the brake carries 263 kg
+  EXPECT_EQ(plant.state().drive_position, held_at);
+  EXPECT_TRUE(plant.state().stuck);
+
+  plant.command_brake(false);  // released: the axis falls once the brake lets go
+  run(plant, 0.0, 0.0, p.brake_delay - 2 * kPeriod);
+  EXPECT_EQ(plant.state().drive_position, held_at);
+  run(plant, 0.0, 0.0, 0.2);
+  EXPECT_LT(plant.state().drive_position, held_at - 0.01);
+
+  // a brake weaker than the weight slips: the axis falls, slower than without it
+  p.brake_force = 1000.0;
+  p.brake_delay = 0.0;
+  AxisPlant weak = make(p, 113.0);
+  AxisPlant none = make(p, 113.0);
+  weak.command_brake(true);
+  run(weak, 0.0, 0.0, 0.2);
+  run(none, 0.0, 0.0, 0.2);
+  EXPECT_LT(weak.state().drive_position, p.initial_position - 0.005);
+  EXPECT_GT(weak.state().drive_position, none.state().drive_position + 0.005);
+}
+
 // -------------------------------------------------------------------------------------------
 TEST(AxisPlant, CreatesNoEnergyWithZeroInput) {
   // damped and frictional: the energy decays; undamped and frictionless: it stays bounded

@@ -19,7 +19,9 @@ thread_local std::size_t g_allocations = 0;
 }
 
 namespace iad::test {
-std::size_t allocations_so_far() noexcept { return g_allocations; }
+std::size_t allocations_so_far() noexcept {
+  return g_allocations;
+}
 bool counts_malloc() noexcept {
 #ifdef IAD_NO_MALLOC_INTERPOSE
   return false;
@@ -66,9 +68,19 @@ void* operator new(std::size_t n) {
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 #endif

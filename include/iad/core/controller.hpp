@@ -110,6 +110,9 @@ class Controller {
 
   void enable(const SensorFrame<N>& frame) noexcept;
   CommandFrame<N> held(Cause cause) noexcept;
+  /// The brakes and the stop of the mode on the command (SafetyParams::brake): advances the
+  /// per-axis rest and brake timers by dt.
+  void apply_brakes(CommandFrame<N>& out, SafetyMode mode, double dt) noexcept;
 
   Params params_;
   std::unique_ptr<DynamicsModel<N>> model_;
@@ -131,7 +134,13 @@ class Controller {
   CommandFrame<N> last_;
   AxisMask following_error_;  // from the previous period, for the monitor
   AxisMask command_saturated_;
+  AxisMask standstill_moved_;
+  Vec<N> standstill_travel_{Vec<N>::Zero()};  // e, the travel since the standstill began [m]
+  double standstill_decay_{0.0};              // e^{-T / following_error_time}
+  AxisMask runaway_;  // axes that moved by themselves in this latched mode: braked at once
   Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
+  Vec<N> rest_time_{Vec<N>::Zero()};   // in a latched mode with v_s = 0 [s]
+  Vec<N> brake_time_{Vec<N>::Zero()};  // since the brake was commanded [s]
 };
 
 }  // namespace iad

@@ -29,9 +29,9 @@ struct CommandFrame {
   Vec<N> velocity_measured{Vec<N>::Zero()};     ///< the velocity estimate used by feedback
   Status status{Status::Ok};                    ///< worst axis status
   Cause frame_cause{Cause::None};               ///< a cause that concerns the whole frame (time)
-  std::array<AxisReport, N> axes{};
-  SafetyReport safety{};  ///< the safety monitor's mode and faults              ///< per-axis trace
-                          ///< of limits and faults
+  AxisMask brake;                               ///< engage the axis's holding brake
+  std::array<AxisReport, N> axes{};             ///< per-axis trace of limits and faults
+  SafetyReport safety{};                        ///< the safety monitor's mode and faults
 };
 
 }  // namespace iad

@@ -15,6 +15,7 @@
 ///
 /// RT-safe: observe() and the queries are noexcept and allocation-free.
 
+#include <array>
 #include <cstdint>
 
 #include "iad/core/expected.hpp"
@@ -39,8 +40,9 @@ enum class Fault : std::uint8_t {
   BoundViolation,    ///< the device beyond a virtual bound by more than the tolerance
   Overrun,           ///< the caller reported more loop overruns than allowed in a second
   ForceStuck,        ///< every force reading identical for force_stuck_time while pushed
+  Standstill,        ///< an axis commanded to stand still moved beyond its window
 };
-inline constexpr int kFaultCount = 12;
+inline constexpr int kFaultCount = 13;
 
 constexpr const char* to_string(Fault f) noexcept {
   switch (f) {
@@ -68,6 +70,8 @@ constexpr const char* to_string(Fault f) noexcept {
       return "overrun";
     case Fault::ForceStuck:
       return "force-stuck";
+    case Fault::Standstill:
+      return "standstill";
   }
   return "unknown";
 }
@@ -135,14 +139,26 @@ struct SafetyParams {
   int missed_periods_max{10};  ///< periods that may be missing between two frames, >= 1
   Vec<N> following_error_max{Vec<N>::Constant(0.3)};  ///< |v_d - v̂| bound [m/s], > 0
   double following_error_time{0.5};                   ///< [s], > 0
-  double command_saturation_time{1.0};                ///< [s], > 0
-  Vec<N> bound_tolerance{Vec<N>::Constant(0.03)};     ///< beyond a virtual bound [m], >= 0
+  /// Standstill monitoring: while |v_d| <= standstill_velocity, the axis may move at most
+  /// standstill_window from where it stood (the travel e integrates v̂ - v_d from the start of
+  /// the standstill, with a leak of time constant following_error_time against creep).
+  Vec<N> standstill_velocity{Vec<N>::Constant(0.005)};  ///< [m/s], >= 0
+  Vec<N> standstill_window{Vec<N>::Zero()};             ///< [m], >= 0; 0: off
+  double command_saturation_time{1.0};                  ///< [s], > 0
+  Vec<N> bound_tolerance{Vec<N>::Constant(0.03)};       ///< beyond a virtual bound [m], >= 0
   int overruns_per_second_max{5};  ///< overruns reported in one second before a fault, >= 0
   Vec<N> hands_off_force{Vec<N>::Constant(1.5)};  ///< all |f_i| below: no hand [N], >= 0
   double force_stuck_time{0.0};  ///< identical force readings while pushed [s], >= 0; 0: off
   double hands_off_time{0.5};    ///< [s], > 0
   double stop_settle_time{0.2};  ///< after the stop ramp ends, before zero current [s], >= 0
   bool hands_off_enabled{true};
+  /// Axes with a holding brake. In a latched mode (holding, stopping, stopped) such an axis's
+  /// brake is commanded once its desired velocity has been zero for stop_settle_time; when
+  /// stopped, its current is removed brake_engage_time after that. A stopped axis without a
+  /// brake gets zero current, except one whose model carries a weight: it keeps its velocity
+  /// hold at v_d = 0 (stop category 2 on that axis), since removing it would drop the load.
+  std::array<bool, N> brake{};
+  double brake_engage_time{0.05};  ///< brake command to zero current [s], in [0, 1]
   Reaction on_force_invalid{Reaction::Hold};
   Reaction on_force_saturated{Reaction::Hold};
   Reaction on_position_invalid{Reaction::Stop};
@@ -155,6 +171,7 @@ struct SafetyParams {
   Reaction on_bound_violation{Reaction::Stop};
   Reaction on_overrun{Reaction::Hold};
   Reaction on_force_stuck{Reaction::Hold};
+  Reaction on_standstill{Reaction::Stop};
 
   void validate(Validator& v) const;
   Reaction reaction(Fault f) const noexcept;
@@ -171,6 +188,7 @@ struct SafetyObservation {
   AxisMask position_invalid;
   AxisMask encoder_jump;
   AxisMask following_error;    ///< |v_d - v̂| beyond its bound this period
+  AxisMask standstill_moved;   ///< at standstill and |e| beyond standstill_window
   AxisMask command_saturated;  ///< at the current clamp this period
   AxisMask bound_violation;
   bool force_unchanged{false};  ///< every force reading equal to the last while one is pushed

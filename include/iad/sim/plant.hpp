@@ -16,6 +16,11 @@
 /// payload inertia factor (1 for a translation, r_p² for θ), g the gravity acceleration acting
 /// towards −x (z only). For θ read kg·m², N·m, rad.
 ///
+/// Holding brake (optional, on the drive side): a spring-applied friction brake of holding force
+/// F_b. Engaged, it adds F_b to the breakaway force and F_b sign(ẋ_1) to the sliding friction,
+/// so that it holds the axis while |F_a| <= f_s + F_b and slips beyond. It engages (and
+/// releases) brake_delay after its command, rounded up to whole periods of advance().
+///
 /// Integration over a substep h (semi-implicit, "symplectic", Euler; first order globally):
 /// <pre>
 ///   a = f(x_n, v_n, i_n);   v_{n+1} = v_n + h a;   x_{n+1} = x_n + h v_{n+1}
@@ -49,6 +54,8 @@ struct AxisPlantParams {
   double gravity{0.0};                 ///< g acting towards −x [m/s²], in [0, 20] (z: 9.81)
   double payload_inertia{1.0};         ///< p: inertia per kg of payload [1 or m²], in [0, 100]
   double initial_position{0.0};        ///< x_1 = x_2 at start [m], finite
+  double brake_force{0.0};   ///< F_b, holding force of the brake [N], in [0, 1e5]; 0: none
+  double brake_delay{0.03};  ///< engage and release time of the brake [s], in [0, 1]
 
   void validate(Validator& v) const;
 };
@@ -65,6 +72,7 @@ struct AxisState {
   double structure_velocity{0.0};  ///< ẋ_2 [m/s]
   double current{0.0};             ///< i, the actual motor current [A]
   bool stuck{false};               ///< the drive side is held by stiction
+  bool brake_engaged{false};       ///< the holding brake acts (brake_delay after its command)
 };
 
 class AxisPlant {
@@ -91,6 +99,10 @@ class AxisPlant {
   /// Kinetic + spring + gravity potential energy (reference: x = 0) [J].
   double energy() const noexcept;
 
+  /// Commands the holding brake (no effect without one); it acts brake_delay later.
+  void command_brake(bool engage) noexcept;
+  bool brake_commanded() const noexcept { return brake_commanded_; }
+
   /// Changes m_2 (the spring k, d stay those of zero payload). m_p >= 0 [kg].
   void set_payload(double payload) noexcept;
   void set_state(const AxisState& s) noexcept { state_ = s; }
@@ -108,6 +120,7 @@ class AxisPlant {
 
  private:
   AxisPlant(const Params& p, double payload, double substep);
+  void advance_brake(int substeps) noexcept;
   struct Kernel;
 
   Params params_;
@@ -118,6 +131,8 @@ class AxisPlant {
   double current_decay_{0.0};     // e^{-h/τ_i}
   double stribeck_cutoff2_{0.0};  // v² beyond which the Stribeck term is below 1 ulp of f_c
   AxisState state_;
+  bool brake_commanded_{false};
+  double brake_timer_{0.0};  // time since the command differs from the brake's state [s]
 };
 
 }  // namespace iad::sim

@@ -73,7 +73,8 @@ struct RunOptions {
 /// A_force, A_position, A_velocity, A_velocity_desired, A_acceleration_desired, A_command
 /// (measured / as the controller sees them; command = the current written [A]), then
 /// A_position_reference, A_drive_position, A_drive_velocity, A_structure_position,
-/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H);
+/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H),
+/// A_brake (1 while the axis's holding brake acts, else 0);
 /// then `status` (the frame's worst Status as an integer), `safety_mode` (SafetyMode as an
 /// integer: 0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped) and `payload` [kg].
 struct Recording {
@@ -92,7 +93,7 @@ struct Recording {
 };
 
 /// The per-axis column suffixes of a Recording, in order.
-inline constexpr std::array<std::string_view, 13> kRecordingAxisColumns{"force",
+inline constexpr std::array<std::string_view, 14> kRecordingAxisColumns{"force",
                                                                         "position",
                                                                         "velocity",
                                                                         "velocity_desired",
@@ -104,7 +105,8 @@ inline constexpr std::array<std::string_view, 13> kRecordingAxisColumns{"force",
                                                                         "structure_position",
                                                                         "structure_velocity",
                                                                         "current",
-                                                                        "operator_force"};
+                                                                        "operator_force",
+                                                                        "brake"};
 
 struct ScenarioInfo {
   std::string_view name;

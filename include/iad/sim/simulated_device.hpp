@@ -89,7 +89,8 @@ class SimulatedDevice final : public Device<4> {
   static Expected<SimulatedDevice> create(const Params& params, std::uint64_t seed);
 
   SensorFrame<4> read() noexcept override;
-  /// u[k]; non-finite entries count as 0 A.
+  /// u[k] (non-finite entries count as 0 A) and the brake commands (no delay line: the brake
+  /// has its own engage time).
   void write(const CommandFrame<4>& command) noexcept override;
   double period() const noexcept override { return params_.period; }
 
