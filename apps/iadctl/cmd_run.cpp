@@ -64,8 +64,12 @@ int run(const Options& o) {
       names.push_back(iad::io::axis_column(a, f));
     }
   }
+  for (const auto a : iad::kIadAxisNames)
+    names.push_back(iad::io::axis_column(a, "brake_command"));
   names.push_back("status");
   names.push_back("safety_mode");
+  names.push_back("faults_active");  // bit i: iad::Fault i (docs/safety.md)
+  names.push_back("faults_latched");
   auto log = iad::io::LogWriter::open(o.out, names);
   if (!log) {
     std::fprintf(stderr, "iadctl run: %s\n", log.error().message.c_str());
@@ -91,8 +95,12 @@ int run(const Options& o) {
       row[j++] = r.acceleration_desired[i];
       row[j++] = r.current[i];
     }
+    for (int i = 0; i < 4; ++i)
+      row[j++] = (r.brake >> i) & 1u;
     row[j++] = static_cast<double>(static_cast<int>(r.status));
-    row[j] = static_cast<double>(static_cast<int>(r.safety_mode));
+    row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
+    row[j++] = r.faults_active;
+    row[j] = r.faults_latched;
     writer.row(row);
   };
   const auto report = loop->run(ctl, dev, hooks);

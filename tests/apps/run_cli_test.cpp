@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "cli.hpp"
 #include "iad/io/csv_log.hpp"
 
@@ -11,9 +13,14 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
   for (const char* s : {"jitter", "p99", "overruns", "step", "telemetry"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
-  const auto t = iad::io::read_log(out, {{"time", "x_force", "x_command", "safety_mode"}});
+  const auto t = iad::io::read_log(out, {{"time", "x_force", "x_command", "safety_mode",
+                                          "faults_active", "faults_latched", "z_brake_command"}});
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
+  for (const char* c : {"faults_latched", "z_brake_command"}) {
+    const auto& col = t->column(c);
+    EXPECT_EQ(*std::max_element(col.begin(), col.end()), 0.0) << c << ": a normal run";
+  }
 }
 
 TEST(RunCli, RealtimeSaysWhetherItWasGranted) {

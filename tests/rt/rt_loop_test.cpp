@@ -435,3 +435,24 @@ TEST(RtLoop, ReportTextNamesEveryFigure) {
     EXPECT_NE(text.find(want), std::string::npos) << want << "\n" << text;
   }
 }
+
+TEST(Telemetry, ARecordCarriesTheFaultsAndTheBrakes) {
+  iad::SensorFrame<4> in;
+  in.time = 1.5;
+  iad::CommandFrame<4> out;
+  out.safety.mode = iad::SafetyMode::Stopping;
+  out.safety.active.add(iad::Fault::Standstill);
+  out.safety.latched.add(iad::Fault::Standstill);
+  out.safety.latched.add(iad::Fault::EncoderJump);
+  out.brake.set(2);
+  out.current = iad::Vec<4>(1, 2, 3, 4);
+  const auto r = iad::rt::make_record<4>(7, 0.014, 0.0, in, out);
+  EXPECT_EQ(r.period, 7);
+  EXPECT_EQ(r.time, 1.5);
+  EXPECT_EQ(r.current[2], 3.0);
+  EXPECT_EQ(r.safety_mode, iad::SafetyMode::Stopping);
+  EXPECT_EQ(r.faults_active, 1u << static_cast<unsigned>(iad::Fault::Standstill));
+  EXPECT_EQ(r.faults_latched, (1u << static_cast<unsigned>(iad::Fault::Standstill)) |
+                                  (1u << static_cast<unsigned>(iad::Fault::EncoderJump)));
+  EXPECT_EQ(r.brake, 1u << 2);
+}

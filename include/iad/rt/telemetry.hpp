@@ -31,6 +31,9 @@ struct TelemetryRecord {
   Status status{Status::Ok};                     ///< CommandFrame::status
   Cause frame_cause{Cause::None};                ///< CommandFrame::frame_cause
   SafetyMode safety_mode{SafetyMode::Normal};    ///< CommandFrame::safety.mode
+  std::uint32_t faults_active{0};                ///< CommandFrame::safety.active (bit i: Fault i)
+  std::uint32_t faults_latched{0};               ///< CommandFrame::safety.latched (bit i: Fault i)
+  std::uint32_t brake{0};                        ///< CommandFrame::brake (bit i: axis i)
 };
 
 static_assert(std::is_trivially_copyable_v<TelemetryRecord<4>>);
@@ -58,6 +61,9 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
   r.status = out.status;
   r.frame_cause = out.frame_cause;
   r.safety_mode = out.safety.mode;
+  r.faults_active = out.safety.active.bits;
+  r.faults_latched = out.safety.latched.bits;
+  r.brake = out.brake.bits;
   return r;
 }
 
