@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 IADCTL := $(BUILD)/apps/iadctl/iadctl
 
-.PHONY: all deps configure build test demo bench sanitize-build fuzz test-sanitize format format-check clean
+.PHONY: all deps configure build test demo bench sanitize-build fuzz test-sanitize test-tsan format format-check clean
 
 all: build
 
@@ -46,6 +46,15 @@ sanitize-build:
 # the tests under AddressSanitizer and UndefinedBehaviorSanitizer
 test-sanitize: sanitize-build
 	@ASAN_OPTIONS=detect_leaks=1 ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j$(JOBS)
+
+# the real-time loop's tests (threads, the SPSC ring) under ThreadSanitizer
+TSAN_BUILD ?= build-tsan
+test-tsan: deps
+	@cmake -S . -B $(TSAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DIAD_SANITIZE=thread -DIAD_BUILD_BENCHMARKS=OFF \
+	  -DIAD_BUILD_APPS=OFF -DIAD_PARTS="core;rt" > /dev/null
+	@cmake --build $(TSAN_BUILD) -j$(JOBS) --target rt_tests
+	@TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/rt/rt_tests --gtest_brief=1
 
 # libFuzzer targets, each run for FUZZ_SECONDS on its committed seed corpus
 FUZZ_SECONDS ?= 60

@@ -1,15 +1,16 @@
 // Allocation counting for the no-allocation tests. Interposes the glibc malloc family (so
-// Eigen's and every C++ allocation is seen) unless a sanitizer owns malloc, in which case only
-// operator new is counted.
+// Eigen's and every C++ allocation is seen) unless a sanitizer (address, thread, memory) owns
+// malloc, in which case only operator new is counted.
 #include "no_alloc.hpp"
 
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define IAD_NO_MALLOC_INTERPOSE 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || \
+    __has_feature(memory_sanitizer)
 #define IAD_NO_MALLOC_INTERPOSE 1
 #endif
 #endif

@@ -5,10 +5,12 @@
 /// saturation; an encoder jump larger than the velocity limit allows in one period; a stale
 /// frame (time not advancing) or missed periods; a following error beyond its bound for longer
 /// than its time; a command saturated for longer than its time; the device beyond a virtual
-/// bound; loop overruns reported by the caller. Each has a configured reaction:
+/// bound; loop overruns reported by the caller; a force reading stuck while pushed; an axis
+/// commanded to stand still that moves by itself (standstill). Each has a configured reaction:
 ///   warn: reported in the frame, nothing else;
 ///   hold: the desired velocity ramps to zero at the deceleration limit a⁻ and stays there;
-///   stop: the same controlled stop, then zero current (stop category 1, IEC 60204-1).
+///   stop: the same controlled stop, then zero current (stop category 1, IEC 60204-1);
+///         axes with a holding brake are braked first (the controller applies the brakes).
 /// A fault whose reaction is hold or stop latches until reset_faults(), which is refused
 /// while the cause persists. Hands-off (every force below a threshold for a time) brings the
 /// device to rest the same way but does not latch: pushing again resumes.
