@@ -35,10 +35,10 @@ bench: build
 
 # The sanitizer build: clang 14 with AddressSanitizer and UndefinedBehaviorSanitizer at -O1
 # with line tables; the libFuzzer targets live in the same build, so `make fuzz` reuses it.
-SANITIZE_BUILD ?= build-sanitize
+SANITIZE_BUILD ?= build-asan
 sanitize-build:
 	@IAD_DEPS=fuzz scripts/install-deps
-	@CXX=clang++-14 cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DIAD_SANITIZE=address,undefined \
 	  -DIAD_FUZZ=ON -DIAD_BUILD_BENCHMARKS=OFF > /dev/null
 	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)

@@ -238,10 +238,13 @@ void Controller<N>::enable(const SensorFrame<N>& frame) noexcept {
   command_.reset();
   last_ = CommandFrame<N>{};
   last_.position_reference = position_;
-  rest_time_.setZero();
-  brake_time_.setZero();
   standstill_travel_.setZero();
-  following_error_ = standstill_moved_ = runaway_ = AxisMask{};
+  following_error_ = standstill_moved_ = AxisMask{};
+  if (!safety_.report().any_latched()) {
+    rest_time_.setZero();
+    brake_time_.setZero();
+    runaway_ = AxisMask{};
+  }  // else: re-enabled while latched, the brakes stay as they were
   enabled_ = true;
 }
 
@@ -255,11 +258,12 @@ void Controller<N>::apply_brakes(CommandFrame<N>& out, SafetyMode mode, double d
   constexpr double eps = 1e-9;  // the timers add up periods
   bool have_gravity = false;
   Vec<N> g;
+  // an axis that moves by itself (standstill or following error) is braked at once; the mask
+  // is kept from the period the condition is seen to the end of the latched mode
   if (!latched) runaway_ = AxisMask{};
+  runaway_.bits |= standstill_moved_.bits | following_error_.bits;
   for (int i = 0; i < N; ++i) {
     const bool at_rest = latched && vs[i] == 0.0;
-    // an axis that moves by itself (standstill or following error) is braked at once
-    if (at_rest && (standstill_moved_.test(i) || following_error_.test(i))) runaway_.set(i);
     const bool brake =
         sp.brake[i] && at_rest && (rest_time_[i] >= sp.stop_settle_time - eps || runaway_.test(i));
     const bool brake_holds = brake && brake_time_[i] >= sp.brake_engage_time - eps;
@@ -296,6 +300,8 @@ CommandFrame<N> Controller<N>::held(Cause cause) noexcept {
   out.safety = safety;
   out.brake = AxisMask{};
   apply_brakes(out, safety.mode, params_.period);  // a held frame is a period of the caller's
+  // a held frame never releases a brake: the current it repeats may be a braked axis's zero
+  out.brake.bits |= last_.brake.bits;
   out.frame_cause = cause;
   for (int i = 0; i < N; ++i) {
     out.axes[i] = AxisReport{};
@@ -478,6 +484,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 
   // for the monitor's timed detectors, next period
   following_error_ = {};
+  const AxisMask moved_before = standstill_moved_;
   standstill_moved_ = {};
   command_saturated_ = {};
   const double decay = standstill_decay_;
@@ -487,14 +494,20 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
       following_error_.set(i);
     }
     // standstill monitoring: the travel e since |v_d| fell to the standstill velocity (exact
-    // for a velocity error constant over the period; a leak against creep)
+    // for a velocity error constant over the period; a leak against creep). Beyond the window
+    // the alarm stays on while the axis still moves by itself, so that a reset is refused.
+    const double dv = vhat[i] - vd;
     if (sp.standstill_window[i] > 0.0 && std::isfinite(vhat[i]) &&
         std::fabs(vd) <= sp.standstill_velocity[i]) {
-      standstill_travel_[i] =
-          decay * standstill_travel_[i] + (1.0 - decay) * sp.following_error_time * (vhat[i] - vd);
-      if (std::fabs(standstill_travel_[i]) > sp.standstill_window[i]) {
-        standstill_moved_.set(i);
-        standstill_travel_[i] = 0.0;  // re-armed where the axis is now
+      if (moved_before.test(i)) {
+        if (std::fabs(dv) > sp.standstill_velocity[i]) standstill_moved_.set(i);
+      } else {
+        standstill_travel_[i] =
+            decay * standstill_travel_[i] + (1.0 - decay) * sp.following_error_time * dv;
+        if (std::fabs(standstill_travel_[i]) > sp.standstill_window[i]) {
+          standstill_moved_.set(i);
+          standstill_travel_[i] = 0.0;  // re-armed where the axis comes to rest
+        }
       }
     } else {
       standstill_travel_[i] = 0.0;

@@ -124,8 +124,12 @@ void AxisPlant::command_brake(bool engage) noexcept {
 
 void AxisPlant::advance_brake(int substeps) noexcept {
   if (brake_commanded_ == state_.brake_engaged) return;
-  brake_timer_ += h_ * substeps;
-  if (brake_timer_ >= params_.brake_delay - 1e-12) state_.brake_engaged = brake_commanded_;
+  // the timer is the time from the command to the start of this period
+  if (brake_timer_ >= params_.brake_delay - 1e-12) {
+    state_.brake_engaged = brake_commanded_;
+  } else {
+    brake_timer_ += h_ * substeps;
+  }
 }
 
 double AxisPlant::friction(double v) const noexcept {

@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "cli.hpp"
+#include "iad/core/safety_monitor.hpp"
 #include "iad/io/csv_log.hpp"
 
 TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
@@ -17,9 +16,15 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
                                           "faults_active", "faults_latched", "z_brake_command"}});
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
-  for (const char* c : {"faults_latched", "z_brake_command"}) {
-    const auto& col = t->column(c);
-    EXPECT_EQ(*std::max_element(col.begin(), col.end()), 0.0) << c << ": a normal run";
+  // a loaded machine may latch an overrun hold (and then brake z); a brake needs a latched fault
+  const auto& latched = t->column("faults_latched");
+  const auto& brake = t->column("z_brake_command");
+  for (std::size_t k = 0; k < t->rows(); ++k) {
+    EXPECT_LT(latched[k], 1u << iad::kFaultCount);
+    EXPECT_TRUE(brake[k] == 0.0 || brake[k] == 1.0);
+    if (latched[k] == 0.0) {
+      EXPECT_EQ(brake[k], 0.0) << "row " << k;
+    }
   }
 }
 

@@ -233,31 +233,80 @@ iad::ControllerParams<4> braked_z() {
 
 }  // namespace
 
+namespace {
+
+/// One period in which x follows its reference and z sinks at `v` by itself.
+void sink_step(Rig& r, double v) {
+  r.f.time = r.k++ * 0.002;
+  r.f.force = Vec<4>(80, 0, 0, 0);
+  r.f.position[0] = r.last.position_reference[0];
+  r.f.velocity[0] = r.last.velocity_desired[0];
+  r.f.velocity[2] = -v;
+  r.f.position[2] -= v * 0.002;
+  r.last = r.c.step(r.f);
+}
+
+}  // namespace
+
 TEST(SafetyMonitor, StandstillStopsAnAxisThatMovesByItselfAndBrakesItAtOnce) {
-  Rig r(braked_z());
-  for (int i = 0; i < 200; ++i)
-    r.step(80.0);  // x moves, z stands still
-  ASSERT_GT(r.last.velocity_desired[0], 0.1);
-  ASSERT_TRUE(r.last.safety.latched.empty());
-  // z sinks at 0.4 m/s while commanded to stand still
-  int k = 0;
-  while (!r.last.safety.latched.has(Fault::Standstill) && k < 500) {
-    r.f.time = r.k++ * 0.002;
-    r.f.force = Vec<4>(80, 0, 0, 0);
-    r.f.position[0] = r.last.position_reference[0];
-    r.f.velocity[0] = r.last.velocity_desired[0];
-    r.f.velocity[2] = -0.4;
-    r.f.position[2] -= 0.4 * 0.002;
-    r.last = r.c.step(r.f);
-    ++k;
+  // 0.4 m/s is beyond z's following-error bound (0.3 m/s); 0.25 and 0.1 m/s are below it
+  for (double v : {0.4, 0.25, 0.1}) {
+    Rig r(braked_z());
+    for (int i = 0; i < 200; ++i)
+      r.step(80.0);  // x moves, z stands still
+    ASSERT_GT(r.last.velocity_desired[0], 0.1);
+    ASSERT_TRUE(r.last.safety.latched.empty());
+    int k = 0;
+    while (!r.last.safety.latched.has(Fault::Standstill) && k < 1000) {
+      sink_step(r, v);
+      ++k;
+    }
+    ASSERT_TRUE(r.last.safety.latched.has(Fault::Standstill)) << v;
+    // e = v τ (1 - e^{-t/τ}) reaches the 0.02 m window at t = -τ ln(1 - 0.02 / (v τ)), τ = 0.5 s;
+    // the monitor latches one period after the detection
+    const double t = -0.5 * std::log(1.0 - 0.02 / (v * 0.5));
+    EXPECT_NEAR(k * 0.002, t + 0.002, 0.0041) << v;
+    EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopping);
+    EXPECT_TRUE(r.last.brake.test(2)) << v << " m/s: z moved by itself, braked at once";
+    EXPECT_FALSE(r.last.brake.test(0)) << "x has no brake";
+    // still sinking (the brake has not yet acted): a reset is refused
+    sink_step(r, v);
+    EXPECT_TRUE(r.last.safety.active.has(Fault::Standstill)) << v;
+    EXPECT_FALSE(r.c.reset_faults()) << v;
+    for (int i = 0; i < 3; ++i)  // held by its brake: z at rest (the monitor sees it late)
+      EXPECT_TRUE(r.step(0.0).brake.test(2));
+    EXPECT_FALSE(r.last.safety.active.has(Fault::Standstill));
+    EXPECT_TRUE(r.c.reset_faults()) << v;
   }
-  ASSERT_TRUE(r.last.safety.latched.has(Fault::Standstill));
-  // e = 0.4 τ (1 - e^{-t/τ}) reaches 0.02 m at t = 0.051 s (τ = 0.5 s); one period late
-  EXPECT_NEAR(k * 0.002, -0.5 * std::log(1.0 - 0.02 / (0.4 * 0.5)) + 0.002, 0.0041);
-  EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopping);
-  const auto next = r.step(0.0);
-  EXPECT_TRUE(next.brake.test(2)) << "z moved by itself: braked at once";
-  EXPECT_FALSE(next.brake.test(0)) << "x has no brake";
+}
+
+TEST(SafetyMonitor, NeitherAStaleFrameNorAReEnableReleasesABrakedStop) {
+  Rig r(braked_z());
+  for (int i = 0; i < 100; ++i)
+    r.step(0.0);
+  r.f.position[1] += 0.5;  // a stop
+  for (int i = 0; i < 1000; ++i)
+    r.step(0.0);
+  ASSERT_EQ(r.last.safety.mode, SafetyMode::Stopped);
+  ASSERT_TRUE(r.last.brake.test(2));
+  ASSERT_EQ(r.last.current[2], 0.0);
+  // re-enabled while stopped: z stays braked, without current
+  r.c.reset();
+  for (int i = 0; i < 100; ++i) {
+    const auto out = r.step(0.0);
+    EXPECT_TRUE(out.brake.test(2));
+    EXPECT_EQ(out.current[2], 0.0);
+  }
+  // a stale frame just after the reset repeats the zero current: the brake stays on
+  ASSERT_TRUE(r.c.reset_faults());
+  const auto held = r.c.step(r.f);  // the same time again
+  EXPECT_EQ(held.status, iad::Status::InvalidInput);
+  EXPECT_EQ(held.current[2], 0.0);
+  EXPECT_TRUE(held.brake.test(2));
+  // the next fresh frame gives z its current back and releases the brake together
+  const auto fresh = r.step(0.0);
+  EXPECT_FALSE(fresh.brake.test(2));
+  EXPECT_NEAR(fresh.current[2], 150.0 * 9.81 / r.c.params().drive.force_constant[2], 1e-6);
 }
 
 TEST(SafetyMonitor, AStopBrakesAWeightCarryingAxisBeforeItsCurrentIsRemoved) {

@@ -110,21 +110,28 @@ TEST_P(Faults, ReactionAndLimitsHold) {
     EXPECT_GT(speed_at_fault, 0.1) << "the device was moving when the fault came";
   }
   if (c.z_unmodelled_weight) {
-    // z moves by itself: the standstill monitor stops the device, z's brake holds it within
-    // the standstill window plus what it travels while the brake engages (below 1 m/s: the
-    // 113 kg over z's velocity loop, or a drive at 30 %), and it stays there, stopped
-    const auto& z = *rec->column("z_structure_position");
+    // z moves by itself: the standstill monitor stops the device and z is braked at once; its
+    // drive side (where the brake acts) moves the standstill window plus, at the speed it had
+    // when the stop latched, the brake's delay and two periods (the monitor's and the drive's),
+    // and stays there, stopped (the structure side swings on the flexible mode, then settles)
+    const auto& z = *rec->column("z_drive_position");
+    const auto& vz = *rec->column("z_drive_velocity");
     const auto& brake = *rec->column("z_brake");
     const auto& plant_z = cfg.simulation->device.plant.axes[2];
-    const double allowed =
-        p.safety.standstill_window[2] + 1.0 * (plant_z.brake_delay + 5 * p.period);
     const double start = c.kind == FaultKind::PayloadDrop ? 0.0 : fault_at;
-    double z0 = 0.0, travelled = 0.0;
+    double z0 = 0.0, travelled = 0.0, v_max = 0.0;
+    bool latched = false, braked = false;
     for (std::size_t k = 0; k < n; ++k) {
       if (time[k] <= start) z0 = z[k];
       if (time[k] >= start) travelled = std::max(travelled, std::fabs(z[k] - z0));
+      latched = latched || (time[k] >= start && mode[k] >= 2.0);
+      braked = braked || brake[k] == 1.0;
+      if (latched && !braked) v_max = std::max(v_max, std::fabs(vz[k]));  // until it acts
     }
-    EXPECT_LE(travelled, allowed) << "z moved by itself";
+    ASSERT_TRUE(latched && braked);
+    const double allowed =
+        p.safety.standstill_window[2] + v_max * (plant_z.brake_delay + 2 * p.period) + 0.005;
+    EXPECT_LE(travelled, allowed) << "z moved by itself; fastest before the brake " << v_max;
     EXPECT_EQ(static_cast<SafetyMode>(static_cast<int>(mode[n - 1])), SafetyMode::Stopped);
     EXPECT_EQ(brake[n - 1], 1.0) << "z's brake holds it";
     EXPECT_LT(std::fabs((*rec->column("z_structure_velocity"))[n - 1]), 1e-3);

@@ -248,9 +248,10 @@ TEST(AxisPlant, BrakeActsAfterItsDelayHoldsTheWeightAndSlipsBeyondItsForce) {
   ASSERT_GT(p.brake_force, p.gravity * (p.mass + 113.0));
   AxisPlant plant = make(p, 113.0);
   plant.command_brake(true);
-  run(plant, plant.hold_current(), 0.0, p.brake_delay - 2 * kPeriod);
+  // it acts from brake_delay after the command on: in none of the periods before, in the next
+  run(plant, plant.hold_current(), 0.0, p.brake_delay);
   EXPECT_FALSE(plant.state().brake_engaged);
-  run(plant, plant.hold_current(), 0.0, 2 * kPeriod);
+  run(plant, plant.hold_current(), 0.0, kPeriod);
   EXPECT_TRUE(plant.state().brake_engaged);
   const double held_at = plant.state().drive_position;
   run(plant, 0.0, 0.0, 2.0);  // no current: the brake carries 263 kg

@@ -90,7 +90,11 @@ class Controller {
   /// The caller (the real-time loop) missed `missed` periods; the safety monitor counts them.
   void notify_overrun(int missed) noexcept { safety_.notify_overrun(missed); }
   /// Clears latched safety faults unless a cause persists; true when cleared.
-  bool reset_faults() noexcept { return safety_.reset_faults(); }
+  bool reset_faults() noexcept {
+    if (!safety_.reset_faults()) return false;
+    standstill_travel_.setZero();
+    return true;
+  }
   const SafetyReport& safety() const noexcept { return safety_.report(); }
 
   const Params& params() const noexcept { return params_; }

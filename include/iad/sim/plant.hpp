@@ -19,7 +19,8 @@
 /// Holding brake (optional, on the drive side): a spring-applied friction brake of holding force
 /// F_b. Engaged, it adds F_b to the breakaway force and F_b sign(ẋ_1) to the sliding friction,
 /// so that it holds the axis while |F_a| <= f_s + F_b and slips beyond. It engages (and
-/// releases) brake_delay after its command, rounded up to whole periods of advance().
+/// releases) brake_delay after its command, rounded up to whole periods of advance(): it acts
+/// from the first period that starts at least brake_delay after the command.
 ///
 /// Integration over a substep h (semi-implicit, "symplectic", Euler; first order globally):
 /// <pre>
@@ -132,7 +133,7 @@ class AxisPlant {
   double stribeck_cutoff2_{0.0};  // v² beyond which the Stribeck term is below 1 ulp of f_c
   AxisState state_;
   bool brake_commanded_{false};
-  double brake_timer_{0.0};  // time since the command differs from the brake's state [s]
+  double brake_timer_{0.0};  // from the command to the start of the coming period [s]
 };
 
 }  // namespace iad::sim
