@@ -125,7 +125,6 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
     velocity_filter_gain_[i] =
         fc_hz > 0.0 ? -std::expm1(-2.0 * std::numbers::pi * fc_hz * p.period) : 1.0;
   }
-  standstill_decay_ = std::exp(-p.period / p.safety.following_error_time);
 }
 
 template <int N>
@@ -151,7 +150,6 @@ Controller<N>::Controller(const Controller& other)
       command_saturated_(other.command_saturated_),
       standstill_moved_(other.standstill_moved_),
       standstill_travel_(other.standstill_travel_),
-      standstill_decay_(other.standstill_decay_),
       runaway_(other.runaway_),
       last_force_(other.last_force_),
       rest_time_(other.rest_time_),
@@ -487,23 +485,21 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   const AxisMask moved_before = standstill_moved_;
   standstill_moved_ = {};
   command_saturated_ = {};
-  const double decay = standstill_decay_;
   for (int i = 0; i < N; ++i) {
     const double vd = vd_now.velocity[i];
     if (std::isfinite(vhat[i]) && std::fabs(vhat[i] - vd) > sp.following_error_max[i]) {
       following_error_.set(i);
     }
-    // standstill monitoring: the travel e since |v_d| fell to the standstill velocity (exact
-    // for a velocity error constant over the period; a leak against creep). Beyond the window
-    // the alarm stays on while the axis still moves by itself, so that a reset is refused.
+    // standstill monitoring: the travel e relative to the reference since |v_d| fell to the
+    // standstill velocity. Beyond the window the alarm stays on while the axis still moves by
+    // itself, so that a reset is refused.
     const double dv = vhat[i] - vd;
     if (sp.standstill_window[i] > 0.0 && std::isfinite(vhat[i]) &&
         std::fabs(vd) <= sp.standstill_velocity[i]) {
       if (moved_before.test(i)) {
         if (std::fabs(dv) > sp.standstill_velocity[i]) standstill_moved_.set(i);
       } else {
-        standstill_travel_[i] =
-            decay * standstill_travel_[i] + (1.0 - decay) * sp.following_error_time * dv;
+        standstill_travel_[i] += t * dv;
         if (std::fabs(standstill_travel_[i]) > sp.standstill_window[i]) {
           standstill_moved_.set(i);
           standstill_travel_[i] = 0.0;  // re-armed where the axis comes to rest

@@ -156,8 +156,7 @@ void visit_controller(V& v, P& p) {
              "|v_d| at or below: the axis is commanded to stand still"},
             s.standstill_velocity);
     v.field({"standstill_window", "m", ">= 0; 0: off",
-             "how far an axis at standstill may move (v̂ - v_d integrated, leak "
-             "following_error_time)"},
+             "how far an axis at standstill may move by itself (v̂ - v_d integrated)"},
             s.standstill_window);
     v.field({"command_saturation_time", "s", "> 0", "how long a current may stay at its clamp"},
             s.command_saturation_time);

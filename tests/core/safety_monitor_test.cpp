@@ -249,22 +249,21 @@ void sink_step(Rig& r, double v) {
 }  // namespace
 
 TEST(SafetyMonitor, StandstillStopsAnAxisThatMovesByItselfAndBrakesItAtOnce) {
-  // 0.4 m/s is beyond z's following-error bound (0.3 m/s); 0.25 and 0.1 m/s are below it
-  for (double v : {0.4, 0.25, 0.1}) {
+  // 0.4 m/s is beyond z's following-error bound (0.3 m/s); the others are below it
+  for (double v : {0.4, 0.25, 0.1, 0.01}) {
     Rig r(braked_z());
     for (int i = 0; i < 200; ++i)
       r.step(80.0);  // x moves, z stands still
     ASSERT_GT(r.last.velocity_desired[0], 0.1);
     ASSERT_TRUE(r.last.safety.latched.empty());
     int k = 0;
-    while (!r.last.safety.latched.has(Fault::Standstill) && k < 1000) {
+    while (!r.last.safety.latched.has(Fault::Standstill) && k < 5000) {
       sink_step(r, v);
       ++k;
     }
     ASSERT_TRUE(r.last.safety.latched.has(Fault::Standstill)) << v;
-    // e = v τ (1 - e^{-t/τ}) reaches the 0.02 m window at t = -τ ln(1 - 0.02 / (v τ)), τ = 0.5 s;
-    // the monitor latches one period after the detection
-    const double t = -0.5 * std::log(1.0 - 0.02 / (v * 0.5));
+    // e = v t passes the 0.02 m window at t = 0.02 / v; the monitor latches one period later
+    const double t = 0.02 / v;
     EXPECT_NEAR(k * 0.002, t + 0.002, 0.0041) << v;
     EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopping);
     EXPECT_TRUE(r.last.brake.test(2)) << v << " m/s: z moved by itself, braked at once";

@@ -134,7 +134,8 @@ TEST_P(Faults, ReactionAndLimitsHold) {
     EXPECT_LE(travelled, allowed) << "z moved by itself; fastest before the brake " << v_max;
     EXPECT_EQ(static_cast<SafetyMode>(static_cast<int>(mode[n - 1])), SafetyMode::Stopped);
     EXPECT_EQ(brake[n - 1], 1.0) << "z's brake holds it";
-    EXPECT_LT(std::fabs((*rec->column("z_structure_velocity"))[n - 1]), 1e-3);
+    // the structure side still rings on its lightly damped flexible mode
+    EXPECT_LT(std::fabs((*rec->column("z_structure_velocity"))[n - 1]), 0.01);
     EXPECT_NEAR(z[n - 1], z[n - 500], 1e-3) << "z does not creep in the last second";
   }
   const auto end_mode = static_cast<SafetyMode>(static_cast<int>(mode[n - 1]));

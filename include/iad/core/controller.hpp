@@ -140,7 +140,6 @@ class Controller {
   AxisMask command_saturated_;
   AxisMask standstill_moved_;
   Vec<N> standstill_travel_{Vec<N>::Zero()};  // e, the travel since the standstill began [m]
-  double standstill_decay_{0.0};              // e^{-T / following_error_time}
   AxisMask runaway_;  // axes that moved by themselves in this latched mode: braked at once
   Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
   Vec<N> rest_time_{Vec<N>::Zero()};   // in a latched mode with v_s = 0 [s]

@@ -142,8 +142,8 @@ struct SafetyParams {
   Vec<N> following_error_max{Vec<N>::Constant(0.3)};  ///< |v_d - v̂| bound [m/s], > 0
   double following_error_time{0.5};                   ///< [s], > 0
   /// Standstill monitoring: while |v_d| <= standstill_velocity, the axis may move at most
-  /// standstill_window from where it stood (the travel e integrates v̂ - v_d from the start of
-  /// the standstill, with a leak of time constant following_error_time against creep).
+  /// standstill_window relative to its reference from where it stood (the travel e integrates
+  /// v̂ - v_d from the start of the standstill).
   Vec<N> standstill_velocity{Vec<N>::Constant(0.005)};  ///< [m/s], >= 0
   Vec<N> standstill_window{Vec<N>::Zero()};             ///< [m], >= 0; 0: off
   double command_saturation_time{1.0};                  ///< [s], > 0
