@@ -56,6 +56,33 @@ TEST(LeastSquares, BlockedQrEqualsDirectSolveOnManyBlocks) {
   EXPECT_TRUE(fit.covariance.isApprox(cov, 1e-9));
 }
 
+TEST(LeastSquares, AnIllConditionedRegressorStaysAsAccurateAsAPivotedQr) {
+  // the Gram (Cholesky QR) path serves cond(R) < 1e3, with a relative error of about
+  // cond^2 1e-16; beyond, the Householder path, about cond 1e-16: on both sides of that
+  // boundary the estimate matches a column-pivoted QR of the raw problem that closely
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (double eps : {1e-2, 1e-3, 1e-5, 1e-7}) {
+    const int n = 3000;
+    Regressor phi(n, 3);
+    Eigen::VectorXd y(n);
+    for (int k = 0; k < n; ++k) {
+      const double a = g(rng);
+      phi.row(k) = Vec<3>(a, g(rng), a + eps * g(rng)).transpose();  // c nearly a
+      y[k] = phi.row(k).dot(Vec<3>(2.0, -1.0, 0.5)) + 0.01 * g(rng);
+    }
+    const auto fit = least_squares(phi, y);
+    ASSERT_TRUE(fit) << eps;
+    const Vec<3> direct = phi.colPivHouseholderQr().solve(y);
+    const double cond = fit->condition_number;
+    const double allowed = cond < 1e3 ? std::max(1e-13, cond * cond * 1e-15) : cond * 1e-13;
+    EXPECT_LT((fit->theta - direct).norm(), allowed * direct.norm())
+        << "eps " << eps << " cond " << cond;
+    const double sigma = std::sqrt((y - phi * direct).squaredNorm() / (n - 3));
+    EXPECT_NEAR(fit->sigma, sigma, 1e-9 * sigma) << eps;
+  }
+}
+
 TEST(LeastSquares, StandardDeviationsMatchMonteCarloSpread) {
   std::mt19937_64 rng(11);
   std::normal_distribution<double> noise(0.0, 0.1);
