@@ -146,20 +146,28 @@ Expected<std::vector<double>> filtfilt(std::span<const double> h, std::span<cons
                                                       " samples, need more than the padding (" +
                                                       std::to_string(pad) + ")");
   }
-  // odd extension; forward pass from the steady state of the first sample (past inputs equal
-  // to ext[0], scipy's lfilter_zi * ext[0]): B = [ext[0] x (N-1), ext]
+  // forward pass over B = [ext[0] x (N-1), ext], ext the odd extension of x by pad (the past
+  // inputs equal to ext[0]: scipy's lfilter_zi * ext[0]); x is read in place, at left in B
   const std::size_t nh = h.size();
-  const std::vector<double> ext = odd_extend(x, pad);
-  const std::size_t m = ext.size();
-  std::vector<double> y1(m);
-  const auto first_value = [&](std::size_t) { return ext.front(); };
-  correlate_padded(reversed(h), ext, nh - 1, first_value, 0, m, y1.data());
+  const std::size_t n = x.size();
+  const std::size_t m = n + 2 * pad;
+  const std::size_t left = nh - 1 + pad;
+  const double first = 2.0 * x[0] - x[pad];
+  const auto outside_x = [&](std::size_t j) {
+    if (j < nh - 1) return first;
+    if (j < left) return 2.0 * x[0] - x[left - j];
+    return 2.0 * x[n - 1] - x[n - 1 - (j - left - n + 1)];
+  };
+  std::vector<double> y(m);
+  correlate_padded(reversed(h), x, left, outside_x, 0, m, y.data());
   // backward pass from the steady state of the last forward output, read forwards:
-  // out[p - pad] = sum_j h[j] y1[p + j], y1 beyond its end = y1[m-1]; padding removed
-  std::vector<double> out(x.size());
-  const auto last_value = [&](std::size_t) { return y1.back(); };
-  correlate_padded(h, y1, 0, last_value, pad, x.size(), out.data());
-  return out;
+  // out[q] = sum_j h[j] y[q + pad + j], y beyond its end = y[m-1]; padding removed. In place:
+  // out[q] goes to y[q], below every y it still has to read (y[q' + pad + j], q' >= q)
+  const double last = y[m - 1];
+  const auto last_value = [last](std::size_t) { return last; };
+  correlate_padded(h, std::span<const double>(y), 0, last_value, pad, n, y.data());
+  y.resize(n);
+  return y;
 }
 
 Expected<std::vector<double>> zero_phase(std::span<const double> h, std::span<const double> x,
