@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -167,64 +169,17 @@ class Reader {
   void field(const Key& k, bool& out) {
     YAML::Node n;
     if (!lookup(k.name, n)) return;
-    const std::string path = join(frames_.back().path, k.name);
-    record(path, n);
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-      error(mark_of(n), path, "expected true or false" + got(n));
-      return;
-    }
-    out = v;
+    read_bool(n, join(frames_.back().path, k.name), out);
   }
 
   template <int N>
   void field(const Key& k, Vec<N>& out) {
-    YAML::Node n;
-    if (!lookup(k.name, n)) return;
-    const std::string path = join(frames_.back().path, k.name);
-    record(path, n);
-    if (n.IsScalar()) {
-      double v = 0.0;
-      if (read_number(n, path, v)) out.setConstant(v);
-      return;
-    }
-    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
-      error(mark_of(n), path,
-            "expected one number or a list of " + std::to_string(N) + " (x, y, z, theta)" +
-                (n.IsSequence() ? " (got " + std::to_string(n.size()) + " values)" : got(n)));
-      return;
-    }
-    for (int i = 0; i < N; ++i) {
-      read_number(n[static_cast<std::size_t>(i)], Validator::indexed(path, i), out[i]);
-    }
+    per_axis<N>(k, "one number", out.data(), &Reader::read_number);
   }
 
   template <std::size_t N>
   void field(const Key& k, std::array<bool, N>& out) {
-    YAML::Node n;
-    if (!lookup(k.name, n)) return;
-    const std::string path = join(frames_.back().path, k.name);
-    record(path, n);
-    const auto read_bool = [&](const YAML::Node& e, const std::string& at, bool& b) {
-      if (!e.IsScalar() || !YAML::convert<bool>::decode(e, b)) {
-        error(mark_of(e), at, "expected true or false" + got(e));
-      }
-    };
-    if (n.IsScalar()) {
-      bool b = false;
-      read_bool(n, path, b);
-      out.fill(b);
-      return;
-    }
-    if (!n.IsSequence() || n.size() != N) {
-      error(mark_of(n), path,
-            "expected true, false or a list of " + std::to_string(N) + " (x, y, z, theta)" +
-                (n.IsSequence() ? " (got " + std::to_string(n.size()) + " values)" : got(n)));
-      return;
-    }
-    for (std::size_t i = 0; i < N; ++i) {
-      read_bool(n[i], Validator::indexed(path, static_cast<int>(i)), out[i]);
-    }
+    per_axis<static_cast<int>(N)>(k, "true, false", out.data(), &Reader::read_bool);
   }
 
   template <class E>
@@ -318,6 +273,43 @@ class Reader {
       return false;
     }
     out = n;
+    return true;
+  }
+
+  /// A per-axis key: one value for every axis, or a list of N (x, y, z, theta), each read by
+  /// read_one(node, path, value).
+  template <int N, class T>
+  void per_axis(const Key& k, const char* one, T* out,
+                bool (Reader::*read_one)(const YAML::Node&, const std::string&, T&)) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    if (n.IsScalar()) {
+      T v{};
+      if ((this->*read_one)(n, path, v)) std::fill(out, out + N, v);
+      return;
+    }
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N)) {
+      error(mark_of(n), path,
+            std::string("expected ") + one + " or a list of " + std::to_string(N) +
+                " (x, y, z, theta)" +
+                (n.IsSequence() ? " (got " + std::to_string(n.size()) + " values)" : got(n)));
+      return;
+    }
+    for (int i = 0; i < N; ++i) {
+      (this->*read_one)(n[static_cast<std::size_t>(i)], Validator::indexed(path, i), out[i]);
+    }
+  }
+
+  bool read_bool(const YAML::Node& n, const std::string& path, bool& out) {
+    record(path, n);
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      error(mark_of(n), path, "expected true or false" + got(n));
+      return false;
+    }
+    out = v;
     return true;
   }
 
