@@ -5,6 +5,7 @@ add_library(iad_core
   controller.cpp
   dynamics_model.cpp
   filters.cpp
+  jerk_limiter.cpp
   safety_monitor.cpp
   force_conditioning.cpp
   validation.cpp

@@ -8,6 +8,7 @@ iad_add_test(core_tests
     fast_math_test.cpp
     filters_test.cpp
     force_conditioning_test.cpp
+    jerk_limiter_test.cpp
     no_allocation_test.cpp
     safety_monitor_test.cpp
     velocity_controllers_test.cpp
