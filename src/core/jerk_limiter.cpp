@@ -153,7 +153,7 @@ typename JerkLimiter<N>::Output JerkLimiter<N>::step(const Input& in) noexcept {
       v_next = v + t * a;
       const double tol = 64.0 * std::numeric_limits<double>::epsilon() *
                          (std::fabs(target) + std::fabs(v) + t * std::fabs(a));
-      if (!(std::fabs(v_next - target) <= tol)) out.flags.limited.set(i);
+      if (a_box != a_goal || !(std::fabs(v_next - target) <= tol)) out.flags.limited.set(i);
     }
     if (!safe && !(std::isfinite(a) && std::isfinite(v_next))) safe = true;  // overflow only
 

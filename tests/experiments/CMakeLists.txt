@@ -1,1 +1,2 @@
-iad_add_test(experiments_tests SOURCES reproduce_test.cpp shaping_test.cpp LIBS iad::experiments)
+iad_add_test(experiments_tests SOURCES jerk_delay_test.cpp reproduce_test.cpp shaping_test.cpp
+  LIBS iad::experiments)
