@@ -1,9 +1,8 @@
 #include "iad/sim/scenario.hpp"
 
-#include <limits>
-
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace iad::sim {
@@ -250,90 +249,37 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   rec.names.emplace_back("payload");
   rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
   const std::size_t status_col = rec.names.size() - 3;
-  for (const FaultEvent& f : options.faults) {
-    if (!(f.start >= 0.0) || !std::isfinite(f.start)) {
-      return unexpected(ErrorCode::InvalidArgument, "fault start must be >= 0 s");
-    }
-  }
+  auto injector = FaultInjector::create(options.faults);
+  if (!injector) return unexpected(injector.error());
 
   SimulatedDevice& dev = *device;
   Operator& oper = **op;
+  FaultInjector& faults = *injector;
   const std::size_t every = n / 100 + 1;
   constexpr std::size_t kCols = kRecordingAxisColumns.size();
-  // fault state, kept across periods
-  SensorFrame<4> delivered;  // the last frame the controller received
-  Vec<4> stuck_force = Vec<4>::Zero();
-  bool stuck_armed = false;
-  std::vector<bool> payload_done(options.faults.size(), false);
   CommandFrame<4> cmd;
   int missed = 0;
-  constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * period;
-    bool dropout = false, nan = false, spike = false, stuck = false, glitch = false;
-    bool weak_drive = false, overrun = false, release = false;
-    for (std::size_t j = 0; j < options.faults.size(); ++j) {
-      const FaultEvent& f = options.faults[j];
-      if ((f.kind == FaultKind::PayloadDrop || f.kind == FaultKind::PayloadAdd) &&
-          !payload_done[j] && t >= f.start) {
-        dev.set_payload(f.kind == FaultKind::PayloadDrop ? 0.0 : 113.0);
-        payload_done[j] = true;
-      }
-      if (!f.active(t)) continue;
-      switch (f.kind) {
-        case FaultKind::Dropout:
-          dropout = true;
-          break;
-        case FaultKind::Nan:
-          nan = true;
-          break;
-        case FaultKind::Spike:
-          spike = true;
-          break;
-        case FaultKind::StuckForce:
-          stuck = true;
-          break;
-        case FaultKind::EncoderGlitch:
-          glitch = true;
-          break;
-        case FaultKind::CurrentLimit:
-          weak_drive = true;
-          break;
-        case FaultKind::Overrun:
-          overrun = true;
-          break;
-        case FaultKind::Release:
-          release = true;
-          break;
-        default:
-          break;
-      }
+    // the faults of this period: payload, operator, sensors, controller, drives
+    faults.begin_period(t);
+    if (const std::optional<double> m = faults.payload_change(dev.params().plant.payload)) {
+      dev.set_payload(*m);
     }
     const PlantState before = dev.state();
-    dev.apply_operator_force(release ? Vec<4>::Zero() : oper.force(before));
+    dev.apply_operator_force(faults.released() ? Vec<4>::Zero() : oper.force(before));
     SensorFrame<4> frame = dev.read();
-    if (stuck) {
-      if (!stuck_armed) stuck_force = frame.force;
-      stuck_armed = true;
-      frame.force = stuck_force;
-    }
-    if (glitch) frame.position[0] += 0.1;
-    if (spike) frame.force[0] = 1e4;
-    if (nan) {
-      frame.force.setConstant(kNan);
-      frame.position.setConstant(kNan);
-    }
-    if (dropout && k > 0) frame = delivered;
-    if (overrun && k > 0 && ctl) {
+    faults.apply_to_frame(frame);
+    if (faults.skips_controller() && ctl) {
       ++missed;  // the controller does not run; the drives keep the last command
     } else {
       if (missed > 0 && ctl) ctl->notify_overrun(missed);
       missed = 0;
       cmd = ctl ? ctl->step(frame) : excitation->step(frame);
-      delivered = frame;
+      faults.delivered(frame);
     }
     CommandFrame<4> to_drive = cmd;
-    if (weak_drive) to_drive.current *= 0.3;
+    faults.apply_to_command(to_drive);
     dev.write(to_drive);
     const PlantState st = dev.state();
     rec.columns[status_col][k] = static_cast<double>(static_cast<int>(cmd.status));
