@@ -1,6 +1,6 @@
 /// iadctl simulate --config FILE [--scenario NAME] [--controller pid|ct|openloop] [--payload KG]
 ///                 [--seconds S] [--seed N] [--subject K] [--force-log CSV] --out LOG.csv
-///                 [--fault KIND@SECONDS[:DURATION]]...
+///                 [--fault KIND@S[:D][/AXIS][=VALUE]]...
 /// One closed-loop run of the simulated IAD with an operator model; writes the log and the
 /// effective configuration beside it (LOG.config.yaml).
 #include <unistd.h>
@@ -81,6 +81,7 @@ int run(const Options& o) {
     for (const auto& s : iad::sim::list_scenarios()) {
       std::printf("%-16s %s\n", std::string(s.name).c_str(), std::string(s.description).c_str());
     }
+    std::printf("\n%s", iad::sim::format_fault_kinds().c_str());
     return iadctl::kExitOk;
   }
   if (o.out.empty()) {
@@ -190,12 +191,15 @@ const iadctl::Register reg{
       sub.add_option("--subject", o->subject, "simulated subject of maze and circles")
           ->capture_default_str();
       sub.add_option("--force-log", o->force_log, "operator force for --scenario replay");
+      std::string kinds;
+      for (const auto& k : iad::sim::list_fault_kinds())
+        kinds += (kinds.empty() ? "" : ", ") + std::string(k.name);
       sub.add_option("--fault", o->faults,
-                     "inject KIND@SECONDS[:DURATION] (repeatable): dropout, nan, spike, "
-                     "stuck-force, encoder-glitch, current-limit, payload-drop, payload-add, "
-                     "overrun, release");
+                     "inject KIND@S[:D][/AXIS][=VALUE] (repeatable; --list gives the forms and "
+                     "defaults): " +
+                         kinds);
       sub.add_option("--out", o->out, "the log to write (CSV)");
-      sub.add_flag("--list", o->list, "list the scenarios");
+      sub.add_flag("--list", o->list, "list the scenarios and the fault kinds");
       sub.add_flag("--quiet", o->quiet, "no progress");
       return [=] { return run(*o); };
     }};

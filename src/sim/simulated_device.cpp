@@ -29,7 +29,7 @@ void PlantParams::validate(Validator& v) const {
     Validator c = v.child(kIadAxisNames[static_cast<std::size_t>(i)]);
     axes[static_cast<std::size_t>(i)].validate(c);
   }
-  v.in_range("payload", payload, 0.0, 113.0);
+  v.in_range("payload", payload, 0.0, kPayloadMax);
   v.check(command_delay >= 0 && command_delay <= SimulatedDevice::kMaxCommandDelay, "command_delay",
           "must be in [0, " + std::to_string(SimulatedDevice::kMaxCommandDelay) + "] (got " +
               std::to_string(command_delay) + ")");

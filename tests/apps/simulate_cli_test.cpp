@@ -78,3 +78,32 @@ TEST(SimulateCli, ReplaysAForceLog) {
   ASSERT_TRUE(t);
   EXPECT_GT(t->rows(), 200u);
 }
+
+TEST(SimulateCli, ListNamesTheFaultKindsWithTheirForms) {
+  const auto r = cli::run("simulate --list");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* s : {"KIND@S[:D][/AXIS][=VALUE]", "encoder-glitch@S[:D][/AXIS][=VALUE]",
+                        "stuck-force@S[:D][/AXIS]", "payload-add@S[=VALUE]", "release@S[:D]"}) {
+    EXPECT_NE(r.output.find(s), std::string::npos) << s;
+  }
+}
+
+TEST(SimulateCli, AcceptsAFaultWithAxisAndValue) {
+  const std::string out = cli::binary("simulate_fault.csv");
+  const auto r =
+      cli::run("simulate --seconds 1.5 --fault encoder-glitch@1/y=0.05 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto t = iad::io::read_log(out, {{}, 0.002});
+  ASSERT_TRUE(t) << t.error().message;
+  EXPECT_EQ(t->rows(), 750u);
+}
+
+TEST(SimulateCli, BadFaultSpecsExitTwoAndNameTheSpec) {
+  const std::string out = cli::binary("simulate_bad_fault.csv");
+  for (const char* spec : {"spike@1/w", "dropout@1=3", "encoder-glitch@1:-1", "spike@1=nan"}) {
+    const auto r =
+        cli::run("simulate --seconds 1 --fault '" + std::string(spec) + "' --out '" + out + "'");
+    EXPECT_EQ(r.exit_code, 2) << spec << ": " << r.output;
+    EXPECT_NE(r.output.find("--fault '" + std::string(spec) + "'"), std::string::npos) << r.output;
+  }
+}

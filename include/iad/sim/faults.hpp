@@ -1,11 +1,19 @@
 #pragma once
-/// Fault injection for the simulated device (`iadctl simulate --fault KIND@SECONDS[:DURATION]`):
+/// Fault injection for the simulated device (`iadctl simulate --fault KIND@S[:D][/AXIS][=VALUE]`):
 /// sensor, drive, payload, computer and operator faults, applied by FaultInjector (the fault
 /// stage of the closed-loop runner), so that the safety monitor's reactions can be shown and
 /// tested.
+///
+/// A fault acts for start S <= t_k < S + D (t_k = k T, the true time of period k). AXIS is an
+/// index into x, y, z, theta; VALUE is in SI units: metres (rad on theta) for encoder-glitch,
+/// newtons (N·m on theta) for spike, kilograms of added payload for payload-add. The table of
+/// kinds (list_fault_kinds(), one place in faults.cpp) gives each kind's default D, AXIS and
+/// VALUE and which of them it accepts; docs/simulator.md prints it (format_fault_kinds()).
 
+#include <limits>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -16,31 +24,45 @@
 namespace iad::sim {
 
 enum class FaultKind {
-  Dropout,        ///< sensor frames stop arriving: the controller keeps reading the last one
-  Nan,            ///< a burst of NaN in every force and position
-  Spike,          ///< a force impulse far beyond the sensor range on x (10 kN)
-  StuckForce,     ///< the force reading freezes at its value at the start
-  EncoderGlitch,  ///< the x position reading jumps by 0.1 m and stays offset
+  Dropout,        ///< sensor frames stop arriving: the controller gets the last one again
+  Nan,            ///< every force and position of the frame is NaN
+  Spike,          ///< the force reading on AXIS is VALUE (default x, 10 kN: beyond the range)
+  StuckForce,     ///< the force reading on AXIS (default: every axis) freezes at its start value
+  EncoderGlitch,  ///< the position reading on AXIS is offset by VALUE (default x, +0.1 m)
   CurrentLimit,   ///< the drives deliver 30 % of the commanded current
-  PayloadDrop,    ///< the payload goes to 0 kg (run with --payload 113)
-  PayloadAdd,     ///< the payload goes to 113 kg
+  PayloadDrop,    ///< the payload goes to 0 kg at S (run with --payload 113)
+  PayloadAdd,     ///< VALUE kg is added to the payload at S, capped at PlantParams::kPayloadMax
   Overrun,        ///< the controller misses periods: no step, the drives keep the last command
-  Release,        ///< the operator lets go of the handle: no operator force from then on
+  Release,        ///< the operator lets go of the handle: no operator force
 };
 
+/// One injected fault. Aggregate-initialise {kind, start, duration} and the kind's defaults
+/// apply to axis and value (with_defaults(); parse_fault() returns them filled in).
 struct FaultEvent {
+  static constexpr int kDefaultAxis = -1;  ///< axis: the kind's default (table)
+  static constexpr int kEveryAxis = -2;    ///< axis: all four (stuck-force's default)
+
   FaultKind kind{FaultKind::Dropout};
-  double start{0.0};     ///< [s], >= 0
-  double duration{0.0};  ///< [s]; acts for start <= t < start + duration; < 0: until the end
+  double start{0.0};       ///< S [s], finite, >= 0
+  double duration{0.0};    ///< D [s]: acts for S <= t < S + D; < 0: until the end
+  int axis{kDefaultAxis};  ///< 0 x, 1 y, 2 z, 3 theta, kEveryAxis or kDefaultAxis
+  double value{std::numeric_limits<double>::quiet_NaN()};  ///< SI; NaN: the kind's default
 };
 
-/// One row of the table of fault kinds (faults.cpp), from which the parser, the CLI's help and
-/// the docs' list are derived.
+/// One row of the table of fault kinds (faults.cpp), from which the parser, the defaults, the
+/// CLI's help and --list and the docs' list are derived.
 struct FaultKindInfo {
   FaultKind kind;
   std::string_view name;         ///< the CLI's spelling
   std::string_view description;  ///< one line: what the fault stage does while it acts
-  double default_duration;       ///< [s] when the spec has no :DURATION; < 0: until the end
+  bool takes_duration;           ///< accepts :D (a payload change is a step at S: no D)
+  double default_duration;       ///< [s] without :D; < 0: until the end of the run
+  bool takes_axis;               ///< accepts /AXIS
+  int default_axis;              ///< without /AXIS: 0..3 or FaultEvent::kEveryAxis
+  bool takes_value;              ///< accepts =VALUE
+  double default_value;          ///< without =VALUE [unit]
+  std::string_view unit;         ///< VALUE's unit (on theta: rad for m, N·m for N)
+  bool value_positive;           ///< VALUE must be > 0; otherwise any finite number
 };
 
 /// Every kind, in the order of FaultKind.
@@ -52,13 +74,23 @@ const FaultKindInfo& fault_kind_info(FaultKind k) noexcept;
 std::string_view to_string(FaultKind k) noexcept;
 const std::vector<FaultKind>& all_fault_kinds();
 
-/// "KIND@SECONDS[:DURATION]". Without a duration: the kind's default_duration (dropout 0.1 s,
-/// nan 0.02 s, spike 0.01 s, overrun 0.05 s; the others last until the end of the run).
+/// The table as text, two lines per kind (its syntax and defaults, then what it does), for
+/// `iadctl simulate --list` and docs/simulator.md (a test keeps the two equal).
+std::string format_fault_kinds();
+
+/// The event with the kind's defaults in place of kDefaultAxis and a NaN value (kinds that
+/// take no axis or value keep kDefaultAxis and NaN).
+FaultEvent with_defaults(FaultEvent e) noexcept;
+
+/// "KIND@S[:D][/AXIS][=VALUE]" (S >= 0, D > 0 [s]; AXIS x, y, z or theta; VALUE a finite number
+/// in SI units), with the kind's defaults filled in. Errors name the spec and what was expected:
+/// an unknown kind or axis, a bad or non-finite number, a duration, axis or value the kind does
+/// not take.
 Expected<FaultEvent> parse_fault(std::string_view spec);
 
 /// The fault stage of the closed-loop runner (scenario.hpp). Per period k, at t_k = k T:
 /// <pre>
-///   begin_period(t_k)              the events acting in this period: start <= t_k < start + D
+///   begin_period(t_k)              the events acting in this period: S <= t_k < S + D
 ///   payload_change(m_p)            payload events whose start has come, once each
 ///   released()                     the operator's force is zero in this period
 ///   frame = device.read()
@@ -69,16 +101,24 @@ Expected<FaultEvent> parse_fault(std::string_view spec);
 ///   }
 ///   apply_to_command(command)      current-limit: on the way to the drives only
 /// </pre>
-/// Dropout and overrun act only once a frame has been delivered (never in the first period).
+/// Per frame: stuck-force holds frame.force[AXIS] (every axis: the whole vector) at its value
+/// in the event's first acting period; encoder-glitch adds VALUE to frame.position[AXIS]; spike
+/// sets frame.force[AXIS] = VALUE; nan sets every force and position to NaN; dropout replaces
+/// the whole frame by the last one delivered. Events of one kind act in the order given (two
+/// glitches on one axis add up). Dropout and overrun act only once a frame has been delivered
+/// (never in the first period).
 /// RT-safe after create(): the other members are noexcept and do not allocate.
 class FaultInjector {
  public:
-  /// Validates the events (start finite and >= 0, duration not NaN) and allocates their state.
+  /// Applies with_defaults() and validates each event: start finite and >= 0, duration not NaN,
+  /// axis and value only where the kind takes them, axis in 0..3 (or kEveryAxis where that is
+  /// the default), value finite (and > 0 where the table says so). Allocates their state.
   static Expected<FaultInjector> create(std::span<const FaultEvent> events);
 
   void begin_period(double t) noexcept;
-  /// The payload [kg] after the payload events due at this period (payload-drop: 0 kg,
-  /// payload-add: 113 kg), applied in the order of the events; nullopt when none is due.
+  /// The payload [kg] after the payload events due at this period, applied in the order of the
+  /// events: payload-drop gives 0, payload-add min(m_p + VALUE, PlantParams::kPayloadMax);
+  /// nullopt when none is due.
   std::optional<double> payload_change(double payload) noexcept;
   bool released() const noexcept { return released_; }
   bool skips_controller() const noexcept { return overrun_ && has_delivered_; }
@@ -86,6 +126,7 @@ class FaultInjector {
   void delivered(const SensorFrame<4>& frame) noexcept;
   void apply_to_command(CommandFrame<4>& command) const noexcept;
 
+  /// The events, with the kinds' defaults applied.
   std::span<const FaultEvent> events() const noexcept { return events_; }
 
  private:
@@ -97,8 +138,8 @@ class FaultInjector {
     Vec<4> held{Vec<4>::Zero()};
   };
 
-  explicit FaultInjector(std::span<const FaultEvent> events)
-      : events_(events.begin(), events.end()), state_(events.size()) {}
+  explicit FaultInjector(std::vector<FaultEvent> events)
+      : events_(std::move(events)), state_(events_.size()) {}
 
   std::vector<FaultEvent> events_;
   std::vector<State> state_;

@@ -47,9 +47,11 @@ AxisSensorParams default_axis_sensor(int axis) noexcept;
 
 /// The mechanics of the four axes.
 struct PlantParams {
+  static constexpr double kPayloadMax = 113.0;  ///< the largest payload m_p [kg] (paper §6)
+
   std::array<AxisPlantParams, 4> axes{default_axis_plant(0), default_axis_plant(1),
                                       default_axis_plant(2), default_axis_plant(3)};
-  double payload{0.0};   ///< m_p [kg], in [0, 113] (paper §6), on every axis
+  double payload{0.0};   ///< m_p [kg], in [0, kPayloadMax], on every axis
   int command_delay{1};  ///< D [periods], in [0, 8] (ALGORITHMS (66): 1)
 
   void validate(Validator& v) const;  // keys x, y, z, theta, payload, command_delay
