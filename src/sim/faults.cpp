@@ -44,6 +44,11 @@ constexpr FaultKindInfo kKinds[] = {
      E::kDefaultAxis, false, 0.0, "", false},
     {FaultKind::Release, "release", "the operator lets go of the handle: no operator force", true,
      -1.0, false, E::kDefaultAxis, false, 0.0, "", false},
+    {FaultKind::TimeJump, "time-jump", "the frame's time is VALUE ahead of the true time", true,
+     0.0, false, E::kDefaultAxis, true, 1.0, "s", true},
+    {FaultKind::TimeReverse, "time-reverse",
+     "the frame's time is one period before the previous frame's: time runs backward", true, 0.0,
+     false, E::kDefaultAxis, false, 0.0, "", false},
 };
 
 constexpr std::string_view kSyntax = "KIND@S[:D][/AXIS][=VALUE]";
@@ -81,7 +86,8 @@ std::string axis_name(int axis) {
 }
 
 std::string duration_text(double d) {
-  return d < 0.0 ? "until the end" : format_number(d) + " s";
+  if (d < 0.0) return "until the end";
+  return d == 0.0 ? "one period" : format_number(d) + " s";
 }
 
 }  // namespace
@@ -219,7 +225,11 @@ Expected<FaultEvent> parse_fault(std::string_view spec) {
   return with_defaults(e);
 }
 
-Expected<FaultInjector> FaultInjector::create(std::span<const FaultEvent> events) {
+Expected<FaultInjector> FaultInjector::create(std::span<const FaultEvent> events, double period) {
+  if (!(period > 0.0) || !std::isfinite(period)) {
+    return unexpected(ErrorCode::InvalidArgument,
+                      "faults: the period must be > 0 s (got " + format_number(period) + ")");
+  }
   std::vector<FaultEvent> resolved;
   resolved.reserve(events.size());
   for (std::size_t j = 0; j < events.size(); ++j) {
@@ -254,7 +264,7 @@ Expected<FaultInjector> FaultInjector::create(std::span<const FaultEvent> events
     }
     resolved.push_back(e);
   }
-  return FaultInjector(std::move(resolved));
+  return FaultInjector(std::move(resolved), period);
 }
 
 void FaultInjector::begin_period(double t) noexcept {
@@ -263,8 +273,13 @@ void FaultInjector::begin_period(double t) noexcept {
   for (std::size_t j = 0; j < events_.size(); ++j) {
     const FaultEvent& e = events_[j];
     State& s = state_[j];
-    s.active =
-        !is_payload(e.kind) && t >= e.start && (e.duration < 0.0 || t < e.start + e.duration);
+    if (e.duration == 0.0) {
+      s.active = !is_payload(e.kind) && !s.fired && t >= e.start;  // one period
+      s.fired = s.fired || s.active;
+    } else {
+      s.active =
+          !is_payload(e.kind) && t >= e.start && (e.duration < 0.0 || t < e.start + e.duration);
+    }
     if (!s.active) continue;
     released_ = released_ || e.kind == FaultKind::Release;
     overrun_ = overrun_ || e.kind == FaultKind::Overrun;
@@ -314,10 +329,17 @@ void FaultInjector::apply_to_frame(SensorFrame<4>& frame) noexcept {
     frame.force.setConstant(std::numeric_limits<double>::quiet_NaN());
     frame.position.setConstant(std::numeric_limits<double>::quiet_NaN());
   });
+  // time-jump: the time ahead of the truth
+  each(FaultKind::TimeJump, [&](const FaultEvent& e, State&) { frame.time += e.value; });
+  // time-reverse: one period before the previous frame's
+  const double previous = has_emitted_ ? last_time_ : t_ - period_;
+  each(FaultKind::TimeReverse, [&](const FaultEvent&, State&) { frame.time = previous - period_; });
   // dropout: the frame the controller last received, again (last: it replaces everything)
   bool dropout = false;
   each(FaultKind::Dropout, [&](const FaultEvent&, State&) { dropout = true; });
   if (dropout && has_delivered_) frame = delivered_;
+  last_time_ = frame.time;
+  has_emitted_ = true;
 }
 
 void FaultInjector::delivered(const SensorFrame<4>& frame) noexcept {

@@ -249,7 +249,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   rec.names.emplace_back("payload");
   rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
   const std::size_t status_col = rec.names.size() - 3;
-  auto injector = FaultInjector::create(options.faults);
+  auto injector = FaultInjector::create(options.faults, period);
   if (!injector) return unexpected(injector.error());
 
   SimulatedDevice& dev = *device;

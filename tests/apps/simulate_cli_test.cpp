@@ -83,7 +83,8 @@ TEST(SimulateCli, ListNamesTheFaultKindsWithTheirForms) {
   const auto r = cli::run("simulate --list");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* s : {"KIND@S[:D][/AXIS][=VALUE]", "encoder-glitch@S[:D][/AXIS][=VALUE]",
-                        "stuck-force@S[:D][/AXIS]", "payload-add@S[=VALUE]", "release@S[:D]"}) {
+                        "stuck-force@S[:D][/AXIS]", "payload-add@S[=VALUE]", "release@S[:D]",
+                        "time-jump@S[:D][=VALUE]", "time-reverse@S[:D]"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s;
   }
 }

@@ -28,7 +28,7 @@ struct Frames {
 Frames through(const std::vector<FaultEvent>& events, double seconds = 1.5) {
   auto dev = SimulatedDevice::create(SimulatedDeviceParams{}, 5);
   EXPECT_TRUE(dev);
-  auto inj = FaultInjector::create(events);
+  auto inj = FaultInjector::create(events, kPeriod);
   EXPECT_TRUE(inj) << (inj ? "" : inj.error().message);
   Frames f;
   const auto n = static_cast<std::size_t>(std::llround(seconds / kPeriod));
@@ -159,7 +159,7 @@ TEST(FaultInjector, AggregateEventsGetTheKindsDefaults) {
 
 TEST(FaultInjector, PayloadAddAddsAndCapsAtThePlantMaximum) {
   auto inj = FaultInjector::create(
-      std::vector<FaultEvent>{spec("payload-add@1=20"), spec("payload-add@2=200")});
+      std::vector<FaultEvent>{spec("payload-add@1=20"), spec("payload-add@2=200")}, kPeriod);
   ASSERT_TRUE(inj);
   inj->begin_period(0.5);
   EXPECT_FALSE(inj->payload_change(0.0));
@@ -170,8 +170,10 @@ TEST(FaultInjector, PayloadAddAddsAndCapsAtThePlantMaximum) {
   inj->begin_period(2.0);
   EXPECT_EQ(inj->payload_change(20.0), PlantParams::kPayloadMax);
   // two due in the same period apply in order
-  inj = FaultInjector::create(std::vector<FaultEvent>{
-      spec("payload-drop@1"), spec("payload-add@1=30"), spec("payload-add@1=5")});
+  inj = FaultInjector::create(
+      std::vector<FaultEvent>{spec("payload-drop@1"), spec("payload-add@1=30"),
+                              spec("payload-add@1=5")},
+      kPeriod);
   ASSERT_TRUE(inj);
   inj->begin_period(1.2);
   EXPECT_EQ(inj->payload_change(100.0), 35.0);
@@ -231,9 +233,70 @@ TEST(FaultInjector, InARunTheFrameDiffersOnlyWhereTheFaultActs) {
     ASSERT_EQ(fx[k], fx[k1]);
 }
 
+TEST(FaultInjector, TimeJumpPutsOneFrameAheadByDefault) {
+  const Frames f = through({spec("time-jump@1=0.5")});
+  const std::size_t k1 = at(f, 1.0);
+  for (std::size_t k = 0; k < f.time.size(); ++k) {
+    SensorFrame<4> expected = f.clean[k];
+    if (k == k1) expected.time = f.time[k] + 0.5;
+    expect_same(f.received[k], expected, "t=" + std::to_string(f.time[k]));
+  }
+  // with a duration every frame in it is ahead; 1 s by default
+  const Frames g = through({spec("time-jump@1:0.1")});
+  for (std::size_t k = 0; k < g.time.size(); ++k) {
+    const bool in = g.time[k] >= 1.0 && g.time[k] < 1.1;
+    EXPECT_EQ(g.received[k].time, g.time[k] + (in ? 1.0 : 0.0)) << "t=" << g.time[k];
+  }
+}
+
+TEST(FaultInjector, TimeReverseGoesOnePeriodBackEachFrame) {
+  const Frames f = through({spec("time-reverse@1")});
+  const std::size_t k1 = at(f, 1.0);
+  ASSERT_GT(k1, 0u);
+  for (std::size_t k = 0; k < f.time.size(); ++k) {
+    SensorFrame<4> expected = f.clean[k];
+    if (k == k1) expected.time = f.time[k1 - 1] - kPeriod;  // one period before the previous
+    expect_same(f.received[k], expected, "t=" + std::to_string(f.time[k]));
+  }
+  EXPECT_LT(f.received[k1].time, f.received[k1 - 1].time);
+  // over a duration: one more period back each frame, then the true time again
+  const Frames g = through({spec("time-reverse@1:0.01")});
+  for (std::size_t k = k1; k < k1 + 5; ++k) {
+    const double back = static_cast<double>(k - k1 + 1);
+    EXPECT_NEAR(g.received[k].time, g.time[k1 - 1] - back * kPeriod, 1e-12) << k - k1;
+    EXPECT_LT(g.received[k].time, g.received[k - 1].time);
+  }
+  EXPECT_EQ(g.received[k1 + 6].time, g.time[k1 + 6]);
+  // in the first period there is no previous frame: t_0 - T stands in for it
+  const Frames h = through({spec("time-reverse@0")}, 0.01);
+  EXPECT_EQ(h.received[0].time, -2.0 * kPeriod);
+  EXPECT_EQ(h.received[1].time, h.time[1]);
+}
+
+TEST(FaultInjector, TheControllerGetsTheCorruptedTimeTheLogKeepsTheTrueOne) {
+  const Recording clean = run({});
+  for (const char* fault : {"time-jump@1=0.5", "time-reverse@1"}) {
+    const Recording r = run({fault});
+    const std::size_t k1 = row_at(r, 1.0);
+    EXPECT_EQ(col(r, "time"), col(clean, "time")) << fault << ": the true time";
+    const std::vector<double>& status = col(r, "status");
+    const double invalid = static_cast<int>(Status::InvalidInput);
+    EXPECT_NE(status[k1 - 1], invalid) << fault;
+    if (std::string(fault) == "time-reverse@1") {
+      // a frame older than the last: held as not advancing
+      EXPECT_EQ(status[k1], invalid) << fault;
+      EXPECT_NE(status[k1 + 2], invalid) << fault;
+    } else {
+      // accepted 0.5 s ahead; the true frames after it are older, so held until 1.5 s
+      EXPECT_EQ(status[k1 + 1], invalid) << fault;
+      EXPECT_EQ(status[row_at(r, 1.49)], invalid) << fault;
+    }
+  }
+}
+
 TEST(FaultInjector, RefusesEventsItCannotApply) {
   const auto refused = [](FaultEvent e, const std::string& expected) {
-    const auto inj = FaultInjector::create(std::vector<FaultEvent>{e});
+    const auto inj = FaultInjector::create(std::vector<FaultEvent>{e}, kPeriod);
     ASSERT_FALSE(inj) << expected;
     EXPECT_NE(inj.error().message.find(expected), std::string::npos) << inj.error().message;
   };
@@ -249,8 +312,11 @@ TEST(FaultInjector, RefusesEventsItCannotApply) {
   refused({FaultKind::PayloadAdd, 1.0, -1.0, FaultEvent::kDefaultAxis, -1.0},
           "value must be a finite number > 0 kg");
   EXPECT_TRUE(FaultInjector::create(
-      std::vector<FaultEvent>{{FaultKind::StuckForce, 1.0, -1.0, FaultEvent::kEveryAxis}}));
-  EXPECT_TRUE(FaultInjector::create(std::vector<FaultEvent>{}));
+      std::vector<FaultEvent>{{FaultKind::StuckForce, 1.0, -1.0, FaultEvent::kEveryAxis}},
+      kPeriod));
+  EXPECT_TRUE(FaultInjector::create(std::vector<FaultEvent>{}, kPeriod));
+  EXPECT_FALSE(FaultInjector::create(std::vector<FaultEvent>{}, 0.0));
+  EXPECT_FALSE(FaultInjector::create(std::vector<FaultEvent>{}, kNan));
 }
 
 TEST(FaultInjector, RunnerReportsABadEventAsInvalidArgument) {
@@ -270,7 +336,7 @@ TEST(FaultInjector, DoesNotAllocate) {
   std::vector<FaultEvent> events;
   for (const FaultKindInfo& i : list_fault_kinds())
     events.push_back(with_defaults({i.kind, 0.01, -1.0}));
-  auto inj = FaultInjector::create(events);
+  auto inj = FaultInjector::create(events, kPeriod);
   ASSERT_TRUE(inj);
   SensorFrame<4> frame;
   CommandFrame<4> command;

@@ -145,6 +145,17 @@ TEST(FaultSpec, EveryForm) {
   e = parsed("payload-add@1=20");
   EXPECT_EQ(e.value, 20.0);
   EXPECT_EQ(e.axis, FaultEvent::kDefaultAxis);
+  e = parsed("time-jump@1");
+  EXPECT_EQ(e.duration, 0.0);  // one period
+  EXPECT_EQ(e.value, 1.0);
+  e = parsed("time-jump@1:0.5=0.25");
+  EXPECT_EQ(e.duration, 0.5);
+  EXPECT_EQ(e.value, 0.25);
+  e = parsed("time-reverse@2");
+  EXPECT_EQ(e.kind, FaultKind::TimeReverse);
+  EXPECT_EQ(e.duration, 0.0);
+  EXPECT_TRUE(std::isnan(e.value));
+  EXPECT_EQ(parsed("time-reverse@2:0.02").duration, 0.02);
   EXPECT_EQ(parsed("nan@1e-3").start, 1e-3);
   EXPECT_EQ(parsed("nan@2.5:0.1").duration, 0.1);
 }
@@ -173,8 +184,9 @@ TEST(FaultSpec, EveryErrorNamesTheSpecAndWhatWasExpected) {
                         "encoder-glitch@1/thetas", "stuck-force@1/all"}) {
     refused(s, "the axis must be x, y, z or theta");
   }
-  for (const char* s : {"dropout@1/x", "nan@1/y", "current-limit@1/z", "payload-add@1/z",
-                        "payload-drop@1/x", "overrun@1/x", "release@1/theta"}) {
+  for (const char* s :
+       {"dropout@1/x", "nan@1/y", "current-limit@1/z", "payload-add@1/z", "payload-drop@1/x",
+        "overrun@1/x", "release@1/theta", "time-jump@1/x", "time-reverse@1/x"}) {
     refused(s, "takes no /AXIS (only spike, stuck-force and encoder-glitch do)");
   }
   // VALUE
@@ -184,9 +196,13 @@ TEST(FaultSpec, EveryErrorNamesTheSpecAndWhatWasExpected) {
   }
   refused("payload-add@1=0", "the value must be > 0 kg");
   refused("payload-add@1=-5", "the value must be > 0 kg");
-  for (const char* s : {"dropout@1=3", "nan@1=1", "stuck-force@1/x=3", "current-limit@1=0.5",
-                        "payload-drop@1=3", "overrun@1:0.1=2", "release@1=1"}) {
-    refused(s, "takes no =VALUE (only spike, encoder-glitch and payload-add do)");
+  refused("time-jump@1=0", "the value must be > 0 s");
+  refused("time-jump@1=-0.5", "the value must be > 0 s");
+  refused("time-jump@1:0.1=inf", "the value must be a finite number [s]");
+  for (const char* s :
+       {"dropout@1=3", "nan@1=1", "stuck-force@1/x=3", "current-limit@1=0.5", "payload-drop@1=3",
+        "overrun@1:0.1=2", "release@1=1", "time-reverse@1=1", "time-reverse@1:0.1=-0.002"}) {
+    refused(s, "takes no =VALUE (only spike, encoder-glitch, payload-add and time-jump do)");
   }
 }
 
