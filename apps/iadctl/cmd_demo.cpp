@@ -22,9 +22,13 @@ int run(const Options& o) {
     std::fprintf(stderr, "%s\n", config.error().message.c_str());
     return iadctl::kExitBadInput;
   }
-  // Fig. 5: admittance and velocity saturation only
+  // Fig. 5: admittance and velocity saturation only; the jerk cap, the virtual limits and the
+  // safety functions are off, since the unshaped chain shows on purpose what they prevent
   iad::ControllerParams<4> p = config->controller;
   p.acceleration.mode = iad::AccelerationLimitMode::Off;
+  p.jerk.jerk_limit.setZero();
+  p.virtual_limits.enabled = false;
+  p.safety.enabled = false;
   p.saturation.anti_windup = false;
   p.force.deadband.setZero();
   p.force.lowpass_hz.setZero();

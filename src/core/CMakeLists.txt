@@ -1,11 +1,16 @@
 add_library(iad_core
   acceleration_limits.cpp
   admittance.cpp
+  brake_control.cpp
   command_limits.cpp
   controller.cpp
   dynamics_model.cpp
   filters.cpp
+  input_check.cpp
   jerk_limiter.cpp
+  safe_limits.cpp
+  safe_stop.cpp
+  safety_detectors.cpp
   safety_monitor.cpp
   force_conditioning.cpp
   validation.cpp

@@ -1,27 +1,56 @@
 #include "iad/core/controller.hpp"
 
 #include <cmath>
-#include <numbers>
 
 namespace iad {
 
+// ------------------------------------------------------------------------------------------
+// parameters
+
 template <int N>
-void InputLimitsParams<N>::validate(Validator& v, double period) const {
-  v.positive("force_max", force_max);
-  v.positive("velocity_max", velocity_max);
-  for (int i = 0; i < N; ++i) {
-    if (!(position_min[i] < position_max[i])) {
-      v.fail(Validator::indexed("position_max", i), "must be > position_min " +
-                                                        format_number(position_min[i]) + " (got " +
-                                                        format_number(position_max[i]) + ")");
-    }
-    const double fc = velocity_filter_hz[i];
-    if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(
-          Validator::indexed("velocity_filter_hz", i),
-          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
-    }
+double ControllerParams<N>::drive_deceleration(int i) const noexcept {
+  const double m = model.mass[i] + model.payload_inertia[i] * model.payload_max;
+  const double weight = std::fabs(model.gravity[i]) * (model.mass[i] + model.payload_max);
+  return (drive.force_constant[i] * drive.current_max[i] + model.coulomb[i] - weight) / m;
+}
+
+template <int N>
+double ControllerParams<N>::drive_acceleration(int i) const noexcept {
+  const double m = model.mass[i] + model.payload_inertia[i] * model.payload_max;
+  const double weight = std::fabs(model.gravity[i]) * (model.mass[i] + model.payload_max);
+  return (drive.force_constant[i] * drive.current_max[i] - model.coulomb[i] - weight) / m;
+}
+
+template <int N>
+double ControllerParams<N>::stop_deceleration(int i) const noexcept {
+  const double drive_limit = drive_deceleration(i);
+  const double a =
+      acceleration.mode == AccelerationLimitMode::Off ? drive_limit : acceleration.decel[i];
+  return std::fmin(a, drive_limit);
+}
+
+template <int N>
+double ControllerParams<N>::loop_lag(int i) const noexcept {
+  const double m = model.mass[i];
+  const double mp = model.payload_inertia[i] * model.payload_max;
+  const double kf = drive.force_constant[i];
+  switch (type) {
+    case ControllerType::Pid:
+      return (m + mp) / (kf * pid.kp[i] + model.viscous[i]);
+    case ControllerType::ComputedTorque:
+      return ((1.0 - computed_torque.beta_inertia[i]) * m + mp) /
+             (kf * computed_torque.feedback_gain[i] + model.viscous[i]);
+    case ControllerType::OpenLoop:
+      break;
   }
+  return 0.0;  // open loop: the model feeds the whole ramp forward, nothing is left to lag
+}
+
+template <int N>
+double ControllerParams<N>::stopping_distance(int i, double v) const noexcept {
+  if (!(v > 0.0)) return 0.0;
+  return v * (3.0 * period + loop_lag(i)) +
+         iad::stopping_distance(v, stop_deceleration(i), safety.stop_jerk[i]);
 }
 
 template <int N>
@@ -29,52 +58,92 @@ void ControllerParams<N>::validate(Validator& v) const {
   v.check(period > 0.0 && period <= 1.0, "period",
           "must be in (0, 1] s (got " + format_number(period) + ")");
   if (!(period > 0.0 && period <= 1.0)) return;
-  {
-    Validator c = v.child("input");
-    input.validate(c, period);
-  }
-  {
-    Validator c = v.child("force");
-    force.validate(c, period);
-  }
-  {
-    Validator c = v.child("admittance");
-    admittance.validate(c);
-  }
-  {
-    Validator c = v.child("saturation");
-    saturation.validate(c);
-  }
-  {
-    Validator c = v.child("acceleration");
-    acceleration.validate(c);
-  }
-  {
-    Validator c = v.child("virtual_limits");
-    virtual_limits.validate(c);
-  }
-  {
-    Validator c = v.child("pid");
-    pid.validate(c);
-  }
-  {
-    Validator c = v.child("computed_torque");
-    computed_torque.validate(c, period);
-  }
-  {
-    Validator c = v.child("model");
-    model.validate(c);
-  }
-  {
-    Validator c = v.child("drive");
-    drive.validate(c);
-  }
-  {
-    Validator c = v.child("safety");
-    safety.validate(c);
-  }
+  auto section = [&](const char* name, const auto& params) {
+    Validator c = v.child(name);
+    params.validate(c);
+  };
+  auto timed = [&](const char* name, const auto& params) {
+    Validator c = v.child(name);
+    params.validate(c, period);
+  };
+  timed("input", input);
+  timed("force", force);
+  section("admittance", admittance);
+  section("saturation", saturation);
+  section("acceleration", acceleration);
+  section("acceleration", jerk);  // jerk_limit lives in the acceleration section
+  section("virtual_limits", virtual_limits);
+  section("pid", pid);
+  timed("computed_torque", computed_torque);
+  section("model", model);
+  section("drive", drive);
+  section("safety", safety);
 
   // checks that span sections
+  for (int i = 0; i < N; ++i) {
+    // what the drive can do over the payload range (model.payload_max)
+    const double m0 = model.mass[i];
+    const double kfi = drive.force_constant[i] * drive.current_max[i];
+    const double weight0 = std::fabs(model.gravity[i]) * m0;
+    if (!(kfi - model.coulomb[i] - weight0 > 0.0)) {
+      v.fail(Validator::indexed("drive.current_max", i),
+             "K_f I_max = " + format_number(kfi) +
+                 " N cannot move the axis against its friction and weight at zero payload");
+    } else if (!(drive_deceleration(i) > 0.0)) {
+      v.fail(Validator::indexed("model.payload_max", i),
+             "the drive cannot hold the axis at the full payload: K_f I_max = " +
+                 format_number(kfi) + " N");
+    }
+    if (acceleration.mode != AccelerationLimitMode::Off && kfi > 0.0) {
+      const double a0 = (kfi + model.coulomb[i] - weight0) / m0;
+      if (acceleration.decel[i] > a0) {
+        v.fail(Validator::indexed("acceleration.decel", i),
+               "must be <= " + format_number(a0) +
+                   " m/s², what the drive can decelerate even at zero payload ((K_f I_max + f_c "
+                   "- weight) / M; got " +
+                   format_number(acceleration.decel[i]) + ")");
+      }
+      const double ap0 = (kfi - model.coulomb[i] - weight0) / m0;
+      if (acceleration.accel[i] > ap0) {
+        v.fail(Validator::indexed("acceleration.accel", i),
+               "must be <= " + format_number(ap0) +
+                   " m/s², what the drive can accelerate even at zero payload ((K_f I_max - f_c "
+                   "- weight) / M; got " +
+                   format_number(acceleration.accel[i]) + ")");
+      }
+    }
+    // SLS must leave room for the saturation, or normal operation trips it
+    if (saturation.shape != SaturationShape::None && safety.speed_limit[i] <= saturation.limit[i]) {
+      v.fail(Validator::indexed("safety.speed_limit", i),
+             "must exceed saturation.limit " + format_number(saturation.limit[i]) + " (got " +
+                 format_number(safety.speed_limit[i]) + ")");
+    }
+    // a weight-carrying axis without a brake cannot be given STO: its load would fall
+    if (model.gravity[i] != 0.0 && !safety.brake[static_cast<std::size_t>(i)]) {
+      for (const FaultInfo& f : kFaultTable) {
+        if (safety.function(f.fault)[static_cast<std::size_t>(i)] == StopFunction::STO) {
+          v.fail(Validator::indexed(std::string("safety.functions.") + f.key, i),
+                 "sto would drop the load of an axis with gravity and no brake (use ss1 or ss2, "
+                 "or give the axis a brake)");
+        }
+      }
+    }
+    // the plausibility range of the encoders holds the workspace with its tolerance
+    if (virtual_limits.enabled) {
+      const double lo = virtual_limits.lower[i] - safety.bound_tolerance[i];
+      const double hi = virtual_limits.upper[i] + safety.bound_tolerance[i];
+      if (input.position_min[i] > lo) {
+        v.fail(Validator::indexed("input.position_min", i),
+               "must be <= virtual_limits.lower - safety.bound_tolerance = " + format_number(lo) +
+                   " (got " + format_number(input.position_min[i]) + ")");
+      }
+      if (input.position_max[i] < hi) {
+        v.fail(Validator::indexed("input.position_max", i),
+               "must be >= virtual_limits.upper + safety.bound_tolerance = " + format_number(hi) +
+                   " (got " + format_number(input.position_max[i]) + ")");
+      }
+    }
+  }
   if (virtual_limits.enabled) {
     if (acceleration.mode == AccelerationLimitMode::Off) {
       v.fail("virtual_limits.enabled",
@@ -106,24 +175,47 @@ void ControllerParams<N>::validate(Validator& v) const {
 }
 
 template <int N>
-Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model,
-                          ForceConditioning<N> fc, Admittance<N> adm, VelocitySaturation<N> sat,
-                          AccelerationLimits<N> acc, VirtualLimits<N> vl, VelocityController ctl,
-                          CommandLimits<N> cmd, SafetyMonitor<N> safety)
-    : params_(p),
-      model_(std::move(model)),
-      force_(std::move(fc)),
-      admittance_(std::move(adm)),
-      saturation_(std::move(sat)),
-      acceleration_(std::move(acc)),
-      limits_(std::move(vl)),
-      velocity_(std::move(ctl)),
-      command_(std::move(cmd)),
-      safety_(std::move(safety)) {
+std::vector<Violation> ControllerParams<N>::advisories() const {
+  std::vector<Violation> out;
   for (int i = 0; i < N; ++i) {
-    const double fc_hz = p.input.velocity_filter_hz[i];
-    velocity_filter_gain_[i] =
-        fc_hz > 0.0 ? -std::expm1(-2.0 * std::numbers::pi * fc_hz * p.period) : 1.0;
+    const double ad = drive_deceleration(i);
+    if (acceleration.mode != AccelerationLimitMode::Off && acceleration.decel[i] > ad) {
+      out.push_back({Validator::indexed("acceleration.decel", i),
+                     "holds only for payloads lighter than model.payload_max " +
+                         format_number(model.payload_max) + " kg: the drive decelerates " +
+                         format_number(ad) +
+                         " m/s² at the full payload; the stop functions and SLP plan with that"});
+    }
+    const double aa = drive_acceleration(i);
+    if (acceleration.mode != AccelerationLimitMode::Off && acceleration.accel[i] > aa) {
+      out.push_back({Validator::indexed("acceleration.accel", i),
+                     "holds only for payloads lighter than model.payload_max " +
+                         format_number(model.payload_max) + " kg: the drive accelerates " +
+                         format_number(aa) + " m/s² at the full payload"});
+    }
+    if (model.gravity[i] != 0.0 && !safety.brake[static_cast<std::size_t>(i)]) {
+      out.push_back({Validator::indexed("safety.brake", i),
+                     "an axis with gravity and no brake: its SS1 ends in SOS (power stays on)"});
+    }
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------------------------------
+// construction
+
+template <int N>
+Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, Stages stages)
+    : params_(p), model_(std::move(model)), s_(std::move(stages)) {
+  brakes_released_.bits = ((1u << N) - 1u) & ~s_.brakes.has_brake().bits;
+  for (int i = 0; i < N; ++i) {
+    stop_decel_[i] = p.stop_deceleration(i);
+    current_step_[i] = p.drive.current_max[i] * p.period / p.safety.invalid_frame_ramp_time;
+    // back to the computed current no slower than a stop ramp's jerk changes it
+    const double m = p.model.mass[i] + p.model.payload_inertia[i] * p.model.payload_max;
+    resume_step_[i] = std::fmax(current_step_[i],
+                                m * p.safety.stop_jerk[i] * p.period / p.drive.force_constant[i]);
+    if (p.model.gravity[i] != 0.0) gravity_axes_.set(i);
   }
 }
 
@@ -131,29 +223,18 @@ template <int N>
 Controller<N>::Controller(const Controller& other)
     : params_(other.params_),
       model_(other.model_->clone()),
-      force_(other.force_),
-      admittance_(other.admittance_),
-      saturation_(other.saturation_),
-      acceleration_(other.acceleration_),
-      limits_(other.limits_),
-      velocity_(other.velocity_),
-      command_(other.command_),
-      safety_(other.safety_),
+      s_(other.s_),
+      stop_decel_(other.stop_decel_),
+      current_step_(other.current_step_),
+      resume_step_(other.resume_step_),
+      gravity_axes_(other.gravity_axes_),
+      power_ramp_(other.power_ramp_),
+      brakes_holding_(other.brakes_holding_),
+      brakes_released_(other.brakes_released_),
+      last_sos_violation_(other.last_sos_violation_),
       enabled_(other.enabled_),
-      last_time_(other.last_time_),
-      position_(other.position_),
-      position_was_valid_(other.position_was_valid_),
-      velocity_estimate_(other.velocity_estimate_),
-      velocity_filter_gain_(other.velocity_filter_gain_),
-      last_(other.last_),
-      following_error_(other.following_error_),
-      command_saturated_(other.command_saturated_),
-      standstill_moved_(other.standstill_moved_),
-      standstill_travel_(other.standstill_travel_),
-      runaway_(other.runaway_),
-      last_force_(other.last_force_),
-      rest_time_(other.rest_time_),
-      brake_time_(other.brake_time_) {}
+      sequence_(other.sequence_),
+      last_(other.last_) {}
 
 template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params) {
@@ -165,6 +246,15 @@ Expected<Controller<N>> Controller<N>::create(const Params& params) {
   return create(params, std::make_unique<DecoupledAxesModel<N>>(std::move(*model)));
 }
 
+namespace {
+template <class T>
+bool take(Expected<T>& e, Error& err) {
+  if (e) return true;
+  err = e.error();
+  return false;
+}
+}  // namespace
+
 template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params,
                                               std::unique_ptr<DynamicsModel<N>> model) {
@@ -173,22 +263,35 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   if (!v.ok()) return unexpected(v.to_error("controller"));
   if (!model) return unexpected(ErrorCode::InvalidArgument, "controller: no dynamics model");
   const double t = params.period;
+  const SafetyParams<N>& sp = params.safety;
 
-  auto fc = ForceConditioning<N>::create(params.force, t);
-  if (!fc) return unexpected(fc.error());
-  auto adm = Admittance<N>::create(params.admittance, t);
-  if (!adm) return unexpected(adm.error());
-  auto sat = VelocitySaturation<N>::create(params.saturation);
-  if (!sat) return unexpected(sat.error());
-  auto acc = AccelerationLimits<N>::create(params.acceleration);
-  if (!acc) return unexpected(acc.error());
-  auto vl = VirtualLimits<N>::create(params.virtual_limits, params.acceleration.decel,
-                                     params.admittance.damping, t);
-  if (!vl) return unexpected(vl.error());
-  auto cmd = CommandLimits<N>::create(params.drive, t);
-  if (!cmd) return unexpected(cmd.error());
-  auto safety = SafetyMonitor<N>::create(params.safety, t);
-  if (!safety) return unexpected(safety.error());
+  AxisMask brakes, keep_power;
+  for (int i = 0; i < N; ++i) {
+    if (sp.brake[static_cast<std::size_t>(i)]) {
+      brakes.set(i);
+    } else if (params.model.gravity[i] != 0.0) {
+      keep_power.set(i);
+    }
+  }
+  SafePositionParams<N> slp;
+  slp.enabled = params.virtual_limits.enabled;
+  slp.lower = params.virtual_limits.lower;
+  slp.upper = params.virtual_limits.upper;
+  slp.tolerance = sp.bound_tolerance;
+  slp.stop_jerk = sp.stop_jerk;
+  slp.standstill_velocity = sp.standstill_velocity;
+  // detection, the command delay and the current loop (three periods), and the velocity
+  // loop's lag
+  for (int i = 0; i < N; ++i) {
+    slp.stop_decel[i] = params.stop_deceleration(i);
+    slp.reaction_time[i] = 3.0 * t + params.loop_lag(i);
+  }
+  SafeStopParams<N> ssp;
+  ssp.standstill_velocity = sp.standstill_velocity;
+  ssp.settle_time = sp.stop_settle_time;
+  ssp.sos_window = sp.sos_window;
+  ssp.brake = brakes;
+  ssp.keep_power = keep_power;
 
   const Vec<N>& kf = params.drive.force_constant;
   auto make_velocity_controller = [&]() -> Expected<VelocityController> {
@@ -211,258 +314,273 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
     }
     return unexpected(ErrorCode::InvalidArgument, "controller: unknown type");
   };
-  auto ctl = make_velocity_controller();
-  if (!ctl) return unexpected(ctl.error());
 
-  return Controller(params, std::move(model), std::move(*fc), std::move(*adm), std::move(*sat),
-                    std::move(*acc), std::move(*vl), std::move(*ctl), std::move(*cmd),
-                    std::move(*safety));
-}
-
-template <int N>
-void Controller<N>::enable(const SensorFrame<N>& frame) noexcept {
-  for (int i = 0; i < N; ++i) {
-    const double x = frame.position[i];
-    const bool ok = std::isfinite(x) && x >= params_.input.position_min[i] &&
-                    x <= params_.input.position_max[i];
-    position_[i] = ok ? x : 0.0;
+  auto input = InputCheck<N>::create(params.input, sp.missed_periods_max, t);
+  auto detectors = SafetyDetectors<N>::create(sp, params.drive.current_max);
+  auto speed = SafeSpeed<N>::create(sp.speed_limit);
+  auto position = SafePosition<N>::create(slp);
+  auto monitor = SafetyMonitor<N>::create(sp, t);
+  auto stop = SafeStop<N>::create(ssp);
+  auto force = ForceConditioning<N>::create(params.force, t);
+  auto limits = VirtualLimits<N>::create(params.virtual_limits, params.acceleration.decel,
+                                         params.admittance.damping, t);
+  auto admittance = Admittance<N>::create(params.admittance, t);
+  auto acceleration = AccelerationLimits<N>::create(params.acceleration);
+  auto saturation = VelocitySaturation<N>::create(params.saturation);
+  auto jerk = JerkLimiter<N>::create(params.jerk, t);
+  auto velocity = make_velocity_controller();
+  auto command = CommandLimits<N>::create(params.drive, t);
+  auto brake_control = BrakeControl<N>::create(brakes, sp.brake_engage_time);
+  Error err;
+  if (!(take(input, err) && take(detectors, err) && take(speed, err) && take(position, err) &&
+        take(monitor, err) && take(stop, err) && take(force, err) && take(limits, err) &&
+        take(admittance, err) && take(acceleration, err) && take(saturation, err) &&
+        take(jerk, err) && take(velocity, err) && take(command, err) && take(brake_control, err))) {
+    return unexpected(err);
   }
-  position_was_valid_ = AxisMask{};
-  velocity_estimate_.setZero();
-  admittance_.reset();
-  force_.reset();
-  limits_.reset(position_);
-  std::visit([&](auto& c) { c.reset(*model_, position_); }, velocity_);
-  command_.reset();
-  last_ = CommandFrame<N>{};
-  last_.position_reference = position_;
-  standstill_travel_.setZero();
-  following_error_ = standstill_moved_ = AxisMask{};
-  if (!safety_.report().any_latched()) {
-    rest_time_.setZero();
-    brake_time_.setZero();
-    runaway_ = AxisMask{};
-  }  // else: re-enabled while latched, the brakes stay as they were
-  enabled_ = true;
+  Stages stages{std::move(*input),        std::move(*detectors),  std::move(*speed),
+                std::move(*position),     std::move(*monitor),    std::move(*stop),
+                std::move(*force),        std::move(*limits),     std::move(*admittance),
+                std::move(*acceleration), std::move(*saturation), std::move(*jerk),
+                std::move(*velocity),     std::move(*command),    std::move(*brake_control)};
+  return Controller(params, std::move(model), std::move(stages));
 }
 
+// ------------------------------------------------------------------------------------------
+// one period
+
 template <int N>
-void Controller<N>::apply_brakes(CommandFrame<N>& out, SafetyMode mode, double dt) noexcept {
-  const SafetyParams<N>& sp = params_.safety;
-  const bool latched =
-      mode == SafetyMode::Holding || mode == SafetyMode::Stopping || mode == SafetyMode::Stopped;
-  const bool stopped = mode == SafetyMode::Stopped;
-  const Vec<N>& vs = admittance_.velocity();
-  constexpr double eps = 1e-9;  // the timers add up periods
-  bool have_gravity = false;
-  Vec<N> g;
-  // an axis that moves by itself (standstill or following error) is braked at once; the mask
-  // is kept from the period the condition is seen to the end of the latched mode
-  if (!latched) runaway_ = AxisMask{};
-  runaway_.bits |= standstill_moved_.bits | following_error_.bits;
-  for (int i = 0; i < N; ++i) {
-    const bool at_rest = latched && vs[i] == 0.0;
-    const bool brake =
-        sp.brake[i] && at_rest && (rest_time_[i] >= sp.stop_settle_time - eps || runaway_.test(i));
-    const bool brake_holds = brake && brake_time_[i] >= sp.brake_engage_time - eps;
-    rest_time_[i] = at_rest ? rest_time_[i] + dt : 0.0;
-    brake_time_[i] = brake ? brake_time_[i] + dt : 0.0;
-    if (brake) out.brake.set(i);
-    if (!stopped) continue;
-    if (sp.brake[i]) {
-      if (brake_holds) out.current[i] = 0.0;
-      continue;
+CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
+  // input check: the time, the accepted positions, the velocity estimate
+  const Measurement<N> m = s_.input.step(frame);
+  const double dt = m.dt > 0.0 ? m.dt : params_.period;
+  if (!m.fresh() || (!enabled_ && !m.all_measured())) return unmeasured(m, dt);
+  if (!enabled_) enable(m);
+  if (m.reacquired.any() || m.rebased) {
+    s_.stop.interrupt();  // stops restart from the measured state
+    for (int i = 0; i < N; ++i) {
+      if (m.reacquired.test(i)) s_.limits.resync(i, m.position[i]);
     }
-    // an axis without a brake that carries a weight (model gravity) keeps holding it at
-    // v_d = 0: removing its current would drop the load
-    if (!have_gravity) {
-      g = model_->gravity(position_);
-      have_gravity = true;
-    }
-    if (g[i] == 0.0) out.current[i] = 0.0;
   }
-}
 
-template <int N>
-CommandFrame<N> Controller<N>::held(Cause cause) noexcept {
-  // the monitor still sees this frame: a stale or non-finite time is one of its detectors
+  // safety: the detectors on the measured state, the faults, the stop of each axis
   SafetyObservation<N> obs;
-  obs.time_valid = cause != Cause::TimeNotFinite;
-  obs.time_advancing = false;
-  obs.following_error = following_error_;
-  obs.standstill_moved = standstill_moved_;
-  obs.command_saturated = command_saturated_;
-  const bool at_rest = (admittance_.velocity().array() == 0.0).all();
-  const SafetyReport safety = safety_.observe(obs, at_rest);
-  CommandFrame<N> out = last_;
-  out.safety = safety;
-  out.brake = AxisMask{};
-  apply_brakes(out, safety.mode, params_.period);  // a held frame is a period of the caller's
-  // a held frame never releases a brake: the current it repeats may be a braked axis's zero
-  out.brake.bits |= last_.brake.bits;
-  out.frame_cause = cause;
+  obs.force_invalid = m.force_invalid;
+  obs.position_invalid = m.position_invalid;
+  obs.encoder_jump = m.encoder_jump;
+  obs.estop = m.estop;
+  obs.enabling_released = !m.enabling;
+  s_.detectors.observe(m, last_, dt, obs);
+  obs.speed_exceeded = s_.speed.step(m.velocity, m.measured);
+  const auto slp = s_.position.step(m.position, m.velocity, m.measured);
+  obs.bound_violation = slp.violation;
   for (int i = 0; i < N; ++i) {
-    out.axes[i] = AxisReport{};
-    out.axes[i].fault(Stage::Input, cause);
+    const double v = m.velocity[i], vd = last_.velocity_desired[i];
+    if (last_.safety.ramping.test(i) && std::isfinite(v) &&
+        std::fabs(v) > std::fabs(vd) + params_.safety.following_error_max[i]) {
+      obs.stop_ramp.set(i);
+    }
   }
-  out.status = Status::InvalidInput;
+  obs.sos_violation = last_sos_violation_;
+  const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
+  typename SafeStop<N>::Input si;
+  si.request = d.request;
+  si.position = m.position;
+  si.velocity = m.velocity;
+  for (int i = 0; i < N; ++i) {
+    if (m.measured.test(i) && std::isfinite(m.velocity[i])) si.measured.set(i);
+    if (last_.velocity_desired[i] == 0.0 && last_.acceleration_desired[i] == 0.0) {
+      si.ramp_done.set(i);
+    }
+  }
+  si.brake_holds = brakes_holding_;
+  si.moved.bits = obs.standstill_moved.bits | obs.following_error.bits;
+  si.dt = dt;
+  const auto stop = s_.stop.step(si);
+  last_sos_violation_ = stop.sos_violation;
+
+  // the paper's chain and the jerk limiter, then the velocity controller
+  CommandFrame<N> out;
+  const Motion mo = motion(m, d, stop, slp, out);
+  VelocityControlInput<N> ci;
+  ci.position = m.position;
+  ci.velocity = m.velocity;
+  ci.velocity_desired = mo.velocity;
+  ci.acceleration_desired = mo.acceleration;
+  ci.velocity_correction = mo.correction;
+  ci.force = mo.force;
+  auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, s_.velocity);
+  ctl.current -= mo.force_cancel.cwiseQuotient(params_.drive.force_constant);
+  const auto cmd = s_.command.step(ctl.current);
+  for (int i = 0; i < N; ++i) {
+    if (ctl.flags.limited.test(i)) out.axes[i].limit(Stage::VelocityController);
+    if (cmd.flags.limited.test(i)) out.axes[i].limit(Stage::CommandLimits);
+    if (cmd.flags.invalid.test(i)) out.axes[i].fault(Stage::CommandLimits, Cause::CommandNotFinite);
+  }
+  out.current = cmd.current;
+  out.velocity_desired = mo.velocity;
+  out.acceleration_desired = mo.acceleration;
+
+  // power: STO, unmeasured axes, the brakes, and the report
+  out.safety = report(d, stop.state, d.hands_off);
+  power(m, stop, dt, out);
   return out;
 }
 
 template <int N>
-CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
-  // a frame must be newer than the last; otherwise it is stale and the command is held
-  if (!std::isfinite(frame.time)) return held(Cause::TimeNotFinite);
-  if (enabled_ && !(frame.time > last_time_)) return held(Cause::TimeNotAdvancing);
-  int missed_periods = 0;
-  if (!enabled_) {
-    enable(frame);
-  } else {
-    const double gap = (frame.time - last_time_) / params_.period;
-    if (gap > 1.5) missed_periods = static_cast<int>(std::min(gap, 1e9) + 0.5) - 1;
-  }
-  last_time_ = frame.time;
+Vec<N> Controller<N>::safe_current(const Vec<N>& position) const noexcept {
+  if (!gravity_axes_.any()) return Vec<N>::Zero();
+  return model_->gravity(position).cwiseQuotient(params_.drive.force_constant);
+}
 
-  const double t = params_.period;
-  const InputLimitsParams<N>& lim = params_.input;
-  CommandFrame<N> out;
-  std::array<AxisReport, N>& rep = out.axes;
-
-  // input check: reject non-finite and absurd values, estimate the velocity
-  Vec<N> force = frame.force;
-  Vec<N> vhat;
-  AxisMask position_valid;
-  SafetyObservation<N> obs;
-  obs.missed_periods = missed_periods;
-  obs.following_error = following_error_;
-  obs.standstill_moved = standstill_moved_;
-  obs.command_saturated = command_saturated_;
-  const SafetyParams<N>& sp = params_.safety;
-  bool hands_off = true;
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+template <int N>
+void Controller<N>::enable(const Measurement<N>& m) noexcept {
+  // at the measured velocity where there is one (a re-enable in motion), else at rest
+  Vec<N> v = m.velocity;
   for (int i = 0; i < N; ++i) {
-    const double x = frame.position[i];
-    const double f = frame.force[i];
-    if (!std::isfinite(f)) {
-      rep[i].fault(Stage::Input, Cause::ForceNotFinite);
-      obs.force_invalid.set(i);
-    } else if (std::fabs(f) > lim.force_max[i]) {
-      rep[i].fault(Stage::Input, Cause::ForceOutOfRange);
-      obs.force_invalid.set(i);
-      force[i] = nan;
-    } else {
-      if (std::fabs(f) >= sp.force_saturation[i]) obs.force_saturated.set(i);
-      if (std::fabs(f) >= sp.hands_off_force[i]) hands_off = false;
-    }
-    const bool finite_x = std::isfinite(x);
-    if (finite_x && x >= lim.position_min[i] && x <= lim.position_max[i]) {
-      position_valid.set(i);
-    } else {
-      rep[i].fault(Stage::Input, finite_x ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
-      obs.position_invalid.set(i);
-      force[i] = nan;  // an axis without position comes to rest
-    }
-    if (position_valid.test(i) && position_was_valid_.test(i) &&
-        std::fabs(x - position_[i]) > lim.velocity_max[i] * t * (1 + missed_periods)) {
-      obs.encoder_jump.set(i);
-    }
-    if (position_valid.test(i) && params_.virtual_limits.enabled &&
-        (x > params_.virtual_limits.upper[i] + sp.bound_tolerance[i] ||
-         x < params_.virtual_limits.lower[i] - sp.bound_tolerance[i])) {
-      obs.bound_violation.set(i);
-    }
-
-    bool have_velocity = false;
-    if (frame.has_velocity) {
-      const double v = frame.velocity[i];
-      if (std::isfinite(v) && std::fabs(v) <= lim.velocity_max[i]) {
-        vhat[i] = v;
-        have_velocity = true;
-      } else {
-        rep[i].fault(Stage::Input,
-                     std::isfinite(v) ? Cause::VelocityOutOfRange : Cause::VelocityNotFinite);
-      }
-    }
-    if (!have_velocity) {
-      if (position_valid.test(i) && position_was_valid_.test(i)) {
-        const double raw = (x - position_[i]) / t;
-        velocity_estimate_[i] += velocity_filter_gain_[i] * (raw - velocity_estimate_[i]);
-        vhat[i] = velocity_estimate_[i];
-      } else {
-        // no two consecutive valid positions (first sample, or after a gap): no feedback
-        vhat[i] = nan;
-        velocity_estimate_[i] = 0.0;
-      }
-    } else {
-      velocity_estimate_[i] = vhat[i];
-    }
-    if (position_valid.test(i)) position_[i] = x;
+    if (!std::isfinite(v[i])) v[i] = 0.0;
   }
-  position_was_valid_ = position_valid;
-  const Vec<N>& x = position_;
-  obs.hands_off_now = hands_off;
-  obs.force_unchanged = !hands_off && (frame.force.array() == last_force_.array()).all();
-  last_force_ = frame.force;
+  s_.force.reset();
+  s_.admittance.reset(v);
+  s_.limits.reset(m.position);
+  s_.jerk.reset(v);
+  std::visit([&](auto& c) { c.reset(*model_, m.position); }, s_.velocity);
+  s_.command.reset(last_.current);
+  s_.detectors.reset();
+  // re-enabled while a fault is latched: the stops go on from the measured state (an axis in
+  // STO stays there, its brake on); otherwise every axis starts normal
+  if (s_.monitor.latched().empty()) {
+    s_.stop.reset();
+  } else {
+    s_.stop.interrupt();
+  }
+  // every axis starts unpowered: its current ramps to the computed one, and a braked axis
+  // is released only once its drive holds
+  power_ramp_.bits = (1u << N) - 1u;
+  last_.velocity_desired = v;
+  last_.acceleration_desired.setZero();
+  last_.position_reference = m.position;
+  enabled_ = true;
+}
 
-  // safety monitor: the mode of this period (a latched fault or hands-off brings the
-  // admittance to rest at the deceleration limit; a stop then removes the current)
-  const SafetyReport safety = safety_.observe(obs, (admittance_.velocity().array() == 0.0).all());
-  const bool bring_to_rest = safety.mode != SafetyMode::Normal;
+template <int N>
+typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
+                                                     const SafetyDecision<N>& d,
+                                                     const typename SafeStop<N>::Output& stop,
+                                                     const typename SafePosition<N>::Output& sdi,
+                                                     CommandFrame<N>& out) noexcept {
+  const SafetyParams<N>& sp = params_.safety;
+  std::array<AxisReport, N>& rep = out.axes;
+  const Vec<N>& x = m.position;
 
-  // force conditioning (eqs 7-9)
-  const auto fc = force_.step(force, x);
+  // which axes the operator drives: normal, measured, released by its brake
+  AxisMask free;
+  for (int i = 0; i < N; ++i) {
+    if (stop.state[static_cast<std::size_t>(i)] == AxisStop::Normal && m.measured.test(i) &&
+        !d.hands_off && brakes_released_.test(i)) {
+      free.set(i);
+    }
+  }
+  Vec<N> force = m.force;
+  for (int i = 0; i < N; ++i) {
+    if (!m.accepted.test(i)) force[i] = std::numeric_limits<double>::quiet_NaN();
+  }
 
-  // virtual limits: gate, damping, envelope and hold from the reference at k (53)-(61)
-  const Vec<N> vs = admittance_.velocity();
-  const auto vl = limits_.shape(fc.force, x, vs);
-
-  // admittance under the acceleration interval (51) and the velocity bounds (§7.4, (59))
-  const auto interval = acceleration_.interval(vs);
-  const auto vd_now = saturation_.apply(vs);
+  // force conditioning (eqs 7-9), virtual limits (53)-(61), admittance under the acceleration
+  // interval (51) and the velocity bounds (§7.4, (59)), velocity saturation: the target
+  const auto fc = s_.force.step(force, x);
+  const Vec<N> vs = s_.admittance.velocity();
+  const auto vl = s_.limits.shape(fc.force, x, vs);
+  const auto interval = s_.acceleration.interval(vs);
   typename Admittance<N>::Input in;
   in.force = vl.force;
   in.damping = vl.damping;
   in.accel_lo = interval.lo;
   in.accel_hi = interval.hi;
-  const Vec<N>& wb = saturation_.windup_bound();
+  const Vec<N>& wb = s_.saturation.windup_bound();
   in.velocity_lo = vl.velocity_lo.cwiseMax(-wb);
   in.velocity_hi = vl.velocity_hi.cwiseMin(wb);
-  if (bring_to_rest) {
-    // decelerate as hard as the acceleration interval allows (a⁻ away from v = 0), toward
-    // zero without crossing it
-    for (int i = 0; i < N; ++i) {
-      const double a = vs[i] > 0.0   ? std::max(interval.lo[i], -params_.acceleration.decel[i])
-                       : vs[i] < 0.0 ? std::min(interval.hi[i], params_.acceleration.decel[i])
-                                     : 0.0;
-      in.force[i] = 0.0;
-      in.accel_lo[i] = a;
-      in.accel_hi[i] = a;
-      in.velocity_lo[i] = std::max(in.velocity_lo[i], std::min(0.0, vs[i]));
-      in.velocity_hi[i] = std::min(in.velocity_hi[i], std::max(0.0, vs[i]));
+  for (int i = 0; i < N; ++i) {
+    // SDI: beyond a bound, only motion away from it
+    if (sdi.beyond_upper.test(i)) in.velocity_hi[i] = std::fmin(in.velocity_hi[i], 0.0);
+    if (sdi.beyond_lower.test(i)) in.velocity_lo[i] = std::fmax(in.velocity_lo[i], 0.0);
+  }
+  const auto adm = s_.admittance.step(in);
+  const auto target = s_.saturation.apply(adm.velocity);
+
+  // the jerk limiter: the paper's target on a free axis; a ramp to rest on the others
+  typename JerkLimiter<N>::Input ji = s_.jerk.make_input(target.velocity);
+  Vec<N> v0 = s_.jerk.velocity(), a0 = s_.jerk.acceleration();
+  bool restart = false;
+  for (int i = 0; i < N; ++i) {
+    const bool capped = ji.jerk[i] > 0.0 && std::isfinite(ji.jerk[i]);
+    if (free.test(i)) {
+      if (capped) {
+        ji.accel_lo[i] = interval.lo[i];
+        ji.accel_hi[i] = interval.hi[i];
+        if (params_.virtual_limits.enabled) {
+          // the braking envelope replanned with the jerk
+          const double ab = params_.virtual_limits.braking_fraction * params_.acceleration.decel[i];
+          const Vec<N>& ref = s_.limits.reference();
+          const double m_up = params_.virtual_limits.upper[i] - params_.virtual_limits.margin[i];
+          const double m_lo = params_.virtual_limits.lower[i] + params_.virtual_limits.margin[i];
+          ji.velocity_hi[i] = stopping_speed(m_up - ref[i], ab, ji.jerk[i]);
+          ji.velocity_lo[i] = -stopping_speed(ref[i] - m_lo, ab, ji.jerk[i]);
+        }
+      }
+      if (sdi.beyond_upper.test(i)) ji.velocity_hi[i] = 0.0;
+      if (sdi.beyond_lower.test(i)) ji.velocity_lo[i] = 0.0;
+      continue;
+    }
+    // a ramp to rest: at the planned deceleration less the measured push along the motion,
+    // never below a quarter of it (the feedback then gives the drive's best)
+    const double v = v0[i];
+    const double f = std::isfinite(fc.force[i]) ? fc.force[i] : 0.0;
+    const double m_axis =
+        params_.model.mass[i] + params_.model.payload_inertia[i] * params_.model.payload_max;
+    const double push = std::fmax(0.0, f * sign(v)) / m_axis;
+    const double a = std::fmax(0.25 * stop_decel_[i], stop_decel_[i] - push);
+    ji.target[i] = 0.0;
+    ji.accel_lo[i] = -a;
+    ji.accel_hi[i] = a;
+    ji.jerk[i] = sp.stop_jerk[i];
+    if (stop.resync.test(i) && std::isfinite(m.velocity[i])) {
+      // measured again after a gap: the ramp starts where the device is (the current comes
+      // back through the power ramp, so the command does not step); otherwise it continues
+      // from the command, without a step
+      v0[i] = m.velocity[i];
+      a0[i] = 0.0;  // unpowered until now: the device coasts
+      restart = true;
     }
   }
-  const auto adm = admittance_.step(in);
+  if (restart) s_.jerk.reset(v0, a0);
+  const auto jl = s_.jerk.step(ji);
+  Motion mo;
+  mo.velocity = v0;  // v_d[k]
+  mo.acceleration = jl.acceleration;
+  // the admittance of an axis that is brought to rest follows what is commanded
+  Vec<N> vs_next = adm.velocity;
+  for (int i = 0; i < N; ++i) {
+    if (!free.test(i)) vs_next[i] = jl.velocity[i];
+  }
+  if (free.bits != (1u << N) - 1u) s_.admittance.reset(vs_next);
+  s_.limits.advance(jl.velocity);
 
-  // shaped desired velocity and the consistent desired acceleration (6), reference (60)
-  const auto vd_next = saturation_.apply(adm.velocity);
-  const Vec<N> ad = (vd_next.velocity - vd_now.velocity) / t;
-  limits_.advance(vd_next.velocity);
-
-  // velocity controller
-  VelocityControlInput<N> ci;
-  ci.position = x;
-  ci.velocity = vhat;
-  ci.velocity_desired = vd_now.velocity;
-  ci.acceleration_desired = ad;
-  ci.velocity_correction = vl.velocity_correction;
-  auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, velocity_);
-  ctl.current -= vl.force_cancel.cwiseQuotient(params_.drive.force_constant);
-
-  // command limits
-  const auto cmd = command_.step(ctl.current);
+  // the position holds: the virtual limits' (61) always, so that a stop does not step the
+  // command, and SOS's on a holding axis, from zero where it begins
+  mo.correction = vl.velocity_correction;
+  mo.force_cancel = vl.force_cancel;
+  mo.force = fc.force;
+  for (int i = 0; i < N; ++i) {
+    if (!std::isfinite(mo.force[i])) mo.force[i] = 0.0;
+    if (stop.state[static_cast<std::size_t>(i)] == AxisStop::Holding) {
+      mo.correction[i] += sp.sos_bandwidth[i] * (stop.hold_position[i] - x[i]);
+    }
+  }
 
   // per-axis report
   for (int i = 0; i < N; ++i) {
+    if (m.cause[i] != Cause::None) rep[i].fault(Stage::Input, m.cause[i]);
     if (fc.flags.invalid.test(i) && !rep[i].faulted.has(Stage::Input)) {
       rep[i].fault(Stage::ForceConditioning, Cause::ForceNotFinite);
     }
@@ -471,75 +589,145 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
       rep[i].limit(Stage::VirtualLimits);
     }
     if (adm.accel_limited.test(i)) rep[i].limit(Stage::AccelerationLimits);
-    if (vd_next.flags.limited.test(i) || vd_now.flags.limited.test(i)) {
-      rep[i].limit(Stage::VelocitySaturation);
-    }
-    if (ctl.flags.limited.test(i)) rep[i].limit(Stage::VelocityController);
-    if (cmd.flags.limited.test(i)) rep[i].limit(Stage::CommandLimits);
-    if (cmd.flags.invalid.test(i)) rep[i].fault(Stage::CommandLimits, Cause::CommandNotFinite);
-    out.status = worst_of(out.status, rep[i].status);
+    if (target.flags.limited.test(i)) rep[i].limit(Stage::VelocitySaturation);
+    if (jl.flags.limited.test(i) && free.test(i)) rep[i].limit(Stage::JerkLimiter);
   }
+  out.position_reference = s_.limits.reference();
+  return mo;
+}
 
-  // for the monitor's timed detectors, next period
-  following_error_ = {};
-  const AxisMask moved_before = standstill_moved_;
-  standstill_moved_ = {};
-  command_saturated_ = {};
+template <int N>
+void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop,
+                          double dt, CommandFrame<N>& out) noexcept {
+  // before enable nothing is powered; after, a weight-carrying axis keeps its gravity
+  const Vec<N> safe = enabled_ ? safe_current(m.position) : Vec<N>::Zero();
+  AxisMask wanted;
   for (int i = 0; i < N; ++i) {
-    const double vd = vd_now.velocity[i];
-    if (std::isfinite(vhat[i]) && std::fabs(vhat[i] - vd) > sp.following_error_max[i]) {
-      following_error_.set(i);
-    }
-    // standstill monitoring: the travel e relative to the reference since |v_d| fell to the
-    // standstill velocity. Beyond the window the alarm stays on while the axis still moves by
-    // itself, so that a reset is refused.
-    const double dv = vhat[i] - vd;
-    if (sp.standstill_window[i] > 0.0 && std::isfinite(vhat[i]) &&
-        std::fabs(vd) <= sp.standstill_velocity[i]) {
-      if (moved_before.test(i)) {
-        if (std::fabs(dv) > sp.standstill_velocity[i]) standstill_moved_.set(i);
+    const AxisStop st = stop.state[static_cast<std::size_t>(i)];
+    double& u = out.current[i];
+    const double last = last_.current[i];
+    const double step = current_step_[i];
+    if (st == AxisStop::TorqueOff) {
+      u = 0.0;  // STO: no current that can produce motion
+      power_ramp_.set(i);
+      wanted.set(i);
+    } else if (!m.measured.test(i)) {
+      u = last + clamp(safe[i] - last, -step, step);  // to the safe state
+      power_ramp_.set(i);
+      wanted.set(i);
+    } else if (power_ramp_.test(i)) {
+      // from unpowered to the computed current, at the same bounded rate (and not before the
+      // feedback has a velocity to act on)
+      const double up = resume_step_[i];
+      if (std::fabs(u - last) > up || !std::isfinite(m.velocity[i])) {
+        u = last + clamp(u - last, -up, up);
+        wanted.set(i);  // a brake opens only once the drive holds
       } else {
-        standstill_travel_[i] += t * dv;
-        if (std::fabs(standstill_travel_[i]) > sp.standstill_window[i]) {
-          standstill_moved_.set(i);
-          standstill_travel_[i] = 0.0;  // re-armed where the axis comes to rest
-        }
+        power_ramp_.bits &= ~(1u << i);
       }
-    } else {
-      standstill_travel_[i] = 0.0;
     }
-    if (std::fabs(cmd.current[i]) >= params_.drive.current_max[i]) command_saturated_.set(i);
+    if (stop.brake.test(i)) wanted.set(i);
   }
-
-  out.safety = safety;
-  out.current = cmd.current;
-  // brakes, and a stopped device's current removed (stop category 1)
-  apply_brakes(out, safety.mode, t);
-  out.velocity_desired = vd_now.velocity;
-  out.acceleration_desired = ad;
-  out.position_reference = limits_.reference();
-  out.velocity_measured = vhat;
+  const auto b = s_.brakes.step(wanted, m.fresh(), dt);
+  brakes_holding_ = b.holds;
+  brakes_released_ = b.released;
+  out.brake = b.brake;
+  s_.command.reset(out.current);  // the rate limit continues from what was sent
+  out.velocity_measured = m.velocity;
   for (int i = 0; i < N; ++i) {
     if (!std::isfinite(out.velocity_measured[i])) out.velocity_measured[i] = 0.0;
+    if (!m.measured.test(i)) out.safety.unmeasured.set(i);
+    if (out.safety.stopped() || !m.measured.test(i)) {
+      out.axes[i].status = worst_of(out.axes[i].status, Status::Fault);
+    }
+    out.status = worst_of(out.status, out.axes[i].status);
   }
+  if (out.safety.any_latched()) out.status = Status::Fault;
+  out.sequence = ++sequence_;
   last_ = out;
+}
+
+template <int N>
+CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) noexcept {
+  // nothing is measured: the monitor counts the frame, the command ramps to the safe state
+  SafetyObservation<N> obs;
+  obs.fresh = false;
+  obs.time_valid = m.time != FrameTime::NotFinite;
+  obs.time_frozen = m.time == FrameTime::Frozen;
+  obs.time_jump = m.time == FrameTime::Ahead;
+  obs.time_reverse = m.time == FrameTime::Backward;
+  obs.estop = m.estop;
+  obs.enabling_released = !m.enabling;
+  if (m.fresh()) {  // fresh but not every position valid yet: not enabled
+    obs.fresh = true;
+    obs.position_invalid = m.position_invalid;
+    obs.force_invalid = m.force_invalid;
+  }
+  const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
+  s_.stop.interrupt();
+  CommandFrame<N> out = last_;
+  out.axes = {};
+  Measurement<N> none = m;
+  none.measured = AxisMask{};
+  none.accepted = AxisMask{};
+  out.safety = report(d, s_.stop.state(), false);
+  typename SafeStop<N>::Output stop;
+  stop.state = s_.stop.state();
+  for (int i = 0; i < N; ++i) {
+    out.axes[i].fault(Stage::Input,
+                      m.cause[i] != Cause::None ? m.cause[i] : Cause::PositionNotFinite);
+  }
+  out.frame_cause = m.fresh() ? Cause::None : m.cause[0];
+  out.current = last_.current;
+  power(none, stop, params_.period, out);
   return out;
 }
 
-template struct InputLimitsParams<1>;
-template struct InputLimitsParams<2>;
-template struct InputLimitsParams<3>;
-template struct InputLimitsParams<4>;
-template struct InputLimitsParams<6>;
-template struct ControllerParams<1>;
-template struct ControllerParams<2>;
-template struct ControllerParams<3>;
-template struct ControllerParams<4>;
-template struct ControllerParams<6>;
-template class Controller<1>;
-template class Controller<2>;
-template class Controller<3>;
-template class Controller<4>;
-template class Controller<6>;
+template <int N>
+SafetyReport Controller<N>::report(const SafetyDecision<N>& d, const std::array<AxisStop, N>& state,
+                                   bool hands_off) const noexcept {
+  SafetyReport r;
+  r.active = d.active;
+  r.latched = d.latched;
+  r.first = s_.monitor.first();
+  for (int i = 0; i < N; ++i) {
+    switch (state[static_cast<std::size_t>(i)]) {
+      case AxisStop::Ramping:
+        r.ramping.set(i);
+        break;
+      case AxisStop::Holding:
+        r.holding.set(i);
+        break;
+      case AxisStop::TorqueOff:
+        r.torque_off.set(i);
+        break;
+      case AxisStop::Normal:
+        break;
+    }
+  }
+  r.mode = r.ramping.any()      ? SafetyMode::Stopping
+           : r.holding.any()    ? SafetyMode::Holding
+           : r.torque_off.any() ? SafetyMode::Stopped
+           : hands_off          ? SafetyMode::HandsOff
+                                : SafetyMode::Normal;
+  return r;
+}
+
+template <int N>
+bool Controller<N>::reset_faults() noexcept {
+  if (!s_.monitor.reset_faults()) return false;
+  s_.detectors.reset();
+  return true;
+}
+
+#define IAD_INSTANTIATE(N)             \
+  template struct ControllerParams<N>; \
+  template class Controller<N>;
+IAD_INSTANTIATE(1)
+IAD_INSTANTIATE(2)
+IAD_INSTANTIATE(3)
+IAD_INSTANTIATE(4)
+IAD_INSTANTIATE(6)
+#undef IAD_INSTANTIATE
 
 }  // namespace iad

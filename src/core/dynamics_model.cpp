@@ -14,6 +14,9 @@ void DecoupledAxesParams<N>::validate(Validator& v) const {
   v.finite("gravity", gravity);
   v.non_negative("payload_inertia", payload_inertia);
   v.non_negative("payload", payload);
+  v.check(payload_max >= payload && payload_max <= 1e6, "payload_max",
+          "must be in [payload, 1e6] = [" + format_number(payload) + ", 1e6] kg (got " +
+              format_number(payload_max) + ")");
 }
 
 template <int N>

@@ -153,6 +153,14 @@ typename JerkLimiter<N>::Output JerkLimiter<N>::step(const Input& in) noexcept {
       v_next = v + t * a;
       const double tol = 64.0 * std::numeric_limits<double>::epsilon() *
                          (std::fabs(target) + std::fabs(v) + t * std::fabs(a));
+      if (a_star == 0.0 && v_next != target && std::fabs(v_next - target) <= tol) {
+        // the last step onto a constant target lands on it exactly (a rest is a rest)
+        const double a_exact = (target - v) * inv_period_;
+        if (std::fabs(a_exact - a_prev) <= jt) {
+          a = a_exact;
+          v_next = target;
+        }
+      }
       if (a_box != a_goal || !(std::fabs(v_next - target) <= tol)) out.flags.limited.set(i);
     }
     if (!safe && !(std::isfinite(a) && std::isfinite(v_next))) safe = true;  // overflow only

@@ -7,14 +7,19 @@ void SafetyParams<N>::validate(Validator& v) const {
   v.positive("force_saturation", force_saturation);
   v.check(stale_frames_max >= 1, "stale_frames_max",
           "must be >= 1 (got " + std::to_string(stale_frames_max) + ")");
-  v.check(missed_periods_max >= 1, "missed_periods_max",
-          "must be >= 1 (got " + std::to_string(missed_periods_max) + ")");
+  v.check(missed_periods_max >= 1 && missed_periods_max <= 1000000, "missed_periods_max",
+          "must be in [1, 1e6] (got " + std::to_string(missed_periods_max) + ")");
   v.positive("following_error_max", following_error_max);
   v.positive("following_error_time", following_error_time);
   v.non_negative("standstill_velocity", standstill_velocity);
   v.non_negative("standstill_window", standstill_window);
   v.positive("command_saturation_time", command_saturation_time);
   v.non_negative("bound_tolerance", bound_tolerance);
+  v.positive("speed_limit", speed_limit);
+  v.positive("stop_jerk", stop_jerk);
+  v.positive("sos_window", sos_window);
+  v.non_negative("sos_bandwidth", sos_bandwidth);
+  v.positive("invalid_frame_ramp_time", invalid_frame_ramp_time);
   v.check(overruns_per_second_max >= 0, "overruns_per_second_max",
           "must be >= 0 (got " + std::to_string(overruns_per_second_max) + ")");
   v.non_negative("hands_off_force", hands_off_force);
@@ -22,39 +27,18 @@ void SafetyParams<N>::validate(Validator& v) const {
   v.non_negative("force_stuck_time", force_stuck_time);
   v.non_negative("stop_settle_time", stop_settle_time);
   v.in_range("brake_engage_time", brake_engage_time, 0.0, 1.0);
-}
-
-template <int N>
-Reaction SafetyParams<N>::reaction(Fault f) const noexcept {
-  switch (f) {
-    case Fault::ForceInvalid:
-      return on_force_invalid;
-    case Fault::ForceSaturated:
-      return on_force_saturated;
-    case Fault::PositionInvalid:
-      return on_position_invalid;
-    case Fault::EncoderJump:
-      return on_encoder_jump;
-    case Fault::TimeInvalid:
-      return on_time_invalid;
-    case Fault::StaleFrame:
-      return on_stale_frame;
-    case Fault::MissedPeriods:
-      return on_missed_periods;
-    case Fault::FollowingError:
-      return on_following_error;
-    case Fault::CommandSaturated:
-      return on_command_saturated;
-    case Fault::BoundViolation:
-      return on_bound_violation;
-    case Fault::Overrun:
-      return on_overrun;
-    case Fault::ForceStuck:
-      return on_force_stuck;
-    case Fault::Standstill:
-      return on_standstill;
+  for (int i = 0; i < N; ++i) {
+    const auto fn = [&](Fault f) { return function(f)[static_cast<std::size_t>(i)]; };
+    if (fn(Fault::EmergencyStop) != StopFunction::SS1 &&
+        fn(Fault::EmergencyStop) != StopFunction::STO) {
+      v.fail(Validator::indexed("functions.estop", i),
+             std::string("must be ss1 or sto (got ") + to_string(fn(Fault::EmergencyStop)) + ")");
+    }
+    if (fn(Fault::Enabling) == StopFunction::Warn) {
+      v.fail(Validator::indexed("functions.enabling", i),
+             "must stop the axis: ss2, ss1 or sto (got warn)");
+    }
   }
-  return Reaction::Stop;
 }
 
 template <int N>
@@ -67,10 +51,12 @@ Expected<SafetyMonitor<N>> SafetyMonitor<N>::create(const Params& params, double
 }
 
 template <int N>
-void SafetyMonitor<N>::latch(Fault f) noexcept {
-  if (params_.reaction(f) == Reaction::Warn) return;
-  if (report_.latched.empty()) report_.first = f;
-  report_.latched.add(f);
+bool SafetyMonitor<N>::latches(Fault f) const noexcept {
+  if (f == Fault::Enabling) return false;
+  for (StopFunction fn : params_.function(f)) {
+    if (fn != StopFunction::Warn) return true;
+  }
+  return false;
 }
 
 template <int N>
@@ -79,84 +65,80 @@ void SafetyMonitor<N>::notify_overrun(int missed) noexcept {
 }
 
 template <int N>
-SafetyReport SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, bool at_rest) noexcept {
+SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, double dt) noexcept {
+  SafetyDecision<N> out;
   if (!params_.enabled) {
-    report_ = SafetyReport{};
-    return report_;
+    active_ = latched_ = FaultSet{};
+    return out;
   }
-  const double t = period_;
   FaultSet now;
   if (obs.force_invalid.any()) now.add(Fault::ForceInvalid);
   if (obs.force_saturated.any()) now.add(Fault::ForceSaturated);
   if (obs.position_invalid.any()) now.add(Fault::PositionInvalid);
   if (obs.encoder_jump.any()) now.add(Fault::EncoderJump);
   if (!obs.time_valid) now.add(Fault::TimeInvalid);
-  stale_count_ = obs.time_valid && !obs.time_advancing ? stale_count_ + 1 : 0;
+  stale_count_ = obs.time_frozen ? stale_count_ + 1 : 0;
   if (stale_count_ >= params_.stale_frames_max) now.add(Fault::StaleFrame);
-  if (obs.missed_periods > params_.missed_periods_max) now.add(Fault::MissedPeriods);
-  following_time_ = obs.following_error.any() ? following_time_ + t : 0.0;
+  if (obs.time_jump) now.add(Fault::TimeJump);
+  if (obs.time_reverse) now.add(Fault::TimeReverse);
+  // the timed detectors count real time, and only while the device is measured
+  if (obs.fresh) {
+    following_time_ = obs.following_error.any() ? following_time_ + dt : 0.0;
+    saturated_time_ = obs.command_saturated.any() ? saturated_time_ + dt : 0.0;
+    stuck_time_ = obs.force_unchanged ? stuck_time_ + dt : 0.0;
+    hands_off_time_ = obs.hands_off_now ? hands_off_time_ + dt : 0.0;
+  }
   if (following_time_ > params_.following_error_time) now.add(Fault::FollowingError);
-  if (obs.standstill_moved.any()) now.add(Fault::Standstill);
-  saturated_time_ = obs.command_saturated.any() ? saturated_time_ + t : 0.0;
   if (saturated_time_ > params_.command_saturation_time) now.add(Fault::CommandSaturated);
-  if (obs.bound_violation.any()) now.add(Fault::BoundViolation);
-  stuck_time_ = obs.force_unchanged ? stuck_time_ + t : 0.0;
   if (params_.force_stuck_time > 0.0 && stuck_time_ >= params_.force_stuck_time) {
     now.add(Fault::ForceStuck);
   }
-  // overruns: counted over one-second windows
+  if (obs.standstill_moved.any()) now.add(Fault::Standstill);
+  if (obs.bound_violation.any()) now.add(Fault::BoundViolation);
+  if (obs.speed_exceeded.any()) now.add(Fault::SpeedLimit);
+  if (obs.sos_violation.any()) now.add(Fault::SosViolation);
+  if (obs.stop_ramp.any()) now.add(Fault::StopRamp);
+  if (obs.estop) now.add(Fault::EmergencyStop);
+  if (obs.enabling_released) now.add(Fault::Enabling);
+  // overruns: counted over one-second windows of the caller's periods
   overruns_in_window_ += pending_overruns_;
   pending_overruns_ = 0;
-  window_time_ += t;
+  window_time_ += period_;
   if (overruns_in_window_ > params_.overruns_per_second_max) now.add(Fault::Overrun);
   if (window_time_ >= 1.0) {
     window_time_ = 0.0;
     overruns_in_window_ = 0;
   }
 
-  for (int f = 0; f < kFaultCount; ++f) {
-    if (now.has(static_cast<Fault>(f))) latch(static_cast<Fault>(f));
-  }
-  report_.active = now;
-
-  // the mode: the strongest latched reaction; hands-off only when nothing is latched
-  Reaction strongest = Reaction::Warn;
+  // latch, then the strongest function per axis over the latched faults (and enabling)
   for (int f = 0; f < kFaultCount; ++f) {
     const auto fault = static_cast<Fault>(f);
-    if (report_.latched.has(fault) && params_.reaction(fault) == Reaction::Stop) {
-      strongest = Reaction::Stop;
-    } else if (report_.latched.has(fault) && strongest == Reaction::Warn) {
-      strongest = Reaction::Hold;
+    if (!now.has(fault) || !latches(fault)) continue;
+    if (latched_.empty()) first_ = fault;
+    latched_.add(fault);
+  }
+  active_ = now;
+  FaultSet requesting = latched_;
+  if (now.has(Fault::Enabling)) requesting.add(Fault::Enabling);
+  for (int f = 0; f < kFaultCount; ++f) {
+    const auto fault = static_cast<Fault>(f);
+    if (!requesting.has(fault)) continue;
+    const StopFunctions<N>& fn = params_.function(fault);
+    for (int i = 0; i < N; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      if (fn[a] > out.request[a]) out.request[a] = fn[a];
     }
   }
-  hands_off_time_ = obs.hands_off_now ? hands_off_time_ + t : 0.0;
-  if (strongest == Reaction::Stop) {
-    if (report_.mode == SafetyMode::Stopped) {
-      // stays stopped
-    } else if (at_rest) {
-      settle_time_ += t;
-      report_.mode =
-          settle_time_ >= params_.stop_settle_time ? SafetyMode::Stopped : SafetyMode::Stopping;
-    } else {
-      settle_time_ = 0.0;
-      report_.mode = SafetyMode::Stopping;
-    }
-  } else if (strongest == Reaction::Hold) {
-    report_.mode = SafetyMode::Holding;
-  } else if (params_.hands_off_enabled && hands_off_time_ >= params_.hands_off_time) {
-    report_.mode = SafetyMode::HandsOff;
-  } else {
-    report_.mode = SafetyMode::Normal;
-  }
-  return report_;
+  out.hands_off = params_.hands_off_enabled && hands_off_time_ >= params_.hands_off_time;
+  out.active = active_;
+  out.latched = latched_;
+  return out;
 }
 
 template <int N>
 bool SafetyMonitor<N>::reset_faults() noexcept {
-  if (!(report_.latched & report_.active).empty()) return false;  // a cause persists
-  report_.latched = {};
-  report_.mode = SafetyMode::Normal;
-  settle_time_ = 0.0;
+  if (!(latched_ & active_).empty()) return false;  // a cause persists
+  latched_ = {};
   following_time_ = 0.0;
   saturated_time_ = 0.0;
   return true;
@@ -164,22 +146,20 @@ bool SafetyMonitor<N>::reset_faults() noexcept {
 
 template <int N>
 void SafetyMonitor<N>::reset() noexcept {
-  report_ = SafetyReport{};
+  active_ = latched_ = FaultSet{};
   stale_count_ = 0;
-  stuck_time_ = 0.0;
-  following_time_ = saturated_time_ = hands_off_time_ = settle_time_ = window_time_ = 0.0;
+  following_time_ = saturated_time_ = hands_off_time_ = stuck_time_ = window_time_ = 0.0;
   overruns_in_window_ = pending_overruns_ = 0;
 }
 
-template struct SafetyParams<1>;
-template struct SafetyParams<2>;
-template struct SafetyParams<3>;
-template struct SafetyParams<4>;
-template struct SafetyParams<6>;
-template class SafetyMonitor<1>;
-template class SafetyMonitor<2>;
-template class SafetyMonitor<3>;
-template class SafetyMonitor<4>;
-template class SafetyMonitor<6>;
+#define IAD_INSTANTIATE(N)         \
+  template struct SafetyParams<N>; \
+  template class SafetyMonitor<N>;
+IAD_INSTANTIATE(1)
+IAD_INSTANTIATE(2)
+IAD_INSTANTIATE(3)
+IAD_INSTANTIATE(4)
+IAD_INSTANTIATE(6)
+#undef IAD_INSTANTIATE
 
 }  // namespace iad

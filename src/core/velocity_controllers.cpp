@@ -26,6 +26,7 @@ VelocityControlInput<N> sanitized(const VelocityControlInput<N>& in, StageFlags&
   s.velocity_desired = sanitized<N>(in.velocity_desired, flags);
   s.acceleration_desired = sanitized<N>(in.acceleration_desired, flags);
   s.velocity_correction = sanitized<N>(in.velocity_correction, flags);
+  s.force = sanitized<N>(in.force, flags);
   return s;
 }
 
@@ -189,7 +190,9 @@ VelocityControlOutput<N> ComputedTorqueController<N>::step(
   VelocityControlOutput<N> out;
   const VelocityControlInput<N> in = sanitized(raw, out.flags);
   const Vec<N> e = feedback_error(raw, in);
-  out.feedforward = lowpass_.step(model_current(model, in, weights_, force_constant_));
+  Vec<N> model_part = model_current(model, in, weights_, force_constant_);
+  if (params_.force_feedforward) model_part -= in.force.cwiseQuotient(force_constant_);
+  out.feedforward = lowpass_.step(model_part);
   out.current = out.feedforward + params_.feedback_gain.cwiseProduct(e);
   return out;
 }

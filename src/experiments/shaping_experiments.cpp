@@ -75,7 +75,11 @@ ControllerParams<4> shaping_params(const Context& ctx) {
   p.force.tare_samples = 0;
   p.force.bias.setZero();
   p.saturation.anti_windup = false;
+  // the basic curves show on purpose what shaping prevents (jerks of 270 to 500 m/s³, speeds
+  // beyond any limit): the jerk cap, the virtual limits and the safety functions are off
   p.virtual_limits.enabled = false;
+  p.jerk.jerk_limit.setZero();
+  p.safety.enabled = false;
   return p;
 }
 

@@ -49,10 +49,30 @@ struct EnumNames<AccelerationLimitMode> {
 };
 
 template <>
-struct EnumNames<Reaction> {
-  static constexpr std::pair<const char*, Reaction> kList[] = {
-      {"warn", Reaction::Warn}, {"hold", Reaction::Hold}, {"stop", Reaction::Stop}};
+struct EnumNames<StopFunction> {
+  static constexpr std::pair<const char*, StopFunction> kList[] = {
+      {to_string(StopFunction::Warn), StopFunction::Warn},
+      {to_string(StopFunction::SS2), StopFunction::SS2},
+      {to_string(StopFunction::SS1), StopFunction::SS1},
+      {to_string(StopFunction::STO), StopFunction::STO}};
 };
+
+/// Keys of earlier versions, and what replaced them.
+std::string renamed(const std::string& path) {
+  const std::string prefix = "controller.safety.on_";
+  if (path.rfind(prefix, 0) == 0) {
+    const std::string name = path.substr(prefix.size());
+    for (const FaultInfo& f : kFaultTable) {
+      if (name == f.key || (name == "missed_periods" && f.fault == Fault::TimeJump)) {
+        return " (replaced by controller.safety.functions." + std::string(f.key) +
+               ": warn, ss2, ss1 or sto per axis; hold was ss2, stop was ss1; docs/safety.md)";
+      }
+    }
+    return " (the on_* reactions are replaced by controller.safety.functions: warn, ss2, ss1 "
+           "or sto per axis; docs/safety.md)";
+  }
+  return "";
+}
 
 template <class E>
 const char* enum_name(E e) {
@@ -106,7 +126,8 @@ class Reader {
       if (!seen.insert(k).second) {
         error(mark_of(it->first), kp, "duplicate key");
       } else if (!f.used.count(k)) {
-        error(mark_of(it->first), kp, "unknown key" + suggestion(f, k));
+        const std::string was = renamed(kp);
+        error(mark_of(it->first), kp, "unknown key" + (was.empty() ? suggestion(f, k) : was));
       }
     }
     frames_.pop_back();
@@ -187,17 +208,29 @@ class Reader {
   void field(const Key& k, E& out) {
     YAML::Node n;
     if (!lookup(k.name, n)) return;
-    const std::string path = join(frames_.back().path, k.name);
+    read_enum(n, join(frames_.back().path, k.name), out);
+  }
+
+  template <class E, std::size_t N>
+  requires std::is_enum_v<E>
+  void field(const Key& k, std::array<E, N>& out) {
+    per_axis<static_cast<int>(N)>(k, ("one of " + enum_choices<E>()).c_str(), out.data(),
+                                  &Reader::read_enum<E>);
+  }
+
+  template <class E>
+  bool read_enum(const YAML::Node& n, const std::string& path, E& out) {
     record(path, n);
     if (n.IsScalar()) {
       for (const auto& [name, value] : EnumNames<E>::kList) {
         if (n.Scalar() == name) {
           out = value;
-          return;
+          return true;
         }
       }
     }
     error(mark_of(n), path, "expected one of " + enum_choices<E>() + got(n));
+    return false;
   }
 
   /// The mark of a key path, or of its closest recorded ancestor.
@@ -378,6 +411,14 @@ class Writer {
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E v) { e_ << YAML::Key << k.name << YAML::Value << enum_name(v); }
+  template <class E, std::size_t N>
+  requires std::is_enum_v<E>
+  void field(const Key& k, const std::array<E, N>& v) {
+    e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (E x : v)
+      e_ << enum_name(x);
+    e_ << YAML::EndSeq;
+  }
 
  private:
   YAML::Emitter& e_;
@@ -430,6 +471,17 @@ class Reference {
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E v) { row(k, "one of " + enum_choices<E>(), enum_name(v)); }
+  template <class E, std::size_t N>
+  requires std::is_enum_v<E>
+  void field(const Key& k, const std::array<E, N>& v) {
+    bool same = true;
+    for (std::size_t i = 1; i < N; ++i)
+      same = same && v[i] == v[0];
+    std::string d = same ? enum_name(v[0]) : "[";
+    for (std::size_t i = 0; !same && i < N; ++i)
+      d += std::string(i ? ", " : "") + enum_name(v[i]);
+    row(k, "per axis, one of " + enum_choices<E>(), same ? d : d + "]");
+  }
 
  private:
   std::string joined() const {

@@ -74,6 +74,9 @@ void visit_controller(V& v, P& p) {
     v.field({"accel", "m/s²", "> 0", "a⁺, limit when speeding up"}, p.acceleration.accel);
     v.field({"decel", "m/s²", "> 0", "a⁻, limit when slowing down"}, p.acceleration.decel);
     v.field({"gamma", "s/m", "> 0", "γ, transition rate (width ≈ 3/γ)"}, p.acceleration.gamma);
+    v.field({"jerk_limit", "m/s³", ">= 0; 0: off",
+             "J: the exact jerk cap on v_d after the acceleration limits (not in the paper)"},
+            p.jerk.jerk_limit);
   });
   v.section("virtual_limits", "workspace bounds (paper §5.3; ALGORITHMS §9)", [&] {
     v.field({"enabled", "", "true, false", "off unless configured"}, p.virtual_limits.enabled);
@@ -119,6 +122,9 @@ void visit_controller(V& v, P& p) {
     v.field({"model_lowpass_hz", "Hz", "[0, 0.5/T); 0: off",
              "f_ff: 2nd-order low-pass on the model part only"},
             p.computed_torque.model_lowpass_hz);
+    v.field({"force_feedforward", "", "true, false",
+             "feed the measured handle force forward, u_ff -= f_h / K_f (not in the paper)"},
+            p.computed_torque.force_feedforward);
   });
   v.section("model", "the controller's dynamics model: decoupled axes, identified (Table 1)", [&] {
     v.field({"mass", "kg", "> 0", "inertia at zero payload (kg·m² for theta)"}, p.model.mass);
@@ -132,6 +138,9 @@ void visit_controller(V& v, P& p) {
     v.field({"payload_inertia", "1 or m²", ">= 0", "inertia added per kg of payload"},
             p.model.payload_inertia);
     v.field({"payload", "kg", ">= 0", "payload mass m_p the model assumes"}, p.model.payload);
+    v.field({"payload_max", "kg", ">= payload",
+             "the heaviest payload: the stops and SLP plan with the drive's deceleration at it"},
+            p.model.payload_max);
   });
   v.section("drive", "drive units and command limits", [&] {
     v.field({"force_constant", "N/A", "> 0", "K_f (ALGORITHMS §11.2: 50 N/A)"},
@@ -140,70 +149,79 @@ void visit_controller(V& v, P& p) {
     v.field({"current_rate_max", "A/s", ">= 0; 0: off", "rate limit of the command"},
             p.drive.current_rate_max);
   });
-  v.section("safety", "the safety monitor: detectors and their reactions (docs/safety.md)", [&] {
-    auto& s = p.safety;
-    v.field({"enabled", "", "true, false", "run the monitor"}, s.enabled);
-    v.field({"force_saturation", "N", "> 0", "|f| at or above: the force sensor saturates"},
-            s.force_saturation);
-    v.field({"stale_frames_max", "frames", ">= 1", "frames whose time does not advance"},
-            s.stale_frames_max);
-    v.field({"missed_periods_max", "periods", ">= 1", "periods that may be missing between frames"},
+  v.section(
+      "safety", "the safety functions: detectors and the stop each fault requests (docs/safety.md)",
+      [&] {
+        auto& s = p.safety;
+        v.field({"enabled", "", "true, false", "run the monitor"}, s.enabled);
+        v.field({"force_saturation", "N", "> 0", "|f| at or above: the force sensor saturates"},
+                s.force_saturation);
+        v.field({"stale_frames_max", "frames", ">= 1", "frames whose time does not advance"},
+                s.stale_frames_max);
+        v.field(
+            {"missed_periods_max", "periods", "[1, 1e6]",
+             "periods that may be missing between frames; a frame further ahead is a time jump"},
             s.missed_periods_max);
-    v.field({"following_error_max", "m/s", "> 0", "bound on |v_d - v̂|"}, s.following_error_max);
-    v.field({"following_error_time", "s", "> 0", "how long the bound may be exceeded"},
-            s.following_error_time);
-    v.field({"standstill_velocity", "m/s", ">= 0",
-             "|v_d| at or below: the axis is commanded to stand still"},
-            s.standstill_velocity);
-    v.field({"standstill_window", "m", ">= 0; 0: off",
-             "how far an axis at standstill may move by itself (v̂ - v_d integrated)"},
-            s.standstill_window);
-    v.field({"command_saturation_time", "s", "> 0", "how long a current may stay at its clamp"},
-            s.command_saturation_time);
-    v.field({"bound_tolerance", "m", ">= 0", "how far the device may be beyond a virtual bound"},
-            s.bound_tolerance);
-    v.field({"overruns_per_second_max", "", ">= 0", "loop overruns allowed in one second"},
-            s.overruns_per_second_max);
-    v.field({"hands_off_enabled", "", "true, false", "bring the device to rest when let go"},
-            s.hands_off_enabled);
-    v.field({"hands_off_force", "N", ">= 0", "every |f| below: no hand on the handle"},
-            s.hands_off_force);
-    v.field({"hands_off_time", "s", "> 0", "how long before the device is brought to rest"},
-            s.hands_off_time);
-    v.field({"stop_settle_time", "s", ">= 0", "after a stop ramp, before the current is removed"},
-            s.stop_settle_time);
-    v.field({"brake", "", "true, false",
-             "the axis has a holding brake: commanded once at rest in a latched mode"},
+        v.field({"following_error_max", "m/s", "> 0", "bound on |v_d - v̂|"}, s.following_error_max);
+        v.field({"following_error_time", "s", "> 0", "how long the bound may be exceeded"},
+                s.following_error_time);
+        v.field({"standstill_velocity", "m/s", ">= 0",
+                 "|v_d| at or below: commanded to stand still; |v̂| at or below: at rest"},
+                s.standstill_velocity);
+        v.field({"standstill_window", "m", ">= 0; 0: off",
+                 "how far an axis at standstill may move by itself (v̂ - v_d integrated)"},
+                s.standstill_window);
+        v.field({"command_saturation_time", "s", "> 0", "how long a current may stay at its clamp"},
+                s.command_saturation_time);
+        v.field({"bound_tolerance", "m", ">= 0",
+                 "SLP: how far the device may stop beyond a virtual bound"},
+                s.bound_tolerance);
+        v.field({"speed_limit", "m/s", "> saturation.limit",
+                 "SLS: the limit on the measured speed (1.1 v_sat)"},
+                s.speed_limit);
+        v.field({"stop_jerk", "m/s³", "> 0", "the jerk of every stop ramp (hands-off, SS1, SS2)"},
+                s.stop_jerk);
+        v.field({"sos_window", "m", "> 0", "SOS: how far an axis held at standstill may move"},
+                s.sos_window);
+        v.field({"sos_bandwidth", "1/s", ">= 0", "SOS: λ of the position hold at standstill"},
+                s.sos_bandwidth);
+        v.field({"invalid_frame_ramp_time", "s", "> 0",
+                 "without measurement the current ramps to the safe state within this time"},
+                s.invalid_frame_ramp_time);
+        v.field({"overruns_per_second_max", "", ">= 0", "loop overruns allowed in one second"},
+                s.overruns_per_second_max);
+        v.field({"hands_off_enabled", "", "true, false", "bring the device to rest when let go"},
+                s.hands_off_enabled);
+        v.field({"hands_off_force", "N", ">= 0", "every |f| below: no hand on the handle"},
+                s.hands_off_force);
+        v.field({"hands_off_time", "s", "> 0", "how long before the device is brought to rest"},
+                s.hands_off_time);
+        v.field({"stop_settle_time", "s", ">= 0",
+                 "the measured speed at or below standstill_velocity this long ends a stop ramp"},
+                s.stop_settle_time);
+        v.field(
+            {"brake", "", "true, false",
+             "the axis has a holding brake (SBC): engaged with STO, before a braked SS1 removes "
+             "the current, and while unmeasured"},
             s.brake);
-    v.field({"brake_engage_time", "s", "[0, 1]",
-             "from the brake command to zero current on a stopped axis"},
-            s.brake_engage_time);
-    v.field({"force_stuck_time", "s", ">= 0; 0: off",
-             "identical force readings while pushed for this long: the sensor is stuck"},
-            s.force_stuck_time);
-    v.field({"on_force_invalid", "", "warn, hold, stop", "force not finite or absurd"},
-            s.on_force_invalid);
-    v.field({"on_force_saturated", "", "warn, hold, stop", "force at the sensor's range"},
-            s.on_force_saturated);
-    v.field({"on_position_invalid", "", "warn, hold, stop", "position not finite or absurd"},
-            s.on_position_invalid);
-    v.field({"on_encoder_jump", "", "warn, hold, stop", "|Δx| > velocity_max T"},
-            s.on_encoder_jump);
-    v.field({"on_time_invalid", "", "warn, hold, stop", "timestamp not finite"}, s.on_time_invalid);
-    v.field({"on_stale_frame", "", "warn, hold, stop", "time not advancing"}, s.on_stale_frame);
-    v.field({"on_missed_periods", "", "warn, hold, stop", "frames missing"}, s.on_missed_periods);
-    v.field({"on_following_error", "", "warn, hold, stop", "the device does not follow"},
-            s.on_following_error);
-    v.field({"on_command_saturated", "", "warn, hold, stop", "a current at its clamp too long"},
-            s.on_command_saturated);
-    v.field({"on_bound_violation", "", "warn, hold, stop", "the device beyond a virtual bound"},
-            s.on_bound_violation);
-    v.field({"on_overrun", "", "warn, hold, stop", "loop overruns"}, s.on_overrun);
-    v.field({"on_force_stuck", "", "warn, hold, stop", "the force reading does not change"},
-            s.on_force_stuck);
-    v.field({"on_standstill", "", "warn, hold, stop", "an axis at standstill moves by itself"},
-            s.on_standstill);
-  });
+        v.field({"brake_engage_time", "s", "[0, 1]",
+                 "from the brake command to the brake holding (or open, on release)"},
+                s.brake_engage_time);
+        v.field({"force_stuck_time", "s", ">= 0; 0: off",
+                 "identical force readings while pushed for this long: the sensor is stuck"},
+                s.force_stuck_time);
+        v.section(
+            "functions",
+            "the stop function of each fault, per axis: warn (report only), ss2 (ramp to rest "
+            "from the measured state, then SOS), ss1 (the ramp, then STO; a braked axis brakes "
+            "first), sto (zero current at once)",
+            [&] {
+              for (const FaultInfo& f : kFaultTable) {
+                v.field({f.key, "", "warn, ss2, ss1, sto", f.doc},
+                        s.functions[static_cast<std::size_t>(f.fault)]);
+              }
+            });
+      });
 }
 
 template <class V>

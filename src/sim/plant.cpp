@@ -86,6 +86,11 @@ AxisPlant::AxisPlant(const Params& p, double payload, double substep) : params_(
   state_.structure_position = p.initial_position - w2 / k_;
   state_.current = hold_current();
   state_.stuck = true;
+  if (p.brake_force > 0.0) {
+    // a device at power-up rests on its spring-applied brake, without current
+    state_.brake_engaged = brake_commanded_ = true;
+    state_.current = 0.0;
+  }
 }
 
 Expected<AxisPlant> AxisPlant::create(const Params& params, double payload, double substep) {

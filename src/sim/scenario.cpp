@@ -106,8 +106,8 @@ ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& devic
   p.admittance.damping = Vec<4>(60.0, 60.0, 60.0, 5.0);
   p.saturation.limit = Vec<4>(0.7, 0.7, 0.3, 1.0);
   p.saturation.delta = Vec<4>(0.23, 0.23, 0.1, 0.3);
-  p.acceleration.accel = Vec<4>(2.0, 2.0, 1.5, 4.0);
-  p.acceleration.decel = Vec<4>(3.0, 3.0, 2.0, 6.0);
+  p.acceleration.accel = Vec<4>(2.0, 2.0, 1.5, 3.0);
+  p.acceleration.decel = Vec<4>(3.0, 3.0, 2.0, 4.5);
   p.acceleration.gamma = Vec<4>(25.0, 25.0, 50.0, 15.0);
   // gains: K_P x 50, y 60, K_fb 40 (paper 7.1); z, theta at the x axis's loop bandwidth
   p.pid.kp = Vec<4>(50.0, 60.0, 15.0, 30.0);
@@ -125,6 +125,8 @@ ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& devic
     p.drive.current_max[i] = a.current_max;
   }
   p.model.payload = 0.0;
+  p.model.payload_max = 113.0;
+  p.safety.speed_limit = 1.1 * p.saturation.limit;
   return p;
 }
 
@@ -302,7 +304,8 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
                                     a.structure_velocity,
                                     a.current,
                                     st.operator_force[i],
-                                    a.brake_engaged ? 1.0 : 0.0};
+                                    a.brake_engaged ? 1.0 : 0.0,
+                                    static_cast<double>(axis_stop(cmd.safety, i))};
       const std::size_t base = 1 + static_cast<std::size_t>(i) * kCols;
       for (std::size_t c = 0; c < kCols; ++c)
         rec.columns[base + c][k] = values[c];

@@ -32,10 +32,10 @@ TEST(CheckConfigCli, BadConfigPrintsEveryErrorWithFileLineAndKeyAndExitsTwo) {
   write_file(path, text);
   const auto r = cli::run("check-config '" + path + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(path + ":32:12: controller.saturation.shape: expected one of"),
+  EXPECT_NE(r.output.find(path + ":33:12: controller.saturation.shape: expected one of"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find(path + ":29:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path + ":30:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("controller.admittance.damping[1]: must be >= 0 (got -1)"),
             std::string::npos)
       << r.output;

@@ -16,13 +16,16 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
                                           "faults_active", "faults_latched", "z_brake_command"}});
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
-  // a loaded machine may latch an overrun hold (and then brake z); a brake needs a latched fault
+  // z starts on its brake, released once its drive holds the weight (0.1 s here); after that a
+  // loaded machine may latch an overrun stop (and then brake z): a brake needs a latched fault
+  const auto& time = t->column("time");
   const auto& latched = t->column("faults_latched");
   const auto& brake = t->column("z_brake_command");
+  ASSERT_EQ(brake[0], 1.0);
   for (std::size_t k = 0; k < t->rows(); ++k) {
     EXPECT_LT(latched[k], 1u << iad::kFaultCount);
     EXPECT_TRUE(brake[k] == 0.0 || brake[k] == 1.0);
-    if (latched[k] == 0.0) {
+    if (latched[k] == 0.0 && time[k] - time[0] > 0.12) {
       EXPECT_EQ(brake[k], 0.0) << "row " << k;
     }
   }

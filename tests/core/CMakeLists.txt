@@ -10,7 +10,7 @@ iad_add_test(core_tests
     force_conditioning_test.cpp
     jerk_limiter_test.cpp
     no_allocation_test.cpp
-    safety_monitor_test.cpp
+    safety_functions_test.cpp
     velocity_controllers_test.cpp
     velocity_saturation_test.cpp
     virtual_limits_test.cpp

@@ -32,6 +32,7 @@ iad::ControllerParams<4> paper_params(iad::ControllerType type) {
   p.model.coulomb = Vec<4>(92, 71, 40, 5);
   p.model.gravity = Vec<4>(0, 0, 9.81, 0);
   p.drive.force_constant = Vec<4>(50, 50, 150, 10);
+  p.safety.speed_limit = 1.1 * p.saturation.limit;
   return p;
 }
 
@@ -55,10 +56,13 @@ double max_jerk(const iad::ControllerParams<4>& p, double amplitude, double seco
   return jmax;
 }
 
+// the shaping chain alone, as in the paper's Figs 5 and 6: some of its variants run faster than
+// any speed limit, so the safety functions are off
 iad::ControllerParams<4> shaping_only(iad::ControllerParams<4> p) {
   p.force.deadband.setZero();
   p.force.lowpass_hz.setZero();
   p.saturation.anti_windup = false;
+  p.safety.enabled = false;
   return p;
 }
 
@@ -173,7 +177,13 @@ TEST(Controller, BadInputInEveryFieldGivesAFiniteCommandAndItsCause) {
       tc.spoil(f);
       const auto out = c.step(f);
       EXPECT_TRUE(all_finite(out)) << tc.what;
-      EXPECT_EQ(out.status, iad::Status::InvalidInput) << tc.what;
+      // a bad force or position latches a fault: the device stops, and the status says so; a
+      // bad frame velocity is replaced by the position difference: degraded input only
+      const bool velocity =
+          tc.cause == iad::Cause::VelocityNotFinite || tc.cause == iad::Cause::VelocityOutOfRange;
+      const auto expected = velocity ? iad::Status::InvalidInput : iad::Status::Fault;
+      EXPECT_EQ(out.status, expected) << tc.what;
+      EXPECT_EQ(out.axes[1].status, expected) << tc.what;
       EXPECT_EQ(out.axes[1].cause, tc.cause) << tc.what;
       EXPECT_TRUE(out.axes[1].faulted.has(iad::Stage::Input)) << tc.what;
       EXPECT_EQ(out.axes[0].cause, iad::Cause::None) << tc.what;  // other axes unaffected
@@ -188,30 +198,68 @@ TEST(Controller, BadInputInEveryFieldGivesAFiniteCommandAndItsCause) {
   }
 }
 
-TEST(Controller, BadOrStaleTimeHoldsThePreviousCommand) {
-  auto c = *iad::Controller<4>::create(paper_params(iad::ControllerType::ComputedTorque));
+// a frame whose time cannot be trusted measures nothing: the command ramps to the safe state
+// (here zero current on x; z keeps the model's gravity) at I_max T / invalid_frame_ramp_time per
+// period, and is never simply repeated
+TEST(Controller, BadOrStaleTimeRampsTheCommandToTheSafeState) {
+  const auto p = paper_params(iad::ControllerType::ComputedTorque);
+  auto c = *iad::Controller<4>::create(p);
   iad::SensorFrame<4> f;
   f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
-  f.force[0] = 30.0;
+  f.force[0] = 100.0;
   iad::CommandFrame<4> last;
   for (int k = 0; k < 100; ++k) {
     f.time = k * 0.002;
     last = c.step(f);
+    f.position += 0.002 * last.velocity_desired;
   }
-  for (double t : {kNan, kInf, 0.1, 99 * 0.002}) {
-    f.time = t;
+  ASSERT_GT(last.current[0], 1.0);
+  const double step = p.drive.current_max[0] * p.period / p.safety.invalid_frame_ramp_time;
+  const double gravity = 150.0 * 9.81 / 150.0;
+  struct Bad {
+    double t;
+    iad::Cause cause;
+  };
+  const Bad bad[] = {{kNan, iad::Cause::TimeNotFinite},
+                     {kInf, iad::Cause::TimeNotFinite},
+                     {0.1, iad::Cause::TimeBackward},
+                     {99 * 0.002, iad::Cause::TimeNotAdvancing},
+                     {1e6, iad::Cause::TimeJump}};
+  for (const Bad& b : bad) {
+    f.time = b.t;
     const auto out = c.step(f);
-    EXPECT_EQ(out.current, last.current);
-    EXPECT_EQ(out.status, iad::Status::InvalidInput);
-    EXPECT_EQ(out.frame_cause,
-              std::isfinite(t) ? iad::Cause::TimeNotAdvancing : iad::Cause::TimeNotFinite);
+    EXPECT_NEAR(out.current[0], std::max(0.0, last.current[0] - step), 1e-12) << b.t;
+    EXPECT_NEAR(out.current[2], gravity, 1e-9) << "z keeps holding its weight";
+    EXPECT_LT(static_cast<int>(out.status), 0);
+    EXPECT_EQ(out.frame_cause, b.cause) << b.t;
+    EXPECT_EQ(out.sequence, last.sequence + 1);
+    last = out;
   }
-  // a non-finite time latched a hold; the cause is gone, so the reset is granted
+  // within invalid_frame_ramp_time the safe state is reached, and held
+  for (int k = 0; k < 60; ++k) {
+    f.time = 99 * 0.002;
+    last = c.step(f);
+  }
+  EXPECT_EQ(last.current[0], 0.0);
   EXPECT_TRUE(c.safety().latched.has(iad::Fault::TimeInvalid));
+  EXPECT_TRUE(c.safety().latched.has(iad::Fault::TimeJump));
+  EXPECT_TRUE(c.safety().latched.has(iad::Fault::TimeReverse));
+  EXPECT_TRUE(c.safety().latched.has(iad::Fault::StaleFrame));
+  // valid frames afterwards are measured again (the far-future frame was no new reference),
+  // the stop runs from the measured state, and once no cause persists the reset is granted
+  for (int k = 100; k < 400; ++k) {
+    f.time = k * 0.002;
+    f.force[0] = 0.0;
+    last = c.step(f);
+    ASSERT_EQ(last.frame_cause, iad::Cause::None) << k;
+  }
+  EXPECT_TRUE(last.safety.stopped());
+  EXPECT_EQ(last.status, iad::Status::Fault);
   EXPECT_TRUE(c.reset_faults());
-  f.time = 100 * 0.002;
+  f.time = 400 * 0.002;
   const auto out = c.step(f);
-  EXPECT_EQ(out.safety.mode, iad::SafetyMode::Normal);
+  EXPECT_FALSE(out.safety.stopped());
+  EXPECT_EQ(out.safety.mode, iad::SafetyMode::HandsOff);  // nobody pushes
   EXPECT_EQ(out.frame_cause, iad::Cause::None);
 }
 
@@ -236,16 +284,45 @@ TEST(Controller, ReportsWhichStageLimitedPerAxis) {
   EXPECT_TRUE(saturated);      // the velocity reaches the polynomial region
 }
 
-TEST(Controller, FirstStepHasNoFeedbackAndStartsAtRest) {
-  auto c = *iad::Controller<4>::create(paper_params(iad::ControllerType::Pid));
+// enabled at rest, unpowered: the currents ramp from zero to what the controller computes
+TEST(Controller, FirstStepHasNoFeedbackAndStartsAtRestUnpowered) {
+  const auto p = paper_params(iad::ControllerType::Pid);
+  auto c = *iad::Controller<4>::create(p);
   iad::SensorFrame<4> f;
   f.time = 5.0;
   f.position = Vec<4>(1.0, 0.5, 0.1, 0.2);
-  const auto out = c.step(f);
+  auto out = c.step(f);
   EXPECT_EQ(out.velocity_desired, Vec<4>::Zero());
   EXPECT_EQ(out.position_reference, f.position);
   EXPECT_NEAR(out.current[0], 0.0, 1e-12);
-  EXPECT_NEAR(out.current[2], 150.0 * 9.81 / 150.0, 1e-9);  // z: gravity feed-forward only
+  const double step = p.drive.current_max[2] * p.period / p.safety.invalid_frame_ramp_time;
+  EXPECT_NEAR(out.current[2], step, 1e-12);  // z: toward its gravity feed-forward
+  for (int k = 1; k < 30; ++k) {
+    f.time = 5.0 + k * p.period;
+    out = c.step(f);
+  }
+  EXPECT_NEAR(out.current[2], 150.0 * 9.81 / 150.0, 1e-9);
+}
+
+// an invalid position in the first frame enables nothing: no current until every axis is valid
+TEST(Controller, AnInvalidFirstPositionEnablesNothing) {
+  auto p = paper_params(iad::ControllerType::ComputedTorque);
+  auto c = *iad::Controller<4>::create(p);
+  iad::SensorFrame<4> f;
+  f.position = Vec<4>(1.0, kNan, 0.1, 0.2);
+  f.force[0] = 50.0;
+  for (int k = 0; k < 20; ++k) {
+    f.time = k * p.period;
+    const auto out = c.step(f);
+    EXPECT_FALSE(c.enabled());
+    EXPECT_EQ(out.current, Vec<4>::Zero());
+    EXPECT_EQ(out.velocity_desired, Vec<4>::Zero());
+  }
+  f.position[1] = 0.5;
+  f.time = 20 * p.period;
+  const auto out = c.step(f);
+  EXPECT_TRUE(c.enabled());
+  EXPECT_EQ(out.position_reference, f.position) << "the reference starts at the valid position";
 }
 
 TEST(Controller, CreateRejectsInconsistentParams) {

@@ -15,6 +15,7 @@ DecoupledAxesParams<4> iad_model() {
   p.gravity << 0.0, 0.0, 9.81, 0.0;
   p.payload_inertia << 1.0, 1.0, 1.0, 0.25;
   p.payload = 100.0;
+  p.payload_max = 113.0;
   return p;
 }
 

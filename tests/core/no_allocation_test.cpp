@@ -28,7 +28,19 @@ iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   p.pid.ki.setConstant(10.0);
   p.pid.kd.setConstant(0.01);
   p.model.mass = iad::Vec<4>(507, 356, 150, 30);
+  p.model.coulomb = iad::Vec<4>(92, 71, 60, 6);
+  p.model.gravity = iad::Vec<4>(0, 0, 9.81, 0);
+  p.model.payload_max = 113.0;
+  p.drive.force_constant = iad::Vec<4>(50, 50, 200, 5);
   p.drive.current_rate_max.setConstant(5000.0);
+  p.jerk.jerk_limit = iad::Vec<4>(40, 40, 40, 60);
+  p.acceleration.decel = iad::Vec<4>(3, 3, 3, 4.5);
+  p.acceleration.accel = iad::Vec<4>(2, 2, 2, 3);
+  p.computed_torque.force_feedforward = true;
+  p.safety.speed_limit = 1.1 * p.saturation.limit;
+  p.safety.brake = {false, false, true, false};
+  p.safety.standstill_window = iad::Vec<4>(0, 0, 0.02, 0);
+  p.safety.force_stuck_time = 0.2;
   return p;
 }
 

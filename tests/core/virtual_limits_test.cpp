@@ -21,6 +21,7 @@ iad::ControllerParams<1> x_axis_with_limits() {
   p.virtual_limits.lower.setConstant(0.0);
   p.virtual_limits.upper.setConstant(3.3);
   p.model.mass.setConstant(507.0);
+  p.model.coulomb.setConstant(92.0);
   return p;
 }
 

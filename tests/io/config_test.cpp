@@ -105,7 +105,7 @@ TEST(Config, UnknownMissingMistypedAndOutOfRangeKeysAreAllReportedWithLines) {
   text = replace(text, "kp: [50, 60, 15, 30]", "kp: [50, 60, 15]");
   text = replace(text, "mass: [36, 36, 36, 3.6]", "mass: [36, 0, 36, 3.6]");
   text = replace(text, "ki: 0 ", "ki: zero ");
-  text = replace(text, "enabled: false", "enabled: maybe");
+  text = replace(text, "enabled: true ", "enabled: maybe ");  // the first: virtual_limits
   const auto d = iad::io::check_config_text(text, "bad.yaml");
   EXPECT_TRUE(has_diagnostic(d, "controller.acceleration.gamma", "missing key"));
   EXPECT_TRUE(
@@ -142,7 +142,6 @@ TEST(Config, NonFiniteAndDuplicateKeysAreErrors) {
 
 TEST(Config, CrossSectionChecksAreReported) {
   std::string text = read_file(kConfig);
-  text = replace(text, "enabled: false", "enabled: true");
   text = replace(text, "mode: smooth", "mode: off");
   const auto d = iad::io::check_config_text(text, "bad.yaml");
   ASSERT_FALSE(d.empty());
@@ -192,11 +191,68 @@ TEST(Config, ReferenceDocIsUpToDate) {
       << "regenerate: iadctl check-config --reference > docs/config_reference.md";
 }
 
-TEST(Config, ShippedVirtualLimitsAreValidWhenEnabled) {
+TEST(Config, ShippedConfigHasVirtualLimitsOnAndSaysWhereALimitHoldsOnlyForLightPayloads) {
+  const auto c = iad::io::load_config(kConfig);
+  ASSERT_TRUE(c) << c.error().message;
+  const auto& p = c->controller;
+  EXPECT_TRUE(p.virtual_limits.enabled);
+  // x: a- = 3 m/s² holds at zero payload, (1500 + 92) / 507 = 3.14, not at 113 kg:
+  // (1500 + 92) / 620 = 2.568; the stops plan with the feasible value
+  EXPECT_NEAR(p.drive_deceleration(0), 1592.0 / 620.0, 1e-12);
+  EXPECT_NEAR(p.stop_deceleration(0), 1592.0 / 620.0, 1e-12);
+  EXPECT_EQ(p.stop_deceleration(1), 3.0);  // y: (1500 + 71) / 469 = 3.35 >= 3
+  bool x_noted = false;
+  for (const auto& a : p.advisories())
+    x_noted = x_noted || a.path == "acceleration.decel[0]";
+  EXPECT_TRUE(x_noted);
+}
+
+TEST(Config, LimitsTheDrivesCannotMeetAreErrors) {
   std::string text = read_file(kConfig);
-  text = replace(text, "enabled: false", "enabled: true");
-  const auto c = iad::io::parse_config(text, "vl.yaml");
-  EXPECT_TRUE(c) << (c ? "" : c.error().message);
+  text = replace(text, "decel: [3.0, 3.0, 3.0, 4.5]", "decel: [3.5, 3.0, 3.0, 4.5]");
+  auto d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.acceleration.decel[0]", "even at zero payload"));
+  // STO on z would drop its load once z has no brake
+  text = replace(read_file(kConfig), "brake: [false, false, true, false]",
+                 "brake: [false, false, false, false]");
+  text = replace(text, "estop: ss1", "estop: [ss1, ss1, sto, ss1]");
+  d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.functions.estop[2]", "drop the load"));
+  // the encoders' range holds the virtual bounds with their tolerance
+  text = replace(read_file(kConfig), "position_max: [3.35, 2.2, 0.57, 1.1]",
+                 "position_max: [3.31, 2.2, 0.57, 1.1]");
+  d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.input.position_max[0]", ">= virtual_limits.upper"));
+  // SLS leaves room for the saturation
+  text = replace(read_file(kConfig), "speed_limit: [0.77, 0.77, 0.385, 1.1]",
+                 "speed_limit: [0.7, 0.77, 0.385, 1.1]");
+  d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.speed_limit[0]", "must exceed"));
+}
+
+TEST(Config, TheOldReactionKeysNameTheirReplacement) {
+  std::string text = read_file(kConfig);
+  text = replace(text, "    functions:",
+                 "    on_stale_frame: stop\n    on_missed_periods: hold\n    functions:");
+  const auto d = iad::io::check_config_text(text, "old.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.on_stale_frame",
+                             "replaced by controller.safety.functions.stale_frame"));
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.on_missed_periods",
+                             "replaced by controller.safety.functions.time_jump"));
+}
+
+TEST(Config, StopFunctionsAreReadPerAxis) {
+  const auto c = iad::io::load_config(kConfig);
+  ASSERT_TRUE(c);
+  const auto& fn = c->controller.safety.function(iad::Fault::EncoderJump);
+  EXPECT_EQ(fn[0], iad::StopFunction::SS2);
+  EXPECT_EQ(fn[2], iad::StopFunction::SS1);
+  EXPECT_EQ(c->controller.safety.function(iad::Fault::StopRamp)[3], iad::StopFunction::Warn);
+  std::string text = replace(read_file(kConfig), "encoder_jump: [ss2, ss2, ss1, ss2]",
+                             "encoder_jump: [ss2, hold, ss1, ss2]");
+  const auto d = iad::io::check_config_text(text, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "controller.safety.functions.encoder_jump[1]",
+                             "expected one of warn, ss2, ss1, sto"));
 }
 
 TEST(Config, SimulationSectionLoadsThePlant) {

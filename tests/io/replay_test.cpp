@@ -56,7 +56,8 @@ TEST(Replay, NanInTheLogGivesAFiniteCommandAndAnInvalidStatus) {
   log.column(log.index("y_position"))[50] = std::nan("");
   const auto out = iad::io::replay(log, config->controller);
   ASSERT_TRUE(out);
-  EXPECT_EQ(out->column("status")[50], -1.0);
+  // invalid input that latches a fault: the status says the device stops
+  EXPECT_EQ(out->column("status")[50], static_cast<double>(iad::Status::Fault));
   for (const char* c : {"x_command", "y_command", "z_command", "theta_command"}) {
     for (double v : out->column(c))
       ASSERT_TRUE(std::isfinite(v));

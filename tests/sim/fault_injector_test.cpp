@@ -280,17 +280,14 @@ TEST(FaultInjector, TheControllerGetsTheCorruptedTimeTheLogKeepsTheTrueOne) {
     const std::size_t k1 = row_at(r, 1.0);
     EXPECT_EQ(col(r, "time"), col(clean, "time")) << fault << ": the true time";
     const std::vector<double>& status = col(r, "status");
-    const double invalid = static_cast<int>(Status::InvalidInput);
-    EXPECT_NE(status[k1 - 1], invalid) << fault;
-    if (std::string(fault) == "time-reverse@1") {
-      // a frame older than the last: held as not advancing
-      EXPECT_EQ(status[k1], invalid) << fault;
-      EXPECT_NE(status[k1 + 2], invalid) << fault;
-    } else {
-      // accepted 0.5 s ahead; the true frames after it are older, so held until 1.5 s
-      EXPECT_EQ(status[k1 + 1], invalid) << fault;
-      EXPECT_EQ(status[row_at(r, 1.49)], invalid) << fault;
-    }
+    const std::vector<double>& mode = col(r, "safety_mode");
+    EXPECT_GE(status[k1 - 1], 0.0) << fault;
+    // the corrupted frame is refused (a latched time fault); the true frames after it are
+    // measured again, and the device is brought to rest from its measured state
+    EXPECT_LT(status[k1], 0.0) << fault;
+    EXPECT_EQ(status[k1 + 1], static_cast<int>(Status::Fault)) << fault;
+    EXPECT_EQ(mode[k1 + 1], static_cast<int>(iad::SafetyMode::Stopping)) << fault;
+    EXPECT_EQ(col(r, "x_velocity")[k1 + 2] != 0.0, true) << fault << ": measured again";
   }
 }
 

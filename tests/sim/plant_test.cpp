@@ -50,6 +50,8 @@ TEST_P(TerminalSpeed, IsDriveForceMinusCoulombAndWeightOverViscous) {
   const TerminalCase c = GetParam();
   const AxisPlantParams p = default_axis_plant(c.axis);
   AxisPlant plant = make(p);
+  plant.command_brake(false);  // z starts on its brake; released before the run's start
+  run(plant, p.gravity * p.mass / p.force_constant, 0.0, 2.0 * p.brake_delay);
   run(plant, c.current, 0.0, c.seconds);
   const double weight = p.gravity * p.mass;
   const double expected = (p.force_constant * c.current - p.coulomb - weight) / p.viscous;
@@ -229,7 +231,8 @@ TEST(AxisPlant, StictionHoldsTheDriveUnderMotorForceBelowBreakaway) {
 }
 
 TEST(AxisPlant, GravityAxisHoldsAtRestWithItsHoldCurrentAndFallsWithout) {
-  const AxisPlantParams p = default_axis_plant(2);
+  AxisPlantParams p = default_axis_plant(2);
+  p.brake_force = 0.0;  // without a brake it starts held by its drive
   for (double payload : {0.0, 60.0}) {
     AxisPlant plant = make(p, payload);
     EXPECT_NEAR(plant.hold_current(), p.gravity * (p.mass + payload) / p.force_constant, 1e-12);
@@ -247,14 +250,31 @@ TEST(AxisPlant, BrakeActsAfterItsDelayHoldsTheWeightAndSlipsBeyondItsForce) {
   AxisPlantParams p = default_axis_plant(2);
   ASSERT_GT(p.brake_force, p.gravity * (p.mass + 113.0));
   AxisPlant plant = make(p, 113.0);
+  // at power-up it rests on its brake, without current: the brake carries 263 kg
+  EXPECT_TRUE(plant.state().brake_engaged);
+  EXPECT_EQ(plant.state().current, 0.0);
+  const double start = plant.state().drive_position;
+  run(plant, 0.0, 0.0, 1.0);
+  EXPECT_EQ(plant.state().drive_position, start);
+
+  // released under the hold current: it lets go brake_delay after the command, and the drive
+  // holds the weight
+  plant.command_brake(false);
+  run(plant, plant.hold_current(), 0.0, p.brake_delay);
+  EXPECT_TRUE(plant.state().brake_engaged);
+  run(plant, plant.hold_current(), 0.0, kPeriod);
+  EXPECT_FALSE(plant.state().brake_engaged);
+  run(plant, plant.hold_current(), 0.0, 0.5);
+  EXPECT_NEAR(plant.state().drive_position, start, 1e-4);
+
+  // engaged again: it acts from brake_delay after the command on, in none of the periods before
   plant.command_brake(true);
-  // it acts from brake_delay after the command on: in none of the periods before, in the next
   run(plant, plant.hold_current(), 0.0, p.brake_delay);
   EXPECT_FALSE(plant.state().brake_engaged);
   run(plant, plant.hold_current(), 0.0, kPeriod);
   EXPECT_TRUE(plant.state().brake_engaged);
   const double held_at = plant.state().drive_position;
-  run(plant, 0.0, 0.0, 2.0);  // no current: the brake carries 263 kg
+  run(plant, 0.0, 0.0, 2.0);  // no current: the brake carries the weight
   EXPECT_EQ(plant.state().drive_position, held_at);
   EXPECT_TRUE(plant.state().stuck);
 
@@ -268,8 +288,8 @@ TEST(AxisPlant, BrakeActsAfterItsDelayHoldsTheWeightAndSlipsBeyondItsForce) {
   p.brake_force = 1000.0;
   p.brake_delay = 0.0;
   AxisPlant weak = make(p, 113.0);
+  p.brake_force = 0.0;
   AxisPlant none = make(p, 113.0);
-  weak.command_brake(true);
   run(weak, 0.0, 0.0, 0.2);
   run(none, 0.0, 0.0, 0.2);
   EXPECT_LT(weak.state().drive_position, p.initial_position - 0.005);

@@ -1,49 +1,48 @@
 #pragma once
 /// Controller<N>: one control period of the admittance controller, as one explicit chain
-/// (ARCHITECTURE.md "One control period, as data"; ALGORITHMS §10):
+/// (ARCHITECTURE.md "One control period, as data"; ALGORITHMS §10; docs/safety.md):
 ///
 /// <pre>
-///   input check → force conditioning → virtual limits (gate, damping, envelope)
-///     → admittance (a_free, clamped to the acceleration interval, integrated, velocity bounds)
-///     → velocity saturation σ → a_d = (v_d[k+1] - v_d[k]) / T → velocity controller
-///     → command limits → CommandFrame
+///   input check (time, positions, velocity estimate)         → Measurement
+///   safety detectors on the measured state (SLS, SLP, SDI, ...) → monitor → stop per axis
+///   the paper's chain: force conditioning → virtual limits → admittance under the
+///     acceleration interval → velocity saturation σ                → target v*[k+1]
+///   jerk limiter (normal operation, and every stop ramp from the measured state) → v_d, a_d
+///   velocity controller → command limits → power: STO, SOS, current ramps, brakes (SBC)
 /// </pre>
-/// Every period it reports, per axis, which stage limited and which saw invalid input.
-/// Bad input never yields a non-finite command: a non-finite or out-of-range force counts as
-/// zero force; an invalid position holds the last valid one, drops the axis's force and its
-/// feedback (the command is the model part only while the admittance comes to rest); a frame
-/// whose time is not finite or not newer than the last holds the previous command.
-/// RT-safe: step() is noexcept and never allocates, locks, throws or does I/O.
+/// Every period it reports, per axis, which stage limited and which saw invalid input. A frame
+/// that cannot be trusted (not finite, frozen, backward, far ahead) measures nothing: the
+/// command ramps to the safe state (zero current; the model's gravity and the brake on a
+/// weight-carrying axis) within safety.invalid_frame_ramp_time, and never repeats. Nothing is
+/// enabled before every axis has a valid position. RT-safe: step() is noexcept and never
+/// allocates, locks, throws or does I/O.
 
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <variant>
+#include <vector>
 
 #include "iad/core/acceleration_limits.hpp"
 #include "iad/core/admittance.hpp"
+#include "iad/core/brake_control.hpp"
 #include "iad/core/command_limits.hpp"
 #include "iad/core/dynamics_model.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/force_conditioning.hpp"
 #include "iad/core/frames.hpp"
+#include "iad/core/input_check.hpp"
+#include "iad/core/jerk_limiter.hpp"
+#include "iad/core/safe_limits.hpp"
+#include "iad/core/safe_stop.hpp"
+#include "iad/core/safety_detectors.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/core/velocity_controllers.hpp"
 #include "iad/core/velocity_saturation.hpp"
 #include "iad/core/virtual_limits.hpp"
 
 namespace iad {
-
-/// Plausibility limits of the sensor frame: beyond them a value is rejected as absurd.
-template <int N>
-struct InputLimitsParams {
-  Vec<N> force_max{Vec<N>::Constant(500.0)};    ///< |f| above this is invalid [N], > 0
-  Vec<N> position_min{Vec<N>::Constant(-1e3)};  ///< positions below are invalid [m]
-  Vec<N> position_max{Vec<N>::Constant(1e3)};   ///< positions above are invalid [m]
-  Vec<N> velocity_max{Vec<N>::Constant(10.0)};  ///< |v| above this is invalid [m/s], > 0
-  Vec<N> velocity_filter_hz{Vec<N>::Zero()};    ///< 1st-order low-pass on v̂ [Hz], 0: off
-
-  void validate(Validator& v, double period) const;
-};
 
 template <int N>
 struct ControllerParams {
@@ -54,6 +53,7 @@ struct ControllerParams {
   AdmittanceParams<N> admittance;
   VelocitySaturationParams<N> saturation;
   AccelerationLimitsParams<N> acceleration;
+  JerkLimiterParams<N> jerk;  ///< the config's acceleration.jerk_limit
   VirtualLimitsParams<N> virtual_limits;
   PidParams<N> pid;
   ComputedTorqueParams<N> computed_torque;
@@ -63,6 +63,25 @@ struct ControllerParams {
 
   /// Every section, plus the checks that span sections.
   void validate(Validator& v) const;
+  /// What holds but deserves a word (a limit met only for lighter payloads): key and text.
+  std::vector<Violation> advisories() const;
+
+  /// The deceleration axis i's drive can give at the full payload (model.payload_max):
+  /// (K_f I_max + f_c - |g| (M + m_p)) / (M + p m_p) [m/s²]; <= 0 when it cannot hold.
+  double drive_deceleration(int i) const noexcept;
+  /// The same for speeding up, against friction: (K_f I_max - f_c - |g| (M + m_p)) / ...
+  double drive_acceleration(int i) const noexcept;
+  /// The deceleration every stop and SLP plan with: min(a⁻, drive_deceleration).
+  double stop_deceleration(int i) const noexcept;
+  /// How far the device lags a velocity ramp, as a time: the mass the velocity controller's
+  /// model leaves to its feedback over the feedback's damping, at the full payload,
+  /// τ = M_fb / (K_f K + f_v) with M_fb = M + m_p (PID) or (1 - β_m) M + m_p (computed torque);
+  /// open loop: 0, the model feeds the whole ramp forward [s].
+  double loop_lag(int i) const noexcept;
+  /// The distance axis i travels once a stop of the measured speed v >= 0 is detected: the
+  /// reaction (three periods and loop_lag) at v, then the S-curve at stop_deceleration and
+  /// safety.stop_jerk [m].
+  double stopping_distance(int i, double v) const noexcept;
 };
 
 template <int N>
@@ -72,7 +91,8 @@ class Controller {
 
   /// Builds the controller with the decoupled-axes model of params.model.
   static Expected<Controller> create(const Params& params);
-  /// Builds the controller around another dynamics model (params.model is then ignored).
+  /// Builds the controller around another dynamics model (params.model still gives the
+  /// payload range and friction that the stop planning uses).
   static Expected<Controller> create(const Params& params, std::unique_ptr<DynamicsModel<N>> model);
 
   Controller(Controller&&) noexcept = default;
@@ -80,70 +100,91 @@ class Controller {
   Controller(const Controller& other);
   Controller& operator=(const Controller&) = delete;
 
-  /// Runs one control period. The first call (and the first after reset()) enables the
-  /// controller at the frame's state: v_s = 0, filters at rest, x_ref = x.
+  /// Runs one control period. The first fresh frame with every position valid (and the first
+  /// after reset()) enables the controller at the measured state: v_s = 0, filters at rest,
+  /// x_ref = x; a braked axis is released once its drive holds the model's gravity.
   [[nodiscard]] CommandFrame<N> step(const SensorFrame<N>& frame) noexcept;
 
-  /// The next step() re-enables the controller at its frame.
+  /// The next measured frame re-enables the controller (latched faults and brakes stay).
   void reset() noexcept { enabled_ = false; }
 
   /// The caller (the real-time loop) missed `missed` periods; the safety monitor counts them.
-  void notify_overrun(int missed) noexcept { safety_.notify_overrun(missed); }
-  /// Clears latched safety faults unless a cause persists; true when cleared.
-  bool reset_faults() noexcept {
-    if (!safety_.reset_faults()) return false;
-    standstill_travel_.setZero();
-    return true;
-  }
-  const SafetyReport& safety() const noexcept { return safety_.report(); }
+  void notify_overrun(int missed) noexcept { s_.monitor.notify_overrun(missed); }
+  /// Clears latched safety faults unless a cause persists; true when cleared. Stopped axes
+  /// then resume from the measured state (a braked one once its drive holds again).
+  bool reset_faults() noexcept;
+  /// The safety part of the last command frame.
+  const SafetyReport& safety() const noexcept { return last_.safety; }
 
   const Params& params() const noexcept { return params_; }
   const DynamicsModel<N>& model() const noexcept { return *model_; }
   /// v_s, the admittance state.
-  const Vec<N>& admittance_velocity() const noexcept { return admittance_.velocity(); }
+  const Vec<N>& admittance_velocity() const noexcept { return s_.admittance.velocity(); }
   bool enabled() const noexcept { return enabled_; }
 
  private:
   using VelocityController =
       std::variant<OpenLoopController<N>, PidController<N>, ComputedTorqueController<N>>;
 
-  Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, ForceConditioning<N> fc,
-             Admittance<N> adm, VelocitySaturation<N> sat, AccelerationLimits<N> acc,
-             VirtualLimits<N> vl, VelocityController ctl, CommandLimits<N> cmd,
-             SafetyMonitor<N> safety);
+  /// The stages, in chain order, built by create().
+  struct Stages {
+    InputCheck<N> input;
+    SafetyDetectors<N> detectors;
+    SafeSpeed<N> speed;
+    SafePosition<N> position;
+    SafetyMonitor<N> monitor;
+    SafeStop<N> stop;
+    ForceConditioning<N> force;
+    VirtualLimits<N> limits;
+    Admittance<N> admittance;
+    AccelerationLimits<N> acceleration;
+    VelocitySaturation<N> saturation;
+    JerkLimiter<N> jerk;
+    VelocityController velocity;
+    CommandLimits<N> command;
+    BrakeControl<N> brakes;
+  };
 
-  void enable(const SensorFrame<N>& frame) noexcept;
-  CommandFrame<N> held(Cause cause) noexcept;
-  /// The brakes and the stop of the mode on the command (SafetyParams::brake): advances the
-  /// per-axis rest and brake timers by dt.
-  void apply_brakes(CommandFrame<N>& out, SafetyMode mode, double dt) noexcept;
+  /// v_d[k], a_d[k] and what shaped them.
+  struct Motion {
+    Vec<N> velocity;      // v_d[k]
+    Vec<N> acceleration;  // a_d[k]
+    Vec<N> correction;    // v_c: the virtual limits' or SOS's position hold [m/s]
+    Vec<N> force;         // the conditioned handle force [N]
+    Vec<N> force_cancel;  // (62) [N]
+  };
+
+  Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, Stages stages);
+
+  void enable(const Measurement<N>& m) noexcept;
+  /// A period that measured nothing: the command ramps to the safe state.
+  CommandFrame<N> unmeasured(const Measurement<N>& m, double dt) noexcept;
+  /// The paper's chain and the jerk limiter: v_d and a_d for this period.
+  Motion motion(const Measurement<N>& m, const SafetyDecision<N>& d,
+                const typename SafeStop<N>::Output& stop,
+                const typename SafePosition<N>::Output& sdi, CommandFrame<N>& out) noexcept;
+  /// STO, the current ramps of unpowered axes, SBC and the report: the frame to send.
+  void power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop, double dt,
+             CommandFrame<N>& out) noexcept;
+  /// The current each axis falls back to without measurement: the model's gravity or 0.
+  Vec<N> safe_current(const Vec<N>& position) const noexcept;
+  SafetyReport report(const SafetyDecision<N>& d, const std::array<AxisStop, N>& state,
+                      bool hands_off) const noexcept;
 
   Params params_;
   std::unique_ptr<DynamicsModel<N>> model_;
-  ForceConditioning<N> force_;
-  Admittance<N> admittance_;
-  VelocitySaturation<N> saturation_;
-  AccelerationLimits<N> acceleration_;
-  VirtualLimits<N> limits_;
-  VelocityController velocity_;
-  CommandLimits<N> command_;
-  SafetyMonitor<N> safety_;
-
+  Stages s_;
+  Vec<N> stop_decel_;         // the planned deceleration of the stop ramps [m/s²]
+  Vec<N> current_step_;       // I_max T / invalid_frame_ramp_time: to the safe state [A]
+  Vec<N> resume_step_;        // back from it: at least (M + m_p) J_stop T / K_f [A]
+  AxisMask gravity_axes_;     // the model carries a weight on the axis
+  AxisMask power_ramp_;       // axes whose current ramps to the computed one (from unpowered)
+  AxisMask brakes_holding_;   // BrakeControl, last period
+  AxisMask brakes_released_;  // BrakeControl, last period
+  AxisMask last_sos_violation_;
   bool enabled_{false};
-  double last_time_{0.0};
-  Vec<N> position_{Vec<N>::Zero()};  // last valid position
-  AxisMask position_was_valid_;      // valid at the previous period (for differencing)
-  Vec<N> velocity_estimate_{Vec<N>::Zero()};
-  Vec<N> velocity_filter_gain_{Vec<N>::Ones()};
+  std::uint32_t sequence_{0};
   CommandFrame<N> last_;
-  AxisMask following_error_;  // from the previous period, for the monitor
-  AxisMask command_saturated_;
-  AxisMask standstill_moved_;
-  Vec<N> standstill_travel_{Vec<N>::Zero()};  // e, the travel since the standstill began [m]
-  AxisMask runaway_;  // axes that moved by themselves in this latched mode: braked at once
-  Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
-  Vec<N> rest_time_{Vec<N>::Zero()};   // in a latched mode with v_s = 0 [s]
-  Vec<N> brake_time_{Vec<N>::Zero()};  // since the brake was commanded [s]
 };
 
 }  // namespace iad

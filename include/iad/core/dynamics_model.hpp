@@ -48,6 +48,7 @@ struct DecoupledAxesParams {
   Vec<N> gravity{Vec<N>::Zero()};  ///< g₀ against the axis [m/s²]: +9.81 for an axis pointing up
   Vec<N> payload_inertia{Vec<N>::Ones()};  ///< added inertia per kg of payload [1 or m²], >= 0
   double payload{0.0};                     ///< payload mass m_p [kg], >= 0
+  double payload_max{0.0};  ///< the heaviest payload the device carries [kg], >= payload
 
   void validate(Validator& v) const;
 };

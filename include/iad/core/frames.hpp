@@ -2,6 +2,7 @@
 /// The values that cross the controller boundary once per control period.
 
 #include <array>
+#include <cstdint>
 
 #include "iad/core/safety_monitor.hpp"
 #include "iad/core/status.hpp"
@@ -17,11 +18,14 @@ struct SensorFrame {
   Vec<N> position{Vec<N>::Zero()};  ///< encoder position per axis [m or rad]
   Vec<N> velocity{Vec<N>::Zero()};  ///< measured velocity [m/s or rad/s], if has_velocity
   bool has_velocity{false};         ///< false: the controller differentiates the position
+  bool estop{false};                ///< the emergency-stop input is pressed
+  bool enabling{true};              ///< the enabling (dead-man) input is held
 };
 
 /// What the controller sends to the drives, with what it computed on the way.
 template <int N>
 struct CommandFrame {
+  std::uint32_t sequence{0};                    ///< counts every step(): a drive's watchdog
   Vec<N> current{Vec<N>::Zero()};               ///< motor current command per axis [A]
   Vec<N> velocity_desired{Vec<N>::Zero()};      ///< v_d[k] [m/s or rad/s]
   Vec<N> acceleration_desired{Vec<N>::Zero()};  ///< a_d[k] = (v_d[k+1] - v_d[k]) / T

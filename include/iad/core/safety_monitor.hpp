@@ -1,24 +1,27 @@
 #pragma once
-/// SafetyMonitor<N>: watches every period of the controller and decides its mode (issue 6).
+/// SafetyMonitor<N>: the detectors of the safety functions and the stop each one requests
+/// (docs/safety.md; the vocabulary of IEC 61800-5-2 and IEC 60204-1, ../SAFETY.md).
 ///
-/// Detectors: non-finite or out-of-range force, position or timestamp; force-sensor
-/// saturation; an encoder jump larger than the velocity limit allows in one period; a stale
-/// frame (time not advancing) or missed periods; a following error beyond its bound for longer
-/// than its time; a command saturated for longer than its time; the device beyond a virtual
-/// bound; loop overruns reported by the caller; a force reading stuck while pushed; an axis
-/// commanded to stand still that moves by itself (standstill). Each has a configured reaction:
+/// Every detector watches the measured device (encoder position and velocity, the force
+/// sensor, the frame times) or the command against the measurement, never the controller's own
+/// state alone. A fault maps, per axis, to a stop function (SafetyParams::functions):
 ///   warn: reported in the frame, nothing else;
-///   hold: the desired velocity ramps to zero at the deceleration limit a⁻ and stays there;
-///   stop: the same controlled stop, then zero current (stop category 1, IEC 60204-1);
-///         axes with a holding brake are braked first (the controller applies the brakes).
-/// A fault whose reaction is hold or stop latches until reset_faults(), which is refused
-/// while the cause persists. Hands-off (every force below a threshold for a time) brings the
-/// device to rest the same way but does not latch: pushing again resumes.
+///   ss2:  a jerk-limited ramp to rest from the measured state, then SOS (position held with
+///         power on);
+///   ss1:  the same ramp, then STO once the measured speed has been below standstill_velocity
+///         for stop_settle_time (an axis with a brake is braked first);
+///   sto:  zero current at once (stop category 0); the brake, if any, engages.
+/// Any fault that is not warn latches until reset_faults(), which is refused while the cause
+/// persists; while it is latched, every axis applies its function for that fault. Hands-off
+/// (every force below a threshold for a time) brings the device to rest the same way but does
+/// not latch: pushing again resumes; a released enabling input requests its function until it
+/// is held again, without latching.
 ///
 /// RT-safe: observe() and the queries are noexcept and allocation-free.
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "iad/core/expected.hpp"
 #include "iad/core/status.hpp"
@@ -27,67 +30,83 @@
 
 namespace iad {
 
-enum class Reaction : std::uint8_t { Warn, Hold, Stop };
+/// The stop a fault requests on an axis, in increasing severity.
+enum class StopFunction : std::uint8_t { Warn, SS2, SS1, STO };
+
+constexpr const char* to_string(StopFunction f) noexcept {
+  switch (f) {
+    case StopFunction::Warn:
+      return "warn";
+    case StopFunction::SS2:
+      return "ss2";
+    case StopFunction::SS1:
+      return "ss1";
+    case StopFunction::STO:
+      return "sto";
+  }
+  return "unknown";
+}
 
 enum class Fault : std::uint8_t {
   ForceInvalid,      ///< force not finite or beyond the plausibility limit
   ForceSaturated,    ///< force at the sensor's range
   PositionInvalid,   ///< position not finite or out of range
-  EncoderJump,       ///< |x[k] - x[k-1]| > velocity_max T
+  EncoderJump,       ///< a position sample far from the prediction (rejected)
   TimeInvalid,       ///< timestamp not finite
   StaleFrame,        ///< timestamp not advancing for stale_frames_max frames
-  MissedPeriods,     ///< a gap of more than missed_periods_max periods between frames
+  TimeJump,          ///< a frame more than missed_periods_max periods ahead of the last
+  TimeReverse,       ///< a frame older than the last valid one
   FollowingError,    ///< |v_d - v̂| > bound for longer than its time
   CommandSaturated,  ///< a current at its clamp for longer than its time
-  BoundViolation,    ///< the device beyond a virtual bound by more than the tolerance
+  BoundViolation,    ///< SLP: the measured position, plus the braking distance, beyond a bound
+  SpeedLimit,        ///< SLS: the measured speed above safety.speed_limit
   Overrun,           ///< the caller reported more loop overruns than allowed in a second
   ForceStuck,        ///< every force reading identical for force_stuck_time while pushed
   Standstill,        ///< an axis commanded to stand still moved beyond its window
+  SosViolation,      ///< SOS: an axis held at standstill left its window
+  StopRamp,          ///< a stop ramp not met: the measured speed above the ramp's
+  EmergencyStop,     ///< the emergency-stop input
+  Enabling,          ///< the enabling input released (does not latch)
 };
-inline constexpr int kFaultCount = 13;
+inline constexpr int kFaultCount = 19;
+
+/// One row per fault: its name (logs, CLI), its config key and what it means.
+struct FaultInfo {
+  Fault fault;
+  const char* name;
+  const char* key;
+  const char* doc;
+};
+
+inline constexpr FaultInfo kFaultTable[kFaultCount] = {
+    {Fault::ForceInvalid, "force-invalid", "force_invalid", "force not finite or absurd"},
+    {Fault::ForceSaturated, "force-saturated", "force_saturated", "force at the sensor's range"},
+    {Fault::PositionInvalid, "position-invalid", "position_invalid",
+     "position not finite or absurd"},
+    {Fault::EncoderJump, "encoder-jump", "encoder_jump",
+     "a position sample far from the prediction"},
+    {Fault::TimeInvalid, "time-invalid", "time_invalid", "timestamp not finite"},
+    {Fault::StaleFrame, "stale-frame", "stale_frame", "time not advancing"},
+    {Fault::TimeJump, "time-jump", "time_jump", "a frame time far ahead of the last"},
+    {Fault::TimeReverse, "time-reverse", "time_reverse", "a frame time older than the last"},
+    {Fault::FollowingError, "following-error", "following_error", "the device does not follow"},
+    {Fault::CommandSaturated, "command-saturated", "command_saturated",
+     "a current at its clamp too long"},
+    {Fault::BoundViolation, "bound-violation", "bound_violation",
+     "SLP: the device would stop beyond a bound"},
+    {Fault::SpeedLimit, "speed-limit", "speed_limit", "SLS: the measured speed above its limit"},
+    {Fault::Overrun, "overrun", "overrun", "loop overruns"},
+    {Fault::ForceStuck, "force-stuck", "force_stuck", "the force reading does not change"},
+    {Fault::Standstill, "standstill", "standstill", "an axis at standstill moves by itself"},
+    {Fault::SosViolation, "sos-violation", "sos_violation", "SOS: a held axis left its window"},
+    {Fault::StopRamp, "stop-ramp", "stop_ramp", "a stop ramp not met by the device"},
+    {Fault::EmergencyStop, "estop", "estop", "the emergency-stop input (ss1 or sto)"},
+    {Fault::Enabling, "enabling", "enabling", "the enabling input released (does not latch)"},
+};
 
 constexpr const char* to_string(Fault f) noexcept {
-  switch (f) {
-    case Fault::ForceInvalid:
-      return "force-invalid";
-    case Fault::ForceSaturated:
-      return "force-saturated";
-    case Fault::PositionInvalid:
-      return "position-invalid";
-    case Fault::EncoderJump:
-      return "encoder-jump";
-    case Fault::TimeInvalid:
-      return "time-invalid";
-    case Fault::StaleFrame:
-      return "stale-frame";
-    case Fault::MissedPeriods:
-      return "missed-periods";
-    case Fault::FollowingError:
-      return "following-error";
-    case Fault::CommandSaturated:
-      return "command-saturated";
-    case Fault::BoundViolation:
-      return "bound-violation";
-    case Fault::Overrun:
-      return "overrun";
-    case Fault::ForceStuck:
-      return "force-stuck";
-    case Fault::Standstill:
-      return "standstill";
-  }
-  return "unknown";
-}
-
-constexpr const char* to_string(Reaction r) noexcept {
-  switch (r) {
-    case Reaction::Warn:
-      return "warn";
-    case Reaction::Hold:
-      return "hold";
-    case Reaction::Stop:
-      return "stop";
-  }
-  return "unknown";
+  const auto i = static_cast<int>(f);
+  return i >= 0 && i < kFaultCount ? kFaultTable[i].name : "unknown";
 }
 
 struct FaultSet {
@@ -99,13 +118,13 @@ struct FaultSet {
   constexpr FaultSet operator&(FaultSet o) const noexcept { return {bits & o.bits}; }
 };
 
-/// What the controller does this period.
+/// What the device does this period, summed over the axes.
 enum class SafetyMode : std::uint8_t {
   Normal,    ///< the operator drives the device
   HandsOff,  ///< no hand on the handle: coming to rest, resumes on a push
-  Holding,   ///< a latched fault: desired velocity ramps to zero and stays
-  Stopping,  ///< a latched stop: ramping to zero, then the current is removed
-  Stopped,   ///< zero current until reset
+  Holding,   ///< stopped with power on: every stopped axis in SOS (or braking)
+  Stopping,  ///< a stop ramp runs on at least one axis
+  Stopped,   ///< the stopped axes have no torque (STO)
 };
 
 constexpr const char* to_string(SafetyMode m) noexcept {
@@ -124,14 +143,23 @@ constexpr const char* to_string(SafetyMode m) noexcept {
   return "unknown";
 }
 
-/// The monitor's part of a CommandFrame.
+/// The safety functions' part of a CommandFrame.
 struct SafetyReport {
   SafetyMode mode{SafetyMode::Normal};
-  FaultSet active;                   ///< conditions present this period (any reaction)
+  FaultSet active;                   ///< conditions present this period (any function)
   FaultSet latched;                  ///< faults held until reset_faults()
   Fault first{Fault::ForceInvalid};  ///< the first latched fault (when latched is not empty)
+  AxisMask ramping;                  ///< axes in a stop ramp (SS1 or SS2)
+  AxisMask holding;                  ///< axes in SOS: at rest, position held with power on
+  AxisMask torque_off;               ///< axes in STO
+  AxisMask unmeasured;               ///< axes whose command ramps to the safe state
   bool any_latched() const noexcept { return !latched.empty(); }
+  /// Any axis stopping or stopped: the device is not under the operator's control.
+  bool stopped() const noexcept { return (ramping.bits | holding.bits | torque_off.bits) != 0; }
 };
+
+template <int N>
+using StopFunctions = std::array<StopFunction, N>;
 
 template <int N>
 struct SafetyParams {
@@ -141,50 +169,56 @@ struct SafetyParams {
   int missed_periods_max{10};  ///< periods that may be missing between two frames, >= 1
   Vec<N> following_error_max{Vec<N>::Constant(0.3)};  ///< |v_d - v̂| bound [m/s], > 0
   double following_error_time{0.5};                   ///< [s], > 0
-  /// Standstill monitoring: while |v_d| <= standstill_velocity, the axis may move at most
-  /// standstill_window relative to its reference from where it stood (the travel e integrates
-  /// v̂ - v_d from the start of the standstill).
+  /// Standstill: an axis whose |v_d| <= standstill_velocity may move at most standstill_window
+  /// relative to its reference (travel e integrates v̂ - v_d); a measured |v̂| at or below it
+  /// ends a stop ramp (after stop_settle_time).
   Vec<N> standstill_velocity{Vec<N>::Constant(0.005)};  ///< [m/s], >= 0
   Vec<N> standstill_window{Vec<N>::Zero()};             ///< [m], >= 0; 0: off
   double command_saturation_time{1.0};                  ///< [s], > 0
-  Vec<N> bound_tolerance{Vec<N>::Constant(0.03)};       ///< beyond a virtual bound [m], >= 0
-  int overruns_per_second_max{5};  ///< overruns reported in one second before a fault, >= 0
+  Vec<N> bound_tolerance{Vec<N>::Constant(0.03)};       ///< SLP: beyond a virtual bound [m], >= 0
+  Vec<N> speed_limit{Vec<N>::Constant(0.77)};           ///< SLS: on |v̂| [m/s], > 0 (1.1 v_sat)
+  Vec<N> stop_jerk{Vec<N>::Constant(100.0)};            ///< jerk of every stop ramp [m/s³], > 0
+  Vec<N> sos_window{Vec<N>::Constant(0.05)};            ///< SOS: |x - x_stop| allowed [m], > 0
+  Vec<N> sos_bandwidth{Vec<N>::Constant(10.0)};         ///< SOS: position hold λ [1/s], >= 0
+  double invalid_frame_ramp_time{0.1};  ///< unmeasured: command to the safe state in [s], > 0
+  int overruns_per_second_max{5};       ///< overruns reported in one second before a fault, >= 0
   Vec<N> hands_off_force{Vec<N>::Constant(1.5)};  ///< all |f_i| below: no hand [N], >= 0
   double force_stuck_time{0.0};  ///< identical force readings while pushed [s], >= 0; 0: off
   double hands_off_time{0.5};    ///< [s], > 0
-  double stop_settle_time{0.2};  ///< after the stop ramp ends, before zero current [s], >= 0
+  double stop_settle_time{0.2};  ///< measured standstill before SOS or STO [s], >= 0
   bool hands_off_enabled{true};
-  /// Axes with a holding brake. In a latched mode (holding, stopping, stopped) such an axis's
-  /// brake is commanded once its desired velocity has been zero for stop_settle_time; when
-  /// stopped, its current is removed brake_engage_time after that. A stopped axis without a
-  /// brake gets zero current, except one whose model carries a weight: it keeps its velocity
-  /// hold at v_d = 0 (stop category 2 on that axis), since removing it would drop the load.
+  /// Axes with a holding brake (SBC): engaged with STO, while frames are invalid or the axis is
+  /// unmeasured, at once on an axis that moves by itself in a stop, and before the current of a
+  /// braked SS1 axis is removed (brake_engage_time after the command). Never released while a
+  /// stop holds; at enable, released only once the drive holds the model's gravity.
   std::array<bool, N> brake{};
-  double brake_engage_time{0.05};  ///< brake command to zero current [s], in [0, 1]
-  Reaction on_force_invalid{Reaction::Hold};
-  Reaction on_force_saturated{Reaction::Hold};
-  Reaction on_position_invalid{Reaction::Stop};
-  Reaction on_encoder_jump{Reaction::Stop};
-  Reaction on_time_invalid{Reaction::Hold};
-  Reaction on_stale_frame{Reaction::Stop};
-  Reaction on_missed_periods{Reaction::Hold};
-  Reaction on_following_error{Reaction::Stop};
-  Reaction on_command_saturated{Reaction::Hold};
-  Reaction on_bound_violation{Reaction::Stop};
-  Reaction on_overrun{Reaction::Hold};
-  Reaction on_force_stuck{Reaction::Hold};
-  Reaction on_standstill{Reaction::Stop};
+  double brake_engage_time{0.05};  ///< brake command to brake holding [s], in [0, 1]
+  /// The stop function of each fault per axis (kFaultTable order).
+  std::array<StopFunctions<N>, kFaultCount> functions{default_functions()};
 
   void validate(Validator& v) const;
-  Reaction reaction(Fault f) const noexcept;
+  const StopFunctions<N>& function(Fault f) const noexcept {
+    return functions[static_cast<std::size_t>(f)];
+  }
+
+  static constexpr std::array<StopFunctions<N>, kFaultCount> default_functions() noexcept {
+    std::array<StopFunctions<N>, kFaultCount> out{};
+    for (auto& row : out)
+      row.fill(StopFunction::SS2);
+    out[static_cast<std::size_t>(Fault::StopRamp)].fill(StopFunction::Warn);
+    out[static_cast<std::size_t>(Fault::EmergencyStop)].fill(StopFunction::SS1);
+    return out;
+  }
 };
 
 /// The per-period observations the monitor needs, gathered by the controller.
 template <int N>
 struct SafetyObservation {
-  bool time_valid{true};
-  bool time_advancing{true};
-  int missed_periods{0};  ///< periods missing before this frame (0 when on time)
+  bool fresh{true};         ///< the frame was measured (its time valid and in sequence)
+  bool time_valid{true};    ///< finite
+  bool time_frozen{false};  ///< equal to the last valid frame's
+  bool time_jump{false};    ///< far ahead of the last valid frame
+  bool time_reverse{false};
   AxisMask force_invalid;
   AxisMask force_saturated;
   AxisMask position_invalid;
@@ -192,9 +226,23 @@ struct SafetyObservation {
   AxisMask following_error;    ///< |v_d - v̂| beyond its bound this period
   AxisMask standstill_moved;   ///< at standstill and |e| beyond standstill_window
   AxisMask command_saturated;  ///< at the current clamp this period
-  AxisMask bound_violation;
+  AxisMask bound_violation;    ///< SLP
+  AxisMask speed_exceeded;     ///< SLS
+  AxisMask sos_violation;
+  AxisMask stop_ramp;
   bool force_unchanged{false};  ///< every force reading equal to the last while one is pushed
   bool hands_off_now{false};    ///< every force below its hands-off threshold this period
+  bool estop{false};
+  bool enabling_released{false};
+};
+
+/// What the monitor decides for one period.
+template <int N>
+struct SafetyDecision {
+  StopFunctions<N> request{};  ///< the strongest function asked of each axis (Warn: none)
+  bool hands_off{false};       ///< bring the device to rest, nothing latched
+  FaultSet active;
+  FaultSet latched;
 };
 
 template <int N>
@@ -203,31 +251,34 @@ class SafetyMonitor {
   using Params = SafetyParams<N>;
   static Expected<SafetyMonitor> create(const Params& params, double period);
 
-  /// Folds this period's observations in and returns the mode to apply. `at_rest`: the
-  /// admittance velocity is zero (the hold or stop ramp has ended).
-  SafetyReport observe(const SafetyObservation<N>& obs, bool at_rest) noexcept;
+  /// Folds this period's observations in; dt is the real time since the last call's frame
+  /// (the period when unknown).
+  [[nodiscard]] SafetyDecision<N> observe(const SafetyObservation<N>& obs, double dt) noexcept;
   /// The caller missed `missed` periods (loop overrun).
   void notify_overrun(int missed) noexcept;
   /// Clears the latched faults unless a cause persists; true when cleared.
   bool reset_faults() noexcept;
-  /// Back to the state at construction (on controller enable).
+  /// Back to the state at construction.
   void reset() noexcept;
 
-  const SafetyReport& report() const noexcept { return report_; }
+  FaultSet active() const noexcept { return active_; }
+  FaultSet latched() const noexcept { return latched_; }
+  Fault first() const noexcept { return first_; }
   const Params& params() const noexcept { return params_; }
 
  private:
   SafetyMonitor(const Params& p, double period) : params_(p), period_(period) {}
-  void latch(Fault f) noexcept;
+  bool latches(Fault f) const noexcept;
 
   Params params_;
   double period_;
-  SafetyReport report_;
+  FaultSet active_;
+  FaultSet latched_;
+  Fault first_{Fault::ForceInvalid};
   int stale_count_{0};
   double following_time_{0.0};
   double saturated_time_{0.0};
   double hands_off_time_{0.0};
-  double settle_time_{0.0};
   double stuck_time_{0.0};
   int overruns_in_window_{0};
   double window_time_{0.0};

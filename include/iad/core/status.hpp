@@ -51,6 +51,7 @@ enum class Stage : std::uint16_t {
   VelocitySaturation = 1u << 5,  ///< polynomial or hard velocity saturation
   VelocityController = 1u << 6,  ///< open loop, PID or computed torque
   CommandLimits = 1u << 7,       ///< current clamp and rate limit
+  JerkLimiter = 1u << 8,         ///< the jerk cap on v_d
 };
 
 constexpr const char* to_string(Stage s) noexcept {
@@ -71,18 +72,16 @@ constexpr const char* to_string(Stage s) noexcept {
       return "velocity-controller";
     case Stage::CommandLimits:
       return "command-limits";
+    case Stage::JerkLimiter:
+      return "jerk-limiter";
   }
   return "unknown";
 }
 
-inline constexpr Stage kAllStages[] = {Stage::Input,
-                                       Stage::ForceConditioning,
-                                       Stage::VirtualLimits,
-                                       Stage::Admittance,
-                                       Stage::AccelerationLimits,
-                                       Stage::VelocitySaturation,
-                                       Stage::VelocityController,
-                                       Stage::CommandLimits};
+inline constexpr Stage kAllStages[] = {
+    Stage::Input,       Stage::ForceConditioning,  Stage::VirtualLimits,
+    Stage::Admittance,  Stage::AccelerationLimits, Stage::VelocitySaturation,
+    Stage::JerkLimiter, Stage::VelocityController, Stage::CommandLimits};
 
 /// A set of stages (bit mask).
 struct StageSet {
@@ -106,6 +105,9 @@ enum class Cause : std::uint8_t {
   TimeNotFinite,
   TimeNotAdvancing,
   CommandNotFinite,
+  TimeBackward,  ///< older than the last valid frame
+  TimeJump,      ///< more than missed_periods_max periods ahead of the last valid frame
+  PositionJump,  ///< far from the prediction of the last accepted sample (rejected)
 };
 
 constexpr const char* to_string(Cause c) noexcept {
@@ -130,6 +132,12 @@ constexpr const char* to_string(Cause c) noexcept {
       return "time-not-advancing";
     case Cause::CommandNotFinite:
       return "command-not-finite";
+    case Cause::TimeBackward:
+      return "time-backward";
+    case Cause::TimeJump:
+      return "time-jump";
+    case Cause::PositionJump:
+      return "position-jump";
   }
   return "unknown";
 }

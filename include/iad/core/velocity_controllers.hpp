@@ -5,7 +5,8 @@
 ///   open loop (eq. 9):   u = [M(q) a_d + C(q, v̂) v_d + g(q) + τ_f(v_d)] / K_f
 ///   PID (eq. 10):        u = K_P e + K_D (e[k] - e[k-1])/T + K_I T Σ e,   e = v_d - v̂ + v_c
 ///   computed torque:     u = LP2(u_ff; f_ff) + K_fb (v_d - v̂ + v_c)                 (40)-(41)
-///                        u_ff = [β_m M a_d + β_c C v_d + β_g g + β_f τ_f(v_d)] / K_f
+///                        u_ff = [β_m M a_d + β_c C v_d + β_g g + β_f τ_f(v_d) - ρ_h f_h] / K_f
+///                        (ρ_h = 1 with force_feedforward, else 0: the paper's law)
 /// </pre>
 /// v_c is the virtual limits' hold correction (0 elsewhere). K_f [N/A] converts force to current.
 /// The low-pass filters the model part only, never the feedback. The PID integral is frozen
@@ -45,6 +46,7 @@ struct VelocityControlInput {
   Vec<N> velocity_desired{Vec<N>::Zero()};      ///< v_d[k] [m/s]
   Vec<N> acceleration_desired{Vec<N>::Zero()};  ///< a_d[k] [m/s²]
   Vec<N> velocity_correction{Vec<N>::Zero()};   ///< v_c, added to the feedback error [m/s]
+  Vec<N> force{Vec<N>::Zero()};                 ///< f_h, the measured handle force [N]
 };
 
 template <int N>
@@ -126,6 +128,9 @@ struct ComputedTorqueParams {
   Vec<N> beta_gravity{Vec<N>::Ones()};              ///< β_g, in [0, 2]
   Vec<N> beta_friction{Vec<N>::Constant(0.9)};      ///< β_f, in [0, 2] (paper §7.1: 0.9)
   Vec<N> model_lowpass_hz{Vec<N>::Constant(10.0)};  ///< f_ff [Hz], 0: off (paper: "low-pass")
+  /// Feed the measured handle force forward: u_ff -= f_h / K_f (not in the paper; the push
+  /// then does not drive the device past v_d through the feedback's finite gain)
+  bool force_feedforward{false};
 
   void validate(Validator& v, double period) const;
 };

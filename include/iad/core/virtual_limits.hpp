@@ -68,6 +68,8 @@ class VirtualLimits {
 
   /// x_ref = x, gates open.
   void reset(const Vec<N>& position) noexcept;
+  /// x_ref_i = x_i on one axis (its measurement was re-acquired).
+  void resync(int i, double position) noexcept { reference_[i] = position; }
 
   /// Braking envelope E(D) of axis i (58).
   double envelope(int i, double distance) const noexcept;

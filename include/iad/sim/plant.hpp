@@ -81,7 +81,8 @@ class AxisPlant {
   using Params = AxisPlantParams;
 
   /// Builds the axis for payload m_p [kg] >= 0 and substep h [s], at rest at initial_position
-  /// in static equilibrium: i = hold_current(), the spring carrying m_2's weight, stuck.
+  /// in static equilibrium: i = hold_current(), the spring carrying m_2's weight, stuck; an
+  /// axis with a brake rests on its engaged brake with i = 0 (a device at power-up).
   static Expected<AxisPlant> create(const Params& params, double payload, double substep);
 
   /// Moves n substeps of h with a constant current reference [A] (saturated here at ±I_max)

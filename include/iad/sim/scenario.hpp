@@ -74,7 +74,8 @@ struct RunOptions {
 /// (measured / as the controller sees them; command = the current written [A]), then
 /// A_position_reference, A_drive_position, A_drive_velocity, A_structure_position,
 /// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H),
-/// A_brake (1 while the axis's holding brake acts, else 0);
+/// A_brake (1 while the axis's holding brake acts, else 0), A_stop (the axis's stop: 0 normal,
+/// 1 ramping, 2 holding, 3 torque off);
 /// then `status` (the frame's worst Status as an integer), `safety_mode` (SafetyMode as an
 /// integer: 0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped) and `payload` [kg].
 struct Recording {
@@ -93,7 +94,7 @@ struct Recording {
 };
 
 /// The per-axis column suffixes of a Recording, in order.
-inline constexpr std::array<std::string_view, 14> kRecordingAxisColumns{"force",
+inline constexpr std::array<std::string_view, 15> kRecordingAxisColumns{"force",
                                                                         "position",
                                                                         "velocity",
                                                                         "velocity_desired",
@@ -106,7 +107,8 @@ inline constexpr std::array<std::string_view, 14> kRecordingAxisColumns{"force",
                                                                         "structure_velocity",
                                                                         "current",
                                                                         "operator_force",
-                                                                        "brake"};
+                                                                        "brake",
+                                                                        "stop"};
 
 struct ScenarioInfo {
   std::string_view name;

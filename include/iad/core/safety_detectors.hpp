@@ -1,0 +1,46 @@
+#pragma once
+/// SafetyDetectors<N>: the detectors that need state of their own, on the measured device and
+/// the previous period's command (docs/safety.md):
+///
+/// <pre>
+///   force-saturated   |f_i| >= f_sat,i
+///   hands-off         every |f_i| < f_ho,i (the monitor times it)
+///   force unchanged   every f_i equal to the last while one is pushed (force-stuck, timed)
+///   following error   |v̂_i - v_d,i[k-1]| > e_max,i (timed by the monitor)
+///   standstill        while |v_d,i[k-1]| <= v_ss,i:  e_i <- e_i + dt (v̂_i - v_d,i[k-1]);
+///                     |e_i| > w_i raises it, and it stays raised while |v̂_i - v_d,i| > v_ss,i
+///   command saturated |u_i[k-1]| >= I_max,i (timed by the monitor)
+/// </pre>
+/// Only measured axes are watched. Units: N, m, m/s, A, s. RT-safe.
+
+#include <limits>
+
+#include "iad/core/expected.hpp"
+#include "iad/core/frames.hpp"
+#include "iad/core/input_check.hpp"
+#include "iad/core/safety_monitor.hpp"
+
+namespace iad {
+
+template <int N>
+class SafetyDetectors {
+ public:
+  static Expected<SafetyDetectors> create(const SafetyParams<N>& params, const Vec<N>& current_max);
+
+  /// Fills the detectors' part of obs from this period's measurement and the last command.
+  void observe(const Measurement<N>& m, const CommandFrame<N>& last, double dt,
+               SafetyObservation<N>& obs) noexcept;
+
+  /// The standstill travel restarts (a reset, a re-enable).
+  void reset() noexcept;
+
+ private:
+  SafetyDetectors(const SafetyParams<N>& p, const Vec<N>& imax) : params_(p), current_max_(imax) {}
+  SafetyParams<N> params_;
+  Vec<N> current_max_;
+  Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
+  Vec<N> travel_{Vec<N>::Zero()};  // e [m]
+  AxisMask moved_;
+};
+
+}  // namespace iad

@@ -1,0 +1,252 @@
+#include "iad/core/input_check.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "iad/core/fast_math.hpp"
+
+namespace iad {
+
+template <int N>
+void InputLimitsParams<N>::validate(Validator& v, double period) const {
+  v.positive("force_max", force_max);
+  v.positive("velocity_max", velocity_max);
+  for (int i = 0; i < N; ++i) {
+    if (!(position_min[i] < position_max[i])) {
+      v.fail(Validator::indexed("position_max", i), "must be > position_min " +
+                                                        format_number(position_min[i]) + " (got " +
+                                                        format_number(position_max[i]) + ")");
+    }
+    const double fc = velocity_filter_hz[i];
+    if (!(fc >= 0.0 && fc < 0.5 / period)) {
+      v.fail(
+          Validator::indexed("velocity_filter_hz", i),
+          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
+    }
+  }
+}
+
+template <int N>
+InputCheck<N>::InputCheck(const Params& p, int missed_max, double period)
+    : params_(p), period_(period), gap_max_((missed_max + 1.5) * period) {}
+
+template <int N>
+Expected<InputCheck<N>> InputCheck<N>::create(const Params& params, int missed_periods_max,
+                                              double period) {
+  Validator v;
+  v.check(period > 0.0, "period", "must be > 0 (got " + format_number(period) + ")");
+  if (period > 0.0) params.validate(v, period);
+  v.check(missed_periods_max >= 1, "missed_periods_max",
+          "must be >= 1 (got " + std::to_string(missed_periods_max) + ")");
+  if (!v.ok()) return unexpected(v.to_error("input check"));
+  return InputCheck(params, missed_periods_max, period);
+}
+
+template <int N>
+void InputCheck<N>::reset() noexcept {
+  started_ = false;
+  candidate_count_ = 0;
+  have_velocity_ = acquired_ = ever_acquired_ = AxisMask{};
+  acquire_count_.fill(0);
+  velocity_.setZero();
+}
+
+template <int N>
+double InputCheck<N>::elapsed(double dt) const noexcept {
+  // whole periods within a part in 10^6 are whole periods: the timestamps' rounding (k T is
+  // not exact in binary) does not enter the estimate
+  const double periods = dt / period_;
+  const double whole = std::round(periods);
+  return whole >= 1.0 && std::fabs(periods - whole) < 1e-6 * whole ? whole * period_ : dt;
+}
+
+template <int N>
+FrameTime InputCheck<N>::classify(double t) noexcept {
+  if (!std::isfinite(t)) return FrameTime::NotFinite;
+  if (!started_) return FrameTime::Fresh;
+  const double gap = t - last_time_;
+  if (gap > 0.0 && gap <= gap_max_) {
+    candidate_count_ = 0;
+    return FrameTime::Fresh;
+  }
+  // not in sequence with the last valid frame: a run of frames in sequence with each other
+  // is a re-based clock
+  const double run = t - candidate_time_;
+  candidate_count_ =
+      candidate_count_ > 0 && run > 0.0 && run <= gap_max_ ? candidate_count_ + 1 : 1;
+  candidate_time_ = t;
+  if (candidate_count_ >= kResyncFrames) {
+    candidate_count_ = 0;
+    started_ = false;  // adopted below as the first frame of the new base
+    return FrameTime::Fresh;
+  }
+  return gap == 0.0 ? FrameTime::Frozen : (gap < 0.0 ? FrameTime::Backward : FrameTime::Ahead);
+}
+
+template <int N>
+void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
+                                 Measurement<N>& m) noexcept {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const double x = frame.position[i];
+  const double vmax = params_.velocity_max[i];
+  auto reject = [&](Cause c) {
+    if (m.cause[i] == Cause::None) m.cause[i] = c;
+  };
+
+  // the force: finite and plausible, else NaN (no force)
+  const double f = frame.force[i];
+  if (!std::isfinite(f) || std::fabs(f) > params_.force_max[i]) {
+    m.force_invalid.set(i);
+    reject(std::isfinite(f) ? Cause::ForceOutOfRange : Cause::ForceNotFinite);
+    m.force[i] = nan;
+  } else {
+    m.force[i] = f;
+  }
+
+  // the position sample: plausible, and consistent with the last accepted state. Beyond the
+  // travel a sample is invalid (a fault), but one that continues the axis's measured motion
+  // is where the device is: it is still taken, so that the stop can act on it
+  const bool in_range =
+      std::isfinite(x) && x >= params_.position_min[i] && x <= params_.position_max[i];
+  if (!in_range) {
+    m.position_invalid.set(i);
+    reject(std::isfinite(x) ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
+  }
+  const double since = elapsed(t - accepted_time_[i]);
+  if (acquired_.test(i) && since > gap_max_) acquired_.bits &= ~(1u << i);  // lost
+  bool accept = false;
+  if (std::isfinite(x) && acquired_.test(i)) {
+    const bool predicted = have_velocity_.test(i);
+    const double deviation =
+        predicted ? x - (accepted_position_[i] + velocity_[i] * since) : x - accepted_position_[i];
+    accept = std::fabs(deviation) <= vmax * (predicted ? period_ : since);
+    if (!accept && in_range) {
+      m.encoder_jump.set(i);
+      reject(Cause::PositionJump);
+    }
+  } else if (in_range) {
+    // (re-)acquisition: the first sample ever, or kResyncFrames consistent samples after a loss
+    const double run = t - acquire_time_[i];
+    const bool consistent = acquire_count_[i] > 0 && run > 0.0 && run <= gap_max_ &&
+                            std::fabs(x - acquire_position_[i]) <= vmax * run;
+    acquire_count_[i] = consistent ? acquire_count_[i] + 1 : 1;
+    acquire_position_[i] = x;
+    acquire_time_[i] = t;
+    const int needed = ever_acquired_.test(i) ? kResyncFrames : 1;
+    if (acquire_count_[i] >= needed) {
+      acquired_.set(i);
+      if (ever_acquired_.test(i)) m.reacquired.set(i);
+      ever_acquired_.set(i);
+      have_velocity_.bits &= ~(1u << i);
+      accepted_position_[i] = x;
+      accepted_time_[i] = t;
+      acquire_count_[i] = 0;
+      m.accepted.set(i);
+      m.measured.set(i);
+      m.position[i] = x;
+      m.velocity[i] = nan;
+      if (frame.has_velocity && std::isfinite(frame.velocity[i]) &&
+          std::fabs(frame.velocity[i]) <= vmax) {
+        velocity_[i] = m.velocity[i] = frame.velocity[i];
+        have_velocity_.set(i);
+      }
+      return;
+    }
+  }
+
+  // the velocity: the frame's when valid, else the difference over the real elapsed time
+  bool frame_velocity = false;
+  if (frame.has_velocity) {
+    const double v = frame.velocity[i];
+    if (std::isfinite(v) && std::fabs(v) <= vmax) {
+      frame_velocity = true;
+    } else {
+      reject(std::isfinite(v) ? Cause::VelocityOutOfRange : Cause::VelocityNotFinite);
+    }
+  }
+  if (accept) {
+    if (frame_velocity) {
+      velocity_[i] = frame.velocity[i];
+    } else {
+      const double raw = (x - accepted_position_[i]) / since;
+      const double fc = params_.velocity_filter_hz[i];
+      const double g = fc > 0.0 && have_velocity_.test(i)
+                           ? one_minus_exp_neg(2.0 * std::numbers::pi * fc * since)
+                           : 1.0;
+      velocity_[i] = have_velocity_.test(i) ? velocity_[i] + g * (raw - velocity_[i]) : raw;
+    }
+    have_velocity_.set(i);
+    accepted_position_[i] = x;
+    accepted_time_[i] = t;
+    m.accepted.set(i);
+    m.measured.set(i);
+    m.position[i] = x;
+    m.velocity[i] = velocity_[i];
+    return;
+  }
+  if (acquired_.test(i)) {
+    // a rejected sample within the allowance: predicted from the last accepted state
+    m.measured.set(i);
+    const bool predicted = have_velocity_.test(i);
+    m.position[i] = accepted_position_[i] + (predicted ? velocity_[i] * since : 0.0);
+    m.velocity[i] = frame_velocity ? frame.velocity[i] : (predicted ? velocity_[i] : nan);
+  } else {
+    m.position[i] = accepted_position_[i];  // last known
+    m.velocity[i] = nan;
+  }
+}
+
+template <int N>
+Measurement<N> InputCheck<N>::step(const SensorFrame<N>& frame) noexcept {
+  Measurement<N> m;
+  m.estop = frame.estop;
+  m.enabling = frame.enabling;
+  const bool was_started = started_;
+  m.time = classify(frame.time);
+  if (!m.fresh()) {
+    m.t = last_time_;
+    m.position = accepted_position_;
+    m.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
+    m.force.setConstant(std::numeric_limits<double>::quiet_NaN());
+    const Cause c = m.time == FrameTime::NotFinite  ? Cause::TimeNotFinite
+                    : m.time == FrameTime::Frozen   ? Cause::TimeNotAdvancing
+                    : m.time == FrameTime::Backward ? Cause::TimeBackward
+                                                    : Cause::TimeJump;
+    m.cause.fill(c);
+    return m;
+  }
+  const double t = frame.time;
+  if (!started_) {
+    // the first frame, or the first of a re-based clock: no elapsed time, no velocity
+    m.rebased = was_started;
+    started_ = true;
+    have_velocity_ = AxisMask{};
+    if (m.rebased) {
+      // the old samples' times mean nothing on the new clock: every axis is re-acquired
+      acquired_ = AxisMask{};
+      acquire_count_.fill(0);
+    }
+  } else {
+    m.dt = elapsed(t - last_time_);
+    const double gap = m.dt / period_;
+    if (gap > 1.5) m.missed_periods = static_cast<int>(gap + 0.5) - 1;
+  }
+  last_time_ = t;
+  m.t = t;
+  for (int i = 0; i < N; ++i)
+    measure_axis(i, frame, t, m);
+  return m;
+}
+
+#define IAD_INSTANTIATE(N)              \
+  template struct InputLimitsParams<N>; \
+  template class InputCheck<N>;
+IAD_INSTANTIATE(1)
+IAD_INSTANTIATE(2)
+IAD_INSTANTIATE(3)
+IAD_INSTANTIATE(4)
+IAD_INSTANTIATE(6)
+#undef IAD_INSTANTIATE
+
+}  // namespace iad
