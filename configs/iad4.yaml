@@ -89,6 +89,7 @@ controller:
   safety:                       # the safety functions (docs/safety.md); thresholds are assumptions
     enabled: true               # on: the device is never run unwatched
     force_saturation: [450, 450, 450, 90]   # 90 % of input.force_max: the sensor's range
+    force_saturation_time: 0.01 # s: a saturated sensor stays there; noise only touches it
     stale_frames_max: 5         # 10 ms of frames with the same time
     missed_periods_max: 10      # a 20 ms gap
     following_error_max: [0.3, 0.3, 0.2, 0.5]  # above the PID error of paper Fig. 7 (±0.2 m/s)

@@ -518,14 +518,21 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
       if (capped) {
         ji.accel_lo[i] = interval.lo[i];
         ji.accel_hi[i] = interval.hi[i];
+        if (params_.saturation.shape != SaturationShape::None) {
+          // a target that turns faster than the cap is not overshot past v_sat
+          ji.velocity_lo[i] = -params_.saturation.limit[i];
+          ji.velocity_hi[i] = params_.saturation.limit[i];
+        }
         if (params_.virtual_limits.enabled) {
           // the braking envelope replanned with the jerk
           const double ab = params_.virtual_limits.braking_fraction * params_.acceleration.decel[i];
           const Vec<N>& ref = s_.limits.reference();
           const double m_up = params_.virtual_limits.upper[i] - params_.virtual_limits.margin[i];
           const double m_lo = params_.virtual_limits.lower[i] + params_.virtual_limits.margin[i];
-          ji.velocity_hi[i] = stopping_speed(m_up - ref[i], ab, ji.jerk[i]);
-          ji.velocity_lo[i] = -stopping_speed(ref[i] - m_lo, ab, ji.jerk[i]);
+          ji.velocity_hi[i] =
+              std::fmin(ji.velocity_hi[i], stopping_speed(m_up - ref[i], ab, ji.jerk[i]));
+          ji.velocity_lo[i] =
+              std::fmax(ji.velocity_lo[i], -stopping_speed(ref[i] - m_lo, ab, ji.jerk[i]));
         }
       }
       if (sdi.beyond_upper.test(i)) ji.velocity_hi[i] = 0.0;

@@ -5,6 +5,7 @@ namespace iad {
 template <int N>
 void SafetyParams<N>::validate(Validator& v) const {
   v.positive("force_saturation", force_saturation);
+  v.in_range("force_saturation_time", force_saturation_time, 0.0, 1.0);
   v.check(stale_frames_max >= 1, "stale_frames_max",
           "must be >= 1 (got " + std::to_string(stale_frames_max) + ")");
   v.check(missed_periods_max >= 1 && missed_periods_max <= 1000000, "missed_periods_max",
@@ -73,7 +74,10 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
   }
   FaultSet now;
   if (obs.force_invalid.any()) now.add(Fault::ForceInvalid);
-  if (obs.force_saturated.any()) now.add(Fault::ForceSaturated);
+  if (obs.fresh) saturation_time_ = obs.force_saturated.any() ? saturation_time_ + dt : 0.0;
+  if (obs.force_saturated.any() && saturation_time_ >= params_.force_saturation_time - 1e-9) {
+    now.add(Fault::ForceSaturated);
+  }
   if (obs.position_invalid.any()) now.add(Fault::PositionInvalid);
   if (obs.encoder_jump.any()) now.add(Fault::EncoderJump);
   if (!obs.time_valid) now.add(Fault::TimeInvalid);
@@ -149,6 +153,7 @@ void SafetyMonitor<N>::reset() noexcept {
   active_ = latched_ = FaultSet{};
   stale_count_ = 0;
   following_time_ = saturated_time_ = hands_off_time_ = stuck_time_ = window_time_ = 0.0;
+  saturation_time_ = 0.0;
   overruns_in_window_ = pending_overruns_ = 0;
 }
 

@@ -16,6 +16,7 @@ Expected<Result> run_fig3(const Context& ctx) {
     run.scenario = scenarios[axis];
     run.seconds = seconds;
     run.seed = ctx.seed;
+    run.virtual_limits = false;  // as in the paper's experiment
     run.controller = ControllerType::OpenLoop;
     auto open = track(ctx, "fig3", run, axis, 2.0);
     if (!open) return unexpected(open.error());
@@ -43,7 +44,9 @@ Expected<Result> run_fig3(const Context& ctx) {
       "Controller type openloop (eq. 9, u = m_I a_d + f_vI v_d + f_cI sign(v_d) from the "
       "config's model, no feedback), operator force 40 N sin(2π 0.25 t) on one axis; error = "
       "RMS of v_d − v̂ low-passed at 5 Hz after 2 s. The paper shows the plot only (no figure "
-      "to compare); ct_error_rms is the same run with computed torque, for scale.");
+      "to compare); ct_error_rms is the same run with computed torque, for scale. Virtual "
+      "limits off, as in the paper's experiments (y drifts into the band of its bound within "
+      "30 s).");
   return r;
 }
 

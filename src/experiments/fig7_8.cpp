@@ -24,12 +24,22 @@ Expected<Result> run_fig7_8(const Context& ctx) {
     run.scenario = ax.scenario;
     run.seconds = seconds;
     run.seed = ctx.seed;
+    run.virtual_limits = false;  // as in the paper's experiments
     run.controller = ControllerType::Pid;
     auto pid = track(ctx, "fig7_8", run, axis, transient);
     if (!pid) return unexpected(pid.error());
     run.controller = ControllerType::ComputedTorque;
+    run.force_feedforward = false;  // the paper's law
     auto ct = track(ctx, "fig7_8", run, axis, transient);
     if (!ct) return unexpected(ct.error());
+    // beside it: computed torque with the measured handle force fed forward (not the paper's)
+    run.force_feedforward = true;
+    auto ff = track(ctx, "fig7_8", run, axis, transient);
+    if (!ff) return unexpected(ff.error());
+    r.metrics.set(a + ".ct_ff.error_rms", ff->error_rms);
+    r.metrics.set(a + ".ct_ff.noise_rms", ff->noise_rms);
+    r.metrics.set(a + ".ct_ff.error_reduction", reduction(pid->error_rms, ff->error_rms));
+    r.metrics.set(a + ".ct_ff.noise_reduction", reduction(pid->noise_rms, ff->noise_rms));
     r.metrics.set(a + ".pid.error_rms", pid->error_rms);
     r.metrics.set(a + ".ct.error_rms", ct->error_rms);
     r.metrics.set(a + ".pid.noise_rms", pid->noise_rms);
@@ -74,7 +84,9 @@ Expected<Result> run_fig7_8(const Context& ctx) {
       std::string(ctx.quick ? "8" : "12") +
       " s, metrics after 2 s; error = RMS of v_d − v̂ low-passed at 5 Hz (zero phase), noise = "
       "RMS of the command high-passed at 20 Hz; gains from the config (K_P 50/60, K_fb 40 "
-      "A·s/m, β 0.9).");
+      "A·s/m, β 0.9). Virtual limits off, as in the paper's experiments. ct_ff: computed "
+      "torque with the measured handle force fed forward (computed_torque.force_feedforward, "
+      "not the paper's law), beside it.");
   return r;
 }
 

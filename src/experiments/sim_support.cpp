@@ -29,7 +29,10 @@ Expected<sim::Recording> simulate(const Context& ctx, std::string_view experimen
   sim::SimParams params = **s;
   if (run.excitation_duration) params.excitation.duration = *run.excitation_duration;
   if (run.back_and_forth) params.operators.back_and_forth = *run.back_and_forth;
-  auto r = sim::run_scenario(params, ctx.config.controller, o);
+  ControllerParams<4> controller = ctx.config.controller;
+  if (!run.virtual_limits) controller.virtual_limits.enabled = false;
+  if (run.force_feedforward) controller.computed_torque.force_feedforward = *run.force_feedforward;
+  auto r = sim::run_scenario(params, controller, o);
   if (!r) {
     return unexpected(r.error().code, std::string(experiment) + ": scenario " + run.scenario +
                                           ": " + r.error().message);

@@ -31,6 +31,11 @@ struct SimRun {
   std::optional<double> excitation_duration;
   /// Overrides simulation.operators.back_and_forth (the operator, not the plant).
   std::optional<sim::BackAndForthParams> back_and_forth;
+  /// The paper's experiments ran without virtual limits (§5.3 describes them, §7 does not use
+  /// them): false turns them off for the run (and SLP with them).
+  bool virtual_limits{true};
+  /// Overrides controller.computed_torque.force_feedforward.
+  std::optional<bool> force_feedforward;
 };
 
 /// Runs a scenario on the config's simulated device with the config's controller (the type

@@ -156,6 +156,9 @@ void visit_controller(V& v, P& p) {
         v.field({"enabled", "", "true, false", "run the monitor"}, s.enabled);
         v.field({"force_saturation", "N", "> 0", "|f| at or above: the force sensor saturates"},
                 s.force_saturation);
+        v.field({"force_saturation_time", "s", "[0, 1]; 0: at once",
+                 "how long a force must stay at force_saturation to be saturated"},
+                s.force_saturation_time);
         v.field({"stale_frames_max", "frames", ">= 1", "frames whose time does not advance"},
                 s.stale_frames_max);
         v.field(

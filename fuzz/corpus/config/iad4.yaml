@@ -12,8 +12,9 @@ controller:
 
   input:                        # plausibility of the sensor frame (assumption)
     force_max: [500, 500, 500, 100]          # above any push a person gives the handle
-    position_min: [-0.2, -0.2, -0.2, -1.3]   # beyond the travel: workspace 3.3 x 2.15 x 0.52 m,
-    position_max: [3.5, 2.35, 0.72, 1.3]     #   120 deg, from 0 (ALG §9.6) (paper §6)
+    position_min: [-0.05, -0.05, -0.05, -1.1]  # the travel: the workspace 3.3 x 2.15 x 0.52 m,
+    position_max: [3.35, 2.2, 0.57, 1.1]       #   120 deg from 0 (paper §6), the virtual bounds
+                                               #   with their tolerance inside (check-config)
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
 
@@ -39,9 +40,10 @@ controller:
     accel: [2.0, 2.0, 2.0, 3.0] # a+ 2 m/s² (fitted to paper Fig. 6, ALG §12.2)
     decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6, ALG §12.2)
     gamma: 25                   # γ 25 s/m (ALG §8.3)
+    jerk_limit: [40, 40, 40, 60]  # J: exact jerk cap on v_d (not in the paper; docs/control_law.md)
 
   virtual_limits:               # paper §5.3, ALG §9
-    enabled: false              # paper §5.3 describes them; its experiments do not use them
+    enabled: true               # paper §5.3; SLP watches the same bounds (docs/safety.md)
     lower: [0, 0, 0, -1.047]       # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6;
     upper: [3.3, 2.15, 0.52, 1.047] #   ALG §9.6 defaults)
     margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
@@ -67,6 +69,7 @@ controller:
     beta_gravity: 1             # full gravity compensation on z
     beta_friction: 0.9          # β_f 0.9 (paper §7.1)
     model_lowpass_hz: 10        # f_ff 10 Hz (ALG §10, assumption: paper says "low-pass filtered")
+    force_feedforward: false    # the paper's law: the measured push is not fed forward
 
   model:                        # identified model (paper Table 1, ALG §2.8)
     mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (ALG §11.1)
@@ -76,15 +79,17 @@ controller:
     gravity: [0, 0, 9.81, 0]    # z points up and carries the weight (ALG §11.1)
     payload_inertia: [1, 1, 1, 0.09]  # theta: payload at r_p = 0.3 m (ALG §11.1: J = 30 + m_p r_p²)
     payload: 0                  # the model assumes no payload (paper's identification)
+    payload_max: 113            # the device carries 0 to 113 kg (paper §6)
 
   drive:                        # ALG §11.2
     force_constant: [50, 50, 200, 5]   # K_f 50 N/A (ALG §11.2); z holds 263 kg at 12.9 A; theta N·m/A (assumption)
     current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
     current_rate_max: 0         # no rate limit
 
-  safety:                       # the safety monitor (docs/safety.md); thresholds are assumptions
+  safety:                       # the safety functions (docs/safety.md); thresholds are assumptions
     enabled: true               # on: the device is never run unwatched
     force_saturation: [450, 450, 450, 90]   # 90 % of input.force_max: the sensor's range
+    force_saturation_time: 0.01 # s: a saturated sensor stays there; noise only touches it
     stale_frames_max: 5         # 10 ms of frames with the same time
     missed_periods_max: 10      # a 20 ms gap
     following_error_max: [0.3, 0.3, 0.2, 0.5]  # above the PID error of paper Fig. 7 (±0.2 m/s)
@@ -93,27 +98,40 @@ controller:
     standstill_window: [0, 0, 0.02, 0]  # m: z must not sink or rise by itself (payload change)
     command_saturation_time: 1.0  # s at I_max
     bound_tolerance: 0.03       # m beyond a virtual bound (ALG §9.5: device overshoot < 0.03 m)
+    speed_limit: [0.77, 0.77, 0.385, 1.1]  # SLS: 1.1 v_sat, on the measured speed
+    stop_jerk: [100, 100, 100, 150]        # m/s³: a release stays under 150 m/s³
+    sos_window: [0.05, 0.05, 0.02, 0.1]    # m (rad): SOS, how far a held axis may be pushed
+    sos_bandwidth: 10           # 1/s: SOS position hold λ (as the virtual limits' hold)
+    invalid_frame_ramp_time: 0.1  # s: without measurement, the current reaches the safe state
     overruns_per_second_max: 5  # a non-RT kernel misses a few
     hands_off_enabled: true     # the device comes to rest when let go
     hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (ALG §11.3: 0.3-0.5 N)
     hands_off_time: 0.5         # s
-    stop_settle_time: 0.2       # s at rest before the current is removed (stop category 1)
+    stop_settle_time: 0.2       # s of measured standstill that ends a stop ramp (then SOS or STO)
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
-    brake: [false, false, true, false]  # z has a holding brake; the others stop free
-    brake_engage_time: 0.05     # s from the brake command to zero current (plant: 0.03 s)
-    on_force_invalid: hold      # no valid force: the operator's intent is unknown
-    on_force_saturated: hold    # the force is not known beyond the range
-    on_position_invalid: stop   # no position: no feedback, remove power
-    on_encoder_jump: stop       # the position is not trustworthy
-    on_time_invalid: hold       # one bad timestamp: stop moving, keep control
-    on_stale_frame: stop        # the sensor path is dead
-    on_missed_periods: hold     # late frames: stop moving, keep control
-    on_following_error: stop    # the device does not do what is commanded
-    on_command_saturated: hold  # the drive cannot do what is asked
-    on_bound_violation: stop    # the device left the workspace
-    on_overrun: hold            # the computer is late: stop moving, keep control
-    on_force_stuck: hold        # the operator's intent is unknown
-    on_standstill: stop         # a vertical axis that cannot hold its load: brake
+    brake: [false, false, true, false]  # z has a holding brake; the others hold in SOS
+    brake_engage_time: 0.05     # s from the brake command to the brake holding (plant: 0.03 s)
+    functions:                  # the stop each fault requests, per axis [x, y, z, theta]:
+      # ss2 on x, y, theta (a gantry that is pushed must resist, not go free); z with its brake
+      force_invalid: [ss2, ss2, ss1, ss2]      # no valid force: the operator's intent is unknown
+      force_saturated: [ss2, ss2, ss1, ss2]    # the force is not known beyond the range
+      position_invalid: [ss2, ss2, ss1, ss2]   # no position on an axis (it ramps to the safe state)
+      encoder_jump: [ss2, ss2, ss1, ss2]       # the position is not trustworthy
+      time_invalid: [ss2, ss2, ss1, ss2]       # a bad timestamp
+      stale_frame: [ss2, ss2, ss1, ss2]        # the sensor path is frozen
+      time_jump: [ss2, ss2, ss1, ss2]          # late or future frames
+      time_reverse: [ss2, ss2, ss1, ss2]       # frames from the past
+      following_error: [ss2, ss2, ss1, ss2]    # the device does not do what is commanded
+      command_saturated: [ss2, ss2, ss1, ss2]  # the drive cannot do what is asked
+      bound_violation: [ss2, ss2, ss1, ss2]    # SLP: it would stop beyond a bound (then SDI)
+      speed_limit: [ss2, ss2, ss1, ss2]        # SLS: faster than allowed
+      overrun: [ss2, ss2, ss1, ss2]            # the computer is late
+      force_stuck: [ss2, ss2, ss1, ss2]        # the operator's intent is unknown
+      standstill: [ss2, ss2, ss1, ss2]         # an axis at standstill moves by itself: brake
+      sos_violation: [ss2, ss2, ss1, ss2]      # a held axis was pushed out of its window: resist
+      stop_ramp: warn                          # a ramp the device cannot meet: report, keep power
+      estop: ss1                               # the emergency stop: stop, then remove power
+      enabling: [ss2, ss2, ss1, ss2]           # the enabling input released: stop and hold
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   device:

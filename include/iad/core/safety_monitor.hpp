@@ -165,6 +165,9 @@ template <int N>
 struct SafetyParams {
   bool enabled{true};
   Vec<N> force_saturation{Vec<N>::Constant(450.0)};  ///< |f| >= this: the sensor saturates [N]
+  /// for this long [s], in [0, 1]; 0: at once (a saturated sensor stays at its limit; a push
+  /// just below it only touches the limit with its noise)
+  double force_saturation_time{0.0};
   int stale_frames_max{5};     ///< consecutive frames whose time does not advance, >= 1
   int missed_periods_max{10};  ///< periods that may be missing between two frames, >= 1
   Vec<N> following_error_max{Vec<N>::Constant(0.3)};  ///< |v_d - v̂| bound [m/s], > 0
@@ -278,6 +281,7 @@ class SafetyMonitor {
   int stale_count_{0};
   double following_time_{0.0};
   double saturated_time_{0.0};
+  double saturation_time_{0.0};  // force at the sensor's range [s]
   double hands_off_time_{0.0};
   double stuck_time_{0.0};
   int overruns_in_window_{0};
