@@ -49,6 +49,10 @@ constexpr FaultKindInfo kKinds[] = {
     {FaultKind::TimeReverse, "time-reverse",
      "the frame's time is one period before the previous frame's: time runs backward", true, 0.0,
      false, E::kDefaultAxis, false, 0.0, "", false},
+    {FaultKind::Estop, "estop", "the emergency-stop input is pressed", true, -1.0, false,
+     E::kDefaultAxis, false, 0.0, "", false},
+    {FaultKind::EnablingRelease, "enabling-release", "the enabling (dead-man) input is let go",
+     true, -1.0, false, E::kDefaultAxis, false, 0.0, "", false},
 };
 
 constexpr std::string_view kSyntax = "KIND@S[:D][/AXIS][=VALUE]";
@@ -334,6 +338,9 @@ void FaultInjector::apply_to_frame(SensorFrame<4>& frame) noexcept {
   // time-reverse: one period before the previous frame's
   const double previous = has_emitted_ ? last_time_ : t_ - period_;
   each(FaultKind::TimeReverse, [&](const FaultEvent&, State&) { frame.time = previous - period_; });
+  // the operator's inputs
+  each(FaultKind::Estop, [&](const FaultEvent&, State&) { frame.estop = true; });
+  each(FaultKind::EnablingRelease, [&](const FaultEvent&, State&) { frame.enabling = false; });
   // dropout: the frame the controller last received, again (last: it replaces everything)
   bool dropout = false;
   each(FaultKind::Dropout, [&](const FaultEvent&, State&) { dropout = true; });

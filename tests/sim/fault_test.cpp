@@ -193,6 +193,16 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
           const auto& ad = col(r, a + "_acceleration_desired");
           const auto& stop = col(r, a + "_stop");
           const auto& ap = plant.axes[static_cast<std::size_t>(i)];
+          // x: SS2 for every fault but the emergency stop (SS1: STO once at rest, after which a
+          // push moves the unpowered axis, as configured): its checks end there
+          const bool sto_by_config =
+              kind == FaultKind::Estop &&
+              sp.function(iad::Fault::EmergencyStop)[static_cast<std::size_t>(i)] !=
+                  iad::StopFunction::SS2;
+          std::size_t k_end = n;  // the stop's end: STO by the config, or the run's
+          for (std::size_t k = k_stop; sto_by_config && k < n && k_end == n; ++k) {
+            if (stop[k] == static_cast<double>(iad::AxisStop::TorqueOff)) k_end = k;
+          }
           const double m_axis = ap.mass;
           const double m_full = ap.mass + ap.payload_inertia * 113.0;
           const double kf = cp.drive.force_constant[i];
@@ -240,7 +250,7 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
             ASSERT_TRUE(std::isfinite(u[k])) << "t=" << time[k];
             v_max = std::max(v_max, std::fabs(v[k]));
             ASSERT_LE(std::fabs(v[k]), v_limit) << "t=" << time[k];
-            if (cp.virtual_limits.enabled) {
+            if (cp.virtual_limits.enabled && k < k_end) {
               ASSERT_GE(xs[k], cp.virtual_limits.lower[i] - sp.bound_tolerance[i] - coast)
                   << time[k];
               ASSERT_LE(xs[k], cp.virtual_limits.upper[i] + sp.bound_tolerance[i] + coast)
@@ -291,7 +301,7 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
             const double s_limit =
                 v1 * reaction + d1 + iad::stopping_distance(v1, a_stop, j_stop) + 0.01;
             double s_meas = 0.0;
-            for (std::size_t k = k_stop; k < n; ++k)
+            for (std::size_t k = k_stop; k < k_end; ++k)
               s_meas = std::max(s_meas, std::fabs(xd[k] - xd[k_stop]));
             const bool z_sinks =
                 i == 2 && (kind == FaultKind::PayloadAdd || kind == FaultKind::PayloadDrop ||
@@ -319,7 +329,7 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
             } else {
               EXPECT_LE(s_meas, s_limit) << "v at the stop " << v_det;
             }
-            EXPECT_LT(std::fabs(v[n - 1]), 0.01) << "at rest at the end";
+            EXPECT_LT(std::fabs(v[k_end - 1]), 0.01) << "at rest at the end";
             if (i == 0) {
               std::printf("%-15s %-13s %5.0f %4s | %9.3f %9.3f | %8.4f %8.4f | %6.2f\n",
                           iad::sim::to_string(kind).data(), ph.name, payload, iad::to_string(type),
@@ -327,8 +337,9 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
               ++summary().stops;
             }
           }
-          // the push goes on: the axis resists it with power, or is braked (x's stops are SS2)
-          if (std::fabs(fop[n - 1]) > 5.0) {
+          // the push goes on: the axis resists it with power, or is braked, unless the config
+          // ends its stop in STO
+          if (std::fabs(fop[n - 1]) > 5.0 && !sto_by_config) {
             EXPECT_TRUE(stop[n - 1] != static_cast<double>(iad::AxisStop::TorqueOff) ||
                         brake[n - 1] == 1.0)
                 << "unpowered and free under a push";
@@ -345,7 +356,8 @@ INSTANTIATE_TEST_SUITE_P(EveryKind, Campaign,
                                            FaultKind::CurrentLimit, FaultKind::PayloadDrop,
                                            FaultKind::PayloadAdd, FaultKind::Overrun,
                                            FaultKind::Release, FaultKind::TimeJump,
-                                           FaultKind::TimeReverse),
+                                           FaultKind::TimeReverse, FaultKind::Estop,
+                                           FaultKind::EnablingRelease),
                          [](const auto& param_info) {
                            std::string s(iad::sim::to_string(param_info.param));
                            for (auto& ch : s) {

@@ -26,18 +26,20 @@
 namespace iad::sim {
 
 enum class FaultKind {
-  Dropout,        ///< sensor frames stop arriving: the controller gets the last one again
-  Nan,            ///< every force and position of the frame is NaN
-  Spike,          ///< the force reading on AXIS is VALUE (default x, 10 kN: beyond the range)
-  StuckForce,     ///< the force reading on AXIS (default: every axis) freezes at its start value
-  EncoderGlitch,  ///< the position reading on AXIS is offset by VALUE (default x, +0.1 m)
-  CurrentLimit,   ///< the drives deliver 30 % of the commanded current
-  PayloadDrop,    ///< the payload goes to 0 kg at S (run with --payload 113)
-  PayloadAdd,     ///< VALUE kg is added to the payload at S, capped at PlantParams::kPayloadMax
-  Overrun,        ///< the controller misses periods: no step, the drives keep the last command
-  Release,        ///< the operator lets go of the handle: no operator force
-  TimeJump,       ///< the frame's time is VALUE (default 1 s) ahead of the true time
-  TimeReverse,    ///< the frame's time is one period before the previous frame's
+  Dropout,          ///< sensor frames stop arriving: the controller gets the last one again
+  Nan,              ///< every force and position of the frame is NaN
+  Spike,            ///< the force reading on AXIS is VALUE (default x, 10 kN: beyond the range)
+  StuckForce,       ///< the force reading on AXIS (default: every axis) freezes at its start value
+  EncoderGlitch,    ///< the position reading on AXIS is offset by VALUE (default x, +0.1 m)
+  CurrentLimit,     ///< the drives deliver 30 % of the commanded current
+  PayloadDrop,      ///< the payload goes to 0 kg at S (run with --payload 113)
+  PayloadAdd,       ///< VALUE kg is added to the payload at S, capped at PlantParams::kPayloadMax
+  Overrun,          ///< the controller misses periods: no step, the drives keep the last command
+  Release,          ///< the operator lets go of the handle: no operator force
+  TimeJump,         ///< the frame's time is VALUE (default 1 s) ahead of the true time
+  TimeReverse,      ///< the frame's time is one period before the previous frame's
+  Estop,            ///< the emergency-stop input is pressed (SensorFrame::estop)
+  EnablingRelease,  ///< the enabling (dead-man) input is let go (SensorFrame::enabling false)
 };
 
 /// One injected fault. Aggregate-initialise {kind, start, duration} and the kind's defaults
