@@ -27,7 +27,7 @@ test: build
 # two figures the README shows
 demo: build
 	@$(IADCTL) reproduce --config configs/iad4.yaml --out out
-	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png docs/figures/
+	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png out/safety.png docs/figures/
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done

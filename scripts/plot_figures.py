@@ -227,6 +227,25 @@ def fig12(out):
     save(fig, out, "fig12")
 
 
+def safety(out):
+    d = load(out, "safety")
+    if d is None:
+        return
+    cases = [n[: -len("_velocity")] for n in d if n.endswith("_velocity")]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for c in cases:
+        ax.plot(d["time"], d[c + "_velocity"], lw=0.9, label=c.replace("_", " "))
+    ax.axvline(0.0, color="k", lw=0.5, ls=":")
+    ax.set_xlim(-0.3, 2.0)
+    ax.set_xlabel("Time from the stop's first period (s)")
+    ax.set_ylabel("x drive velocity (m/s)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=6, ncol=2)
+    ax.set_title("One stop of each kind (measured, the simulated device; not in the paper)",
+                 fontsize=9)
+    save(fig, out, "safety")
+
+
 FIGURES = [
     (fig2, ()),
     (fig3, ()),
@@ -243,6 +262,7 @@ FIGURES = [
     (fig10, ()),
     (fig11, ()),
     (fig12, ()),
+    (safety, ()),
 ]
 
 

@@ -47,10 +47,23 @@ double ControllerParams<N>::loop_lag(int i) const noexcept {
 }
 
 template <int N>
-double ControllerParams<N>::stopping_distance(int i, double v) const noexcept {
+double ControllerParams<N>::ramp_deceleration(int i, double push) const noexcept {
+  const double m = model.mass[i] + model.payload_inertia[i] * model.payload_max;
+  const double a = stop_deceleration(i);
+  return std::fmax(0.25 * a, a - std::fmax(0.0, push) / m);
+}
+
+template <int N>
+double ControllerParams<N>::stopping_distance(int i, double v, double a,
+                                              double push) const noexcept {
   if (!(v > 0.0)) return 0.0;
-  return v * (3.0 * period + loop_lag(i)) +
-         iad::stopping_distance(v, stop_deceleration(i), safety.stop_jerk[i]);
+  const double j = safety.stop_jerk[i];
+  const double a0 = std::fmax(0.0, a);
+  const double t1 = a0 / j;
+  const double v1 = v + a0 * t1 / 2.0;
+  const double d1 = v * t1 + a0 * t1 * t1 / 2.0 - j * t1 * t1 * t1 / 6.0;
+  return d1 + v1 * (3.0 * period + loop_lag(i)) +
+         iad::stopping_distance(v1, ramp_deceleration(i, push), j);
 }
 
 template <int N>
@@ -209,7 +222,6 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
     : params_(p), model_(std::move(model)), s_(std::move(stages)) {
   brakes_released_.bits = ((1u << N) - 1u) & ~s_.brakes.has_brake().bits;
   for (int i = 0; i < N; ++i) {
-    stop_decel_[i] = p.stop_deceleration(i);
     current_step_[i] = p.drive.current_max[i] * p.period / p.safety.invalid_frame_ramp_time;
     // back to the computed current no slower than a stop ramp's jerk changes it
     const double m = p.model.mass[i] + p.model.payload_inertia[i] * p.model.payload_max;
@@ -224,7 +236,6 @@ Controller<N>::Controller(const Controller& other)
     : params_(other.params_),
       model_(other.model_->clone()),
       s_(other.s_),
-      stop_decel_(other.stop_decel_),
       current_step_(other.current_step_),
       resume_step_(other.resume_step_),
       gravity_axes_(other.gravity_axes_),
@@ -541,12 +552,8 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
     }
     // a ramp to rest: at the planned deceleration less the measured push along the motion,
     // never below a quarter of it (the feedback then gives the drive's best)
-    const double v = v0[i];
     const double f = std::isfinite(fc.force[i]) ? fc.force[i] : 0.0;
-    const double m_axis =
-        params_.model.mass[i] + params_.model.payload_inertia[i] * params_.model.payload_max;
-    const double push = std::fmax(0.0, f * sign(v)) / m_axis;
-    const double a = std::fmax(0.25 * stop_decel_[i], stop_decel_[i] - push);
+    const double a = params_.ramp_deceleration(i, f * sign(v0[i]));
     ji.target[i] = 0.0;
     ji.accel_lo[i] = -a;
     ji.accel_hi[i] = a;

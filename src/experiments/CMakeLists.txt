@@ -11,6 +11,7 @@ add_library(iad_experiments
   fig9.cpp
   fig10.cpp
   fig12.cpp
+  safety.cpp
 )
 add_library(iad::experiments ALIAS iad_experiments)
 target_link_libraries(iad_experiments PUBLIC iad::core iad::io PRIVATE iad_options)

@@ -25,6 +25,10 @@ const std::vector<Experiment>& all_experiments() {
        "circles, short-to-long axis ratio per subject, PID against computed torque "
        "(paper Fig. 12)",
        run_fig12},
+      {"safety",
+       "not in the paper: one stop of each kind, its distance and time beside the config's "
+       "(docs/safety.md)",
+       run_safety},
   };
   return list;
 }

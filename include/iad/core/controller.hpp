@@ -78,10 +78,16 @@ struct ControllerParams {
   /// τ = M_fb / (K_f K + f_v) with M_fb = M + m_p (PID) or (1 - β_m) M + m_p (computed torque);
   /// open loop: 0, the model feeds the whole ramp forward [s].
   double loop_lag(int i) const noexcept;
-  /// The distance axis i travels once a stop of the measured speed v >= 0 is detected: the
-  /// reaction (three periods and loop_lag) at v, then the S-curve at stop_deceleration and
-  /// safety.stop_jerk [m].
-  double stopping_distance(int i, double v) const noexcept;
+  /// The distance axis i travels once a stop at speed v >= 0 and acceleration a (along v) is
+  /// detected: the jerk J = safety.stop_jerk first takes a > 0 to zero (t_1 = a/J, the speed
+  /// grows to v_1 = v + a t_1/2, the way is v t_1 + a t_1²/2 - J t_1³/6), then the reaction
+  /// (three periods and loop_lag) at v_1 and the S-curve from v_1 at ramp_deceleration(push)
+  /// [m].
+  double stopping_distance(int i, double v, double a = 0.0, double push = 0.0) const noexcept;
+  /// The deceleration of a stop ramp under a measured push along the motion, push >= 0 [N]:
+  /// stop_deceleration less push / (M + p m_p), never below a quarter of it (the feedback then
+  /// gives what the drive can) [m/s²].
+  double ramp_deceleration(int i, double push) const noexcept;
 };
 
 template <int N>
@@ -174,7 +180,6 @@ class Controller {
   Params params_;
   std::unique_ptr<DynamicsModel<N>> model_;
   Stages s_;
-  Vec<N> stop_decel_;         // the planned deceleration of the stop ramps [m/s²]
   Vec<N> current_step_;       // I_max T / invalid_frame_ramp_time: to the safe state [A]
   Vec<N> resume_step_;        // back from it: at least (M + m_p) J_stop T / K_f [A]
   AxisMask gravity_axes_;     // the model carries a weight on the axis
