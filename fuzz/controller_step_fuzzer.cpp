@@ -45,9 +45,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     f.has_velocity = (data[off + 13 * sizeof(double)] & 2) != 0;
     const auto out = c->step(f);
     for (int i = 0; i < 4; ++i) {
+      // v_sat bounds what the operator commands; an enable in motion or a stop ramp starts at
+      // the measured velocity, which the input check bounds by input.velocity_max
+      const double v_bound = std::fmax(p.saturation.limit[i], p.input.velocity_max[i]);
       check(std::isfinite(out.current[i]) && std::fabs(out.current[i]) <= p.drive.current_max[i]);
       check(std::isfinite(out.velocity_desired[i]) &&
-            std::fabs(out.velocity_desired[i]) <= p.saturation.limit[i] + 1e-12);
+            std::fabs(out.velocity_desired[i]) <= v_bound + 1e-12);
       check(std::isfinite(out.acceleration_desired[i]));
       check(std::isfinite(out.position_reference[i]));
     }

@@ -7,6 +7,8 @@
 
 namespace {
 
+using Vec4 = iad::Vec<4>;
+
 std::string axes(const iad::Vec<4>& v) {
   std::string s = "[";
   for (int i = 0; i < 4; ++i)
@@ -49,6 +51,21 @@ int run(const std::string& file, bool reference) {
               axes(c.computed_torque.feedback_gain).c_str());
   std::printf("  model mass        %s\n", axes(c.model.mass).c_str());
   std::printf("  current max       %s A\n", axes(c.drive.current_max).c_str());
+  Vec4 stop, lag, distance;
+  for (int i = 0; i < 4; ++i) {
+    stop[i] = c.stop_deceleration(i);
+    lag[i] = c.loop_lag(i);
+    distance[i] = c.stopping_distance(i, c.saturation.limit[i]);
+  }
+  std::printf("  jerk cap / stop   %s / %s\n", axes(c.jerk.jerk_limit).c_str(),
+              axes(c.safety.stop_jerk).c_str());
+  std::printf("  stop decel.       %s (at %s kg)\n", axes(stop).c_str(),
+              iad::format_number(c.model.payload_max).c_str());
+  std::printf("  loop lag          %s s\n", axes(lag).c_str());
+  std::printf("  stop from v_sat   %s\n", axes(distance).c_str());
+  // what holds, but only in part
+  for (const auto& a : c.advisories())
+    std::printf("%s: note: controller.%s: %s\n", file.c_str(), a.path.c_str(), a.message.c_str());
   return iadctl::kExitOk;
 }
 

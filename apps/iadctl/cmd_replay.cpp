@@ -28,7 +28,8 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl replay: %s\n", log.error().message.c_str());
     return iadctl::kExitBadInput;
   }
-  const auto out = iad::io::replay(*log, config->controller);
+  iad::SafetyOutcome safety;
+  const auto out = iad::io::replay(*log, config->controller, &safety);
   if (!out) {
     std::fprintf(stderr, "iadctl replay: %s\n", out.error().message.c_str());
     return iadctl::kExitFailed;
@@ -38,6 +39,9 @@ int run(const Options& o) {
     return iadctl::kExitFailed;
   }
   std::printf("replayed %zu periods of %s -> %s\n", out->rows(), o.log.c_str(), o.out.c_str());
+  // no plant here: the functions ran on the logged encoder columns, what they would have done
+  const std::vector<std::string_view> names(iad::kIadAxisNames.begin(), iad::kIadAxisNames.end());
+  std::fputs(safety.summary(names).c_str(), stdout);
   return iadctl::kExitOk;
 }
 

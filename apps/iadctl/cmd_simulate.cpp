@@ -173,6 +173,10 @@ int run(const Options& o) {
               o.config.c_str(), rec->rows(), static_cast<double>(rec->rows()) * rec->period,
               rec->scenario.c_str(), rec->controller.c_str(), rec->payload,
               static_cast<unsigned long long>(rec->seed), o.out.c_str(), cfg_path.c_str());
+  if (rec->controller != "excitation") {
+    const std::vector<std::string_view> names(iad::kIadAxisNames.begin(), iad::kIadAxisNames.end());
+    std::fputs(rec->safety.summary(names).c_str(), stdout);
+  }
   return iadctl::kExitOk;
 }
 

@@ -703,6 +703,7 @@ SafetyReport Controller<N>::report(const SafetyDecision<N>& d, const std::array<
   SafetyReport r;
   r.active = d.active;
   r.latched = d.latched;
+  r.axes = d.axes;
   r.first = s_.monitor.first();
   for (int i = 0; i < N; ++i) {
     switch (state[static_cast<std::size_t>(i)]) {

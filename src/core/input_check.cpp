@@ -120,7 +120,10 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     const bool predicted = have_velocity_.test(i);
     const double deviation =
         predicted ? x - (accepted_position_[i] + velocity_[i] * since) : x - accepted_position_[i];
-    accept = std::fabs(deviation) <= vmax * (predicted ? period_ : since);
+    // near the prediction, and never implying a speed above v_max since the last accepted
+    // sample (the window around x_a + v̂ (t - t_a) alone admits up to v̂ + v_max T / (t - t_a))
+    accept = std::fabs(deviation) <= vmax * (predicted ? period_ : since) &&
+             std::fabs(x - accepted_position_[i]) <= vmax * since;
     if (!accept && in_range) {
       m.encoder_jump.set(i);
       reject(Cause::PositionJump);

@@ -134,6 +134,21 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     }
   }
   out.hands_off = params_.hands_off_enabled && hands_off_time_ >= params_.hands_off_time;
+  // where each per-axis condition was seen
+  const auto seen = [&](Fault f, AxisMask m) {
+    if (now.has(f)) out.axes[static_cast<std::size_t>(f)] = static_cast<std::uint8_t>(m.bits);
+  };
+  seen(Fault::ForceInvalid, obs.force_invalid);
+  seen(Fault::ForceSaturated, obs.force_saturated);
+  seen(Fault::PositionInvalid, obs.position_invalid);
+  seen(Fault::EncoderJump, obs.encoder_jump);
+  seen(Fault::FollowingError, obs.following_error);
+  seen(Fault::CommandSaturated, obs.command_saturated);
+  seen(Fault::BoundViolation, obs.bound_violation);
+  seen(Fault::SpeedLimit, obs.speed_exceeded);
+  seen(Fault::Standstill, obs.standstill_moved);
+  seen(Fault::SosViolation, obs.sos_violation);
+  seen(Fault::StopRamp, obs.stop_ramp);
   out.active = active_;
   out.latched = latched_;
   return out;

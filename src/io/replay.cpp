@@ -14,7 +14,8 @@ std::vector<std::string> replay_required_columns() {
   return names;
 }
 
-Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params) {
+Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params,
+                          SafetyOutcome* safety) {
   if (auto r = log.require(replay_required_columns()); !r) return unexpected(r.error());
   auto controller = Controller<4>::create(params);
   if (!controller) return unexpected(controller.error());
@@ -52,6 +53,7 @@ Expected<LogTable> replay(const LogTable& log, const ControllerParams<4>& params
       if (has_velocity) f.velocity[i] = (*velocity[i])[k];
     }
     const CommandFrame<4> c = controller->step(f);
+    if (safety != nullptr) safety->observe(f.time, c.safety);
     for (std::size_t j = 0; j < inputs; ++j)
       row[j] = log.column(static_cast<int>(j))[k];
     std::size_t j = inputs;

@@ -284,6 +284,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     faults.apply_to_command(to_drive);
     dev.write(to_drive);
     const PlantState st = dev.state();
+    if (ctl) rec.safety.observe(t, cmd.safety);
     rec.columns[status_col][k] = static_cast<double>(static_cast<int>(cmd.status));
     rec.columns[status_col + 1][k] = static_cast<double>(static_cast<int>(cmd.safety.mode));
     rec.columns[status_col + 2][k] = st.payload;

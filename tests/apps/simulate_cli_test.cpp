@@ -108,3 +108,36 @@ TEST(SimulateCli, BadFaultSpecsExitTwoAndNameTheSpec) {
     EXPECT_NE(r.output.find("--fault '" + std::string(spec) + "'"), std::string::npos) << r.output;
   }
 }
+
+// simulate and replay say what the safety functions did: each fault, when and on which axis,
+// and how the run ended (replay: what they would have done on the logged encoders)
+TEST(SimulateCli, PrintsTheSafetyOutcomeAndReplayToo) {
+  const std::string out = cli::binary("sim_cli_safety.csv");
+  auto r = cli::run(
+      "simulate --config configs/iad4.yaml --scenario back-and-forth-x --seconds 5 "
+      "--fault encoder-glitch@2/y=0.05 --out '" +
+      out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("2.000 s  encoder-jump      on y, latched"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("at the end: holding"), std::string::npos) << r.output;
+  const std::string replayed = cli::binary("sim_cli_safety_replay.csv");
+  r = cli::run("replay '" + out + "' --config configs/iad4.yaml --out '" + replayed + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("encoder-jump      on y, latched"), std::string::npos) << r.output;
+  r = cli::run("simulate --config configs/iad4.yaml --scenario sine --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("safety: no fault"), std::string::npos) << r.output;
+}
+
+// check-config says what holds only for lighter payloads, and what the stops plan with
+TEST(SimulateCli, CheckConfigNotesALimitMetOnlyForLighterPayloads) {
+  const auto r = cli::run("check-config configs/iad4.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("note: controller.acceleration.decel[0]: holds only for payloads "
+                          "lighter than model.payload_max 113 kg"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("stop decel.       [2.567741935, 3, 3, 3.883495146]"), std::string::npos)
+      << r.output;
+}

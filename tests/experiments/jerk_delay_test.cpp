@@ -61,7 +61,8 @@ Fit best_delay(const std::vector<double>& v, const std::vector<double>& ref, dou
       const double s = static_cast<double>(k) - shift;
       const auto j = static_cast<std::size_t>(std::floor(s));
       const double f = s - static_cast<double>(j);
-      const double r = ref[j] + f * (ref[j + 1] - ref[j]);
+      // at a whole-period shift (d = 0 included) s is a sample: ref[j + 1] may be past the end
+      const double r = f > 0.0 ? ref[j] + f * (ref[j + 1] - ref[j]) : ref[j];
       sum += (v[k] - r) * (v[k] - r);
       ++count;
     }

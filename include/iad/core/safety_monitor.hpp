@@ -153,6 +153,9 @@ struct SafetyReport {
   AxisMask holding;                  ///< axes in SOS: at rest, position held with power on
   AxisMask torque_off;               ///< axes in STO
   AxisMask unmeasured;               ///< axes whose command ramps to the safe state
+  /// The axes on which each active fault was seen this period (0: the whole device, as for a
+  /// frame's time or an overrun).
+  std::array<std::uint8_t, kFaultCount> axes{};
   bool any_latched() const noexcept { return !latched.empty(); }
   /// Any axis stopping or stopped: the device is not under the operator's control.
   bool stopped() const noexcept { return (ramping.bits | holding.bits | torque_off.bits) != 0; }
@@ -246,6 +249,7 @@ struct SafetyDecision {
   bool hands_off{false};       ///< bring the device to rest, nothing latched
   FaultSet active;
   FaultSet latched;
+  std::array<std::uint8_t, kFaultCount> axes{};  ///< SafetyReport::axes
 };
 
 template <int N>

@@ -22,6 +22,7 @@
 
 #include "iad/core/controller.hpp"
 #include "iad/core/expected.hpp"
+#include "iad/core/safety_outcome.hpp"
 #include "iad/sim/excitation.hpp"
 #include "iad/sim/faults.hpp"
 #include "iad/sim/operators.hpp"
@@ -87,6 +88,7 @@ struct Recording {
   double period{0.002};
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;
+  SafetyOutcome safety;  ///< what the safety functions did (empty for the identify-* runs)
 
   std::size_t rows() const noexcept { return columns.empty() ? 0 : columns.front().size(); }
   /// The column of that name, or nullptr.
