@@ -223,6 +223,12 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
   brakes_released_.bits = ((1u << N) - 1u) & ~s_.brakes.has_brake().bits;
   for (int i = 0; i < N; ++i) {
     current_step_[i] = p.drive.current_max[i] * p.period / p.safety.invalid_frame_ramp_time;
+    // how far from a bound the jerk-replanned braking envelope can bind below v_sat
+    const double ab = p.virtual_limits.braking_fraction * p.acceleration.decel[i];
+    const double vmax = p.saturation.limit[i] + p.saturation.delta[i];
+    envelope_reach_[i] = p.jerk.jerk_limit[i] > 0.0 && ab > 0.0
+                             ? 1.01 * iad::stopping_distance(vmax, ab, p.jerk.jerk_limit[i]) + 1e-3
+                             : 0.0;
     // back to the computed current no slower than a stop ramp's jerk changes it
     const double m = p.model.mass[i] + p.model.payload_inertia[i] * p.model.payload_max;
     resume_step_[i] = std::fmax(current_step_[i],
@@ -238,6 +244,7 @@ Controller<N>::Controller(const Controller& other)
       s_(other.s_),
       current_step_(other.current_step_),
       resume_step_(other.resume_step_),
+      envelope_reach_(other.envelope_reach_),
       gravity_axes_(other.gravity_axes_),
       power_ramp_(other.power_ramp_),
       brakes_holding_(other.brakes_holding_),
@@ -534,12 +541,14 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
           ji.velocity_lo[i] = -params_.saturation.limit[i];
           ji.velocity_hi[i] = params_.saturation.limit[i];
         }
-        if (params_.virtual_limits.enabled) {
-          // the braking envelope replanned with the jerk
+        const Vec<N>& ref = s_.limits.reference();
+        const double m_up = params_.virtual_limits.upper[i] - params_.virtual_limits.margin[i];
+        const double m_lo = params_.virtual_limits.lower[i] + params_.virtual_limits.margin[i];
+        if (params_.virtual_limits.enabled &&
+            std::fmin(m_up - ref[i], ref[i] - m_lo) < envelope_reach_[i]) {
+          // the braking envelope replanned with the jerk (farther than its reach from both
+          // bounds it cannot bind below v_sat)
           const double ab = params_.virtual_limits.braking_fraction * params_.acceleration.decel[i];
-          const Vec<N>& ref = s_.limits.reference();
-          const double m_up = params_.virtual_limits.upper[i] - params_.virtual_limits.margin[i];
-          const double m_lo = params_.virtual_limits.lower[i] + params_.virtual_limits.margin[i];
           ji.velocity_hi[i] =
               std::fmin(ji.velocity_hi[i], stopping_speed(m_up - ref[i], ab, ji.jerk[i]));
           ji.velocity_lo[i] =

@@ -52,12 +52,15 @@ Expected<SafetyMonitor<N>> SafetyMonitor<N>::create(const Params& params, double
 }
 
 template <int N>
-bool SafetyMonitor<N>::latches(Fault f) const noexcept {
-  if (f == Fault::Enabling) return false;
-  for (StopFunction fn : params_.function(f)) {
-    if (fn != StopFunction::Warn) return true;
+SafetyMonitor<N>::SafetyMonitor(const Params& p, double period) : params_(p), period_(period) {
+  // the faults that latch: a function other than warn on some axis (enabling never latches)
+  for (int f = 0; f < kFaultCount; ++f) {
+    const auto fault = static_cast<Fault>(f);
+    if (fault == Fault::Enabling) continue;
+    for (StopFunction fn : params_.function(fault)) {
+      if (fn != StopFunction::Warn) latching_.add(fault);
+    }
   }
-  return false;
 }
 
 template <int N>
@@ -114,17 +117,21 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     overruns_in_window_ = 0;
   }
 
-  // latch, then the strongest function per axis over the latched faults (and enabling)
-  for (int f = 0; f < kFaultCount; ++f) {
-    const auto fault = static_cast<Fault>(f);
-    if (!now.has(fault) || !latches(fault)) continue;
-    if (latched_.empty()) first_ = fault;
-    latched_.add(fault);
+  // latch, then the strongest function per axis over the latched faults (and enabling); the
+  // common period, nothing seen and nothing latched, skips both loops
+  const FaultSet to_latch = now & latching_;
+  if (!to_latch.empty()) {
+    for (int f = 0; f < kFaultCount; ++f) {
+      const auto fault = static_cast<Fault>(f);
+      if (!to_latch.has(fault)) continue;
+      if (latched_.empty()) first_ = fault;
+      latched_.add(fault);
+    }
   }
   active_ = now;
   FaultSet requesting = latched_;
   if (now.has(Fault::Enabling)) requesting.add(Fault::Enabling);
-  for (int f = 0; f < kFaultCount; ++f) {
+  for (int f = 0; !requesting.empty() && f < kFaultCount; ++f) {
     const auto fault = static_cast<Fault>(f);
     if (!requesting.has(fault)) continue;
     const StopFunctions<N>& fn = params_.function(fault);
@@ -135,20 +142,22 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
   }
   out.hands_off = params_.hands_off_enabled && hands_off_time_ >= params_.hands_off_time;
   // where each per-axis condition was seen
-  const auto seen = [&](Fault f, AxisMask m) {
-    if (now.has(f)) out.axes[static_cast<std::size_t>(f)] = static_cast<std::uint8_t>(m.bits);
-  };
-  seen(Fault::ForceInvalid, obs.force_invalid);
-  seen(Fault::ForceSaturated, obs.force_saturated);
-  seen(Fault::PositionInvalid, obs.position_invalid);
-  seen(Fault::EncoderJump, obs.encoder_jump);
-  seen(Fault::FollowingError, obs.following_error);
-  seen(Fault::CommandSaturated, obs.command_saturated);
-  seen(Fault::BoundViolation, obs.bound_violation);
-  seen(Fault::SpeedLimit, obs.speed_exceeded);
-  seen(Fault::Standstill, obs.standstill_moved);
-  seen(Fault::SosViolation, obs.sos_violation);
-  seen(Fault::StopRamp, obs.stop_ramp);
+  if (!now.empty()) {
+    const auto seen = [&](Fault f, AxisMask m) {
+      if (now.has(f)) out.axes[static_cast<std::size_t>(f)] = static_cast<std::uint8_t>(m.bits);
+    };
+    seen(Fault::ForceInvalid, obs.force_invalid);
+    seen(Fault::ForceSaturated, obs.force_saturated);
+    seen(Fault::PositionInvalid, obs.position_invalid);
+    seen(Fault::EncoderJump, obs.encoder_jump);
+    seen(Fault::FollowingError, obs.following_error);
+    seen(Fault::CommandSaturated, obs.command_saturated);
+    seen(Fault::BoundViolation, obs.bound_violation);
+    seen(Fault::SpeedLimit, obs.speed_exceeded);
+    seen(Fault::Standstill, obs.standstill_moved);
+    seen(Fault::SosViolation, obs.sos_violation);
+    seen(Fault::StopRamp, obs.stop_ramp);
+  }
   out.active = active_;
   out.latched = latched_;
   return out;

@@ -182,6 +182,7 @@ class Controller {
   Stages s_;
   Vec<N> current_step_;       // I_max T / invalid_frame_ramp_time: to the safe state [A]
   Vec<N> resume_step_;        // back from it: at least (M + m_p) J_stop T / K_f [A]
+  Vec<N> envelope_reach_;     // from a bound, where the jerk envelope can bind [m]
   AxisMask gravity_axes_;     // the model carries a weight on the axis
   AxisMask power_ramp_;       // axes whose current ramps to the computed one (from unpowered)
   AxisMask brakes_holding_;   // BrakeControl, last period

@@ -274,11 +274,11 @@ class SafetyMonitor {
   const Params& params() const noexcept { return params_; }
 
  private:
-  SafetyMonitor(const Params& p, double period) : params_(p), period_(period) {}
-  bool latches(Fault f) const noexcept;
+  SafetyMonitor(const Params& p, double period);
 
   Params params_;
   double period_;
+  FaultSet latching_;  // the faults whose function is not warn on some axis
   FaultSet active_;
   FaultSet latched_;
   Fault first_{Fault::ForceInvalid};

@@ -1,0 +1,27 @@
+// Runs N steps of the step fixture (step_fixture.hpp) and prints a checksum: under callgrind
+// the difference between two N gives the instructions of one step, whatever else the machine
+// does. Usage: step_count pid|ct N   (benchmarks/core/compare_step.sh runs it)
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "step_fixture.hpp"
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: step_count pid|ct N\n");
+    return 2;
+  }
+  const auto type = std::strcmp(argv[1], "pid") == 0 ? iad::ControllerType::Pid
+                                                     : iad::ControllerType::ComputedTorque;
+  const long n = std::atol(argv[2]);
+  const auto in = iad_bench::forces(1 << 14);
+  iad_bench::Loop loop(type);
+  double sum = 0.0;
+  for (long k = 0; k < n; ++k) {
+    const auto out = loop.step(in[static_cast<std::size_t>(k) % in.size()]);
+    sum += out.current[0];
+  }
+  std::printf("%.17g\n", sum);
+  return 0;
+}
