@@ -151,7 +151,9 @@ Expected<Result> run_fig5(const Context& ctx) {
                            "(jerk_cubic_noisy)"});
   r.notes.push_back(
       "The input is f = 70 sin(2π 0.4 t) N on x (ALGORITHMS §12.1), found to match "
-      "the paper's plotted velocity range; the paper does not give its force.");
+      "the paper's plotted velocity range; the paper does not give its force. The basic curves "
+      "show on purpose what shaping prevents: the jerk cap, the virtual limits and the safety "
+      "functions are off in this experiment.");
   return r;
 }
 
@@ -191,7 +193,9 @@ Expected<Result> run_fig6(const Context& ctx) {
                            0.15, "γ sets the transition jerk γ(a⁻² − a⁺²)/4 (ALGORITHMS (52))"});
   r.notes.push_back(
       "The input is f = 140 sin(2π 0.4 t) N on x with a⁺ = 2, a⁻ = 3 m/s² and "
-      "γ = 25 s/m (ALGORITHMS §12.2); the paper gives neither force nor limits.");
+      "γ = 25 s/m (ALGORITHMS §12.2); the paper gives neither force nor limits. The jerk cap, "
+      "the virtual limits and the safety functions are off (without saturation the admittance "
+      "runs at 2.3 m/s, beyond any speed limit).");
   return r;
 }
 
