@@ -374,14 +374,35 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   const double dt = m.dt > 0.0 ? m.dt : params_.period;
   if (!m.fresh() || (!enabled_ && !m.all_measured())) return unmeasured(m, dt);
   if (!enabled_) enable(m);
-  if (m.reacquired.any() || m.rebased) {
-    s_.stop.interrupt();  // stops restart from the measured state
-    for (int i = 0; i < N; ++i) {
-      if (m.reacquired.test(i)) s_.limits.resync(i, m.position[i]);
-    }
-  }
+  if (m.reacquired.any() || m.rebased) resync(m);
 
-  // safety: the detectors on the measured state, the faults, the stop of each axis
+  // the safety functions on the measured state: the faults, the stop of each axis
+  const Safety sf = safety(m, dt);
+
+  // the paper's chain and the jerk limiter: v_d and a_d
+  CommandFrame<N> out;
+  const Motion mo = motion(m, sf.decision, sf.stop, sf.limits, out);
+
+  // the velocity controller and the command limits
+  command(m, mo, out);
+
+  // power: STO, unmeasured axes, the brakes, and the report
+  out.safety = report(sf.decision, sf.stop.state, sf.decision.hands_off);
+  power(m, sf.stop, dt, out);
+  return out;
+}
+
+template <int N>
+void Controller<N>::resync(const Measurement<N>& m) noexcept {
+  s_.stop.interrupt();  // stops restart from the measured state
+  for (int i = 0; i < N; ++i) {
+    if (m.reacquired.test(i)) s_.limits.resync(i, m.position[i]);
+  }
+}
+
+template <int N>
+typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, double dt) noexcept {
+  // the detectors: the input check's, the timed ones, SLS, SLP, the stop ramps
   SafetyObservation<N> obs;
   obs.force_invalid = m.force_invalid;
   obs.position_invalid = m.position_invalid;
@@ -390,8 +411,9 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   obs.enabling_released = !m.enabling;
   s_.detectors.observe(m, last_, dt, obs);
   obs.speed_exceeded = s_.speed.step(m.velocity, m.measured);
-  const auto slp = s_.position.step(m.position, m.velocity, m.measured);
-  obs.bound_violation = slp.violation;
+  Safety sf;
+  sf.limits = s_.position.step(m.position, m.velocity, m.measured);
+  obs.bound_violation = sf.limits.violation;
   for (int i = 0; i < N; ++i) {
     const double v = m.velocity[i], vd = last_.velocity_desired[i];
     if (last_.safety.ramping.test(i) && std::isfinite(v) &&
@@ -400,9 +422,11 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
     }
   }
   obs.sos_violation = last_sos_violation_;
-  const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
+
+  // the faults, then the stop of each axis
+  sf.decision = s_.monitor.observe(obs, dt);
   typename SafeStop<N>::Input si;
-  si.request = d.request;
+  si.request = sf.decision.request;
   si.position = m.position;
   si.velocity = m.velocity;
   for (int i = 0; i < N; ++i) {
@@ -414,12 +438,14 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   si.brake_holds = brakes_holding_;
   si.moved.bits = obs.standstill_moved.bits | obs.following_error.bits;
   si.dt = dt;
-  const auto stop = s_.stop.step(si);
-  last_sos_violation_ = stop.sos_violation;
+  sf.stop = s_.stop.step(si);
+  last_sos_violation_ = sf.stop.sos_violation;
+  return sf;
+}
 
-  // the paper's chain and the jerk limiter, then the velocity controller
-  CommandFrame<N> out;
-  const Motion mo = motion(m, d, stop, slp, out);
+template <int N>
+void Controller<N>::command(const Measurement<N>& m, const Motion& mo,
+                            CommandFrame<N>& out) noexcept {
   VelocityControlInput<N> ci;
   ci.position = m.position;
   ci.velocity = m.velocity;
@@ -438,11 +464,6 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   out.current = cmd.current;
   out.velocity_desired = mo.velocity;
   out.acceleration_desired = mo.acceleration;
-
-  // power: STO, unmeasured axes, the brakes, and the report
-  out.safety = report(d, stop.state, d.hands_off);
-  power(m, stop, dt, out);
-  return out;
 }
 
 template <int N>

@@ -10,13 +10,7 @@ void ForceConditioningParams<N>::validate(Validator& v, double period) const {
           "must be >= 0 (got " + std::to_string(tare_samples) + ")");
   v.finite("bias", bias);
   v.non_negative("deadband", deadband);
-  for (int i = 0; i < N; ++i) {
-    const double fc = lowpass_hz[i];
-    if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(Validator::indexed("lowpass_hz", i), "must be in [0, " + format_number(0.5 / period) +
-                                                      ") Hz (got " + format_number(fc) + ")");
-    }
-  }
+  v.cutoff("lowpass_hz", lowpass_hz, period);
   v.check(yaw_axis == -1 || (N >= 3 && yaw_axis >= 2 && yaw_axis < N), "yaw_axis",
           "must be -1 (off) or the index of a rotation axis other than 0 and 1 (got " +
               std::to_string(yaw_axis) + ")");

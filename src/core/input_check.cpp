@@ -12,17 +12,12 @@ template <int N>
 void InputLimitsParams<N>::validate(Validator& v, double period) const {
   v.positive("force_max", force_max);
   v.positive("velocity_max", velocity_max);
+  v.cutoff("velocity_filter_hz", velocity_filter_hz, period);
   for (int i = 0; i < N; ++i) {
     if (!(position_min[i] < position_max[i])) {
       v.fail(Validator::indexed("position_max", i), "must be > position_min " +
                                                         format_number(position_min[i]) + " (got " +
                                                         format_number(position_max[i]) + ")");
-    }
-    const double fc = velocity_filter_hz[i];
-    if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(
-          Validator::indexed("velocity_filter_hz", i),
-          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
     }
   }
 }

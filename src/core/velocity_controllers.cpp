@@ -143,14 +143,7 @@ void ComputedTorqueParams<N>::validate(Validator& v, double period) const {
   v.in_range("beta_coriolis", beta_coriolis, 0.0, 2.0);
   v.in_range("beta_gravity", beta_gravity, 0.0, 2.0);
   v.in_range("beta_friction", beta_friction, 0.0, 2.0);
-  for (int i = 0; i < N; ++i) {
-    const double fc = model_lowpass_hz[i];
-    if (!(fc >= 0.0 && fc < 0.5 / period)) {
-      v.fail(
-          Validator::indexed("model_lowpass_hz", i),
-          "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(fc) + ")");
-    }
-  }
+  v.cutoff("model_lowpass_hz", model_lowpass_hz, period);
 }
 
 template <int N>

@@ -160,9 +160,22 @@ class Controller {
     Vec<N> force_cancel;  // (62) [N]
   };
 
+  /// What the safety functions decided this period.
+  struct Safety {
+    SafetyDecision<N> decision;
+    typename SafeStop<N>::Output stop;
+    typename SafePosition<N>::Output limits;  // SLP, SDI
+  };
+
   Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, Stages stages);
 
   void enable(const Measurement<N>& m) noexcept;
+  /// A measurement that starts anew (an axis re-acquired, a re-based clock).
+  void resync(const Measurement<N>& m) noexcept;
+  /// The detectors on the measured state, the faults, the stop of each axis.
+  Safety safety(const Measurement<N>& m, double dt) noexcept;
+  /// The velocity controller and the command limits: the current, into out.
+  void command(const Measurement<N>& m, const Motion& mo, CommandFrame<N>& out) noexcept;
   /// A period that measured nothing: the command ramps to the safe state.
   CommandFrame<N> unmeasured(const Measurement<N>& m, double dt) noexcept;
   /// The paper's chain and the jerk limiter: v_d and a_d for this period.

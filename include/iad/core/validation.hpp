@@ -37,6 +37,8 @@ class Validator {
   void non_negative(std::string_view key, double v);
   /// lo <= v <= hi
   void in_range(std::string_view key, double v, double lo, double hi);
+  /// A filter's cut-off: 0 <= f < 0.5 / period (0: off) [Hz]
+  void cutoff(std::string_view key, double f, double period);
   void check(bool ok, std::string_view key, std::string message) {
     if (!ok) fail(key, std::move(message));
   }
@@ -55,6 +57,11 @@ class Validator {
   void finite(std::string_view key, const Vec<N>& v) {
     for (int i = 0; i < N; ++i)
       finite(indexed(key, i), v[i]);
+  }
+  template <int N>
+  void cutoff(std::string_view key, const Vec<N>& f, double period) {
+    for (int i = 0; i < N; ++i)
+      cutoff(indexed(key, i), f[i], period);
   }
   template <int N>
   void in_range(std::string_view key, const Vec<N>& v, double lo, double hi) {
