@@ -708,15 +708,21 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
     obs.force_invalid = m.force_invalid;
   }
   const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
+  // the stops see no axis measured: STO acts at once, a ramp waits for the measurement
+  typename SafeStop<N>::Input si;
+  si.request = d.request;
+  si.position = m.position;
+  si.velocity = m.velocity;
+  si.brake_holds = brakes_holding_;
+  si.dt = dt;
+  const auto stop = s_.stop.step(si);
   s_.stop.interrupt();
   CommandFrame<N> out = last_;
   out.axes = {};
   Measurement<N> none = m;
   none.measured = AxisMask{};
   none.accepted = AxisMask{};
-  out.safety = report(d, s_.stop.state(), false);
-  typename SafeStop<N>::Output stop;
-  stop.state = s_.stop.state();
+  out.safety = report(d, stop.state, false);
   for (int i = 0; i < N; ++i) {
     out.axes[i].fault(Stage::Input,
                       m.cause[i] != Cause::None ? m.cause[i] : Cause::PositionNotFinite);

@@ -549,3 +549,18 @@ TEST(SafetyFunctions, EveryCommandFrameCarriesTheNextSequenceNumber) {
     last = out.sequence;
   }
 }
+
+// an emergency stop whose function is STO removes the current at once, frames valid or not
+TEST(SafetyFunctions, AnStoEmergencyStopActsAtOnceEvenWhileFramesAreFrozen) {
+  auto p = params();
+  p.safety.functions[static_cast<std::size_t>(Fault::EmergencyStop)].fill(StopFunction::STO);
+  Rig r(p);
+  for (int i = 0; i < 300; ++i)
+    r.step(80.0);
+  ASSERT_GT(std::fabs(r.last.current[0]), 0.5);
+  r.f.estop = true;
+  const auto out = r.c.step(r.f);  // the same time again: a frozen frame
+  EXPECT_LT(static_cast<int>(out.status), 0);
+  EXPECT_EQ(out.current, Vec<4>::Zero());
+  EXPECT_TRUE(out.safety.torque_off.test(0));
+}
