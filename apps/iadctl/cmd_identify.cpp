@@ -13,6 +13,7 @@
 #include "iad/ident/identify.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
+#include "iad/io/files.hpp"
 #include "iad/io/json.hpp"
 
 namespace {
@@ -160,6 +161,13 @@ int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
 }
 
 int run(Options o) {
+  if (!o.out.empty()) {
+    const std::vector<std::filesystem::path> inputs{o.log, o.config};
+    if (auto c = iad::io::check_output(o.out, inputs); !c) {
+      std::fprintf(stderr, "iadctl identify: --out %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
   if (!o.config.empty()) {
     const auto config = iad::io::load_config(o.config);
     if (!config) {

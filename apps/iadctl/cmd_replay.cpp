@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "iad/io/config.hpp"
+#include "iad/io/files.hpp"
 #include "iad/io/replay.hpp"
 
 namespace {
@@ -15,6 +16,11 @@ struct Options {
 };
 
 int run(const Options& o) {
+  const std::vector<std::filesystem::path> inputs{o.log, o.config};
+  if (auto c = iad::io::check_output(o.out, inputs); !c) {
+    std::fprintf(stderr, "iadctl replay: --out %s\n", c.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
   const auto config = iad::io::load_config(o.config);
   if (!config) {
     std::fprintf(stderr, "%s\n", config.error().message.c_str());

@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
+#include "iad/io/files.hpp"
 #include "iad/rt/rt_loop.hpp"
 #include "iad/rt/run_report.hpp"
 #include "iad/sim/operators.hpp"
@@ -30,6 +31,11 @@ int run(const Options& o) {
   }
   if (o.out.empty()) {
     std::fprintf(stderr, "iadctl run: --out LOG.csv is required\n");
+    return iadctl::kExitBadInput;
+  }
+  const std::vector<std::filesystem::path> inputs{o.config};
+  if (auto c = iad::io::check_output(o.out, inputs); !c) {
+    std::fprintf(stderr, "iadctl run: --out %s\n", c.error().message.c_str());
     return iadctl::kExitBadInput;
   }
   const auto config = iad::io::load_config(o.config);

@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
+#include "iad/io/files.hpp"
 #include "iad/sim/scenario.hpp"
 
 namespace {
@@ -88,6 +89,20 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl simulate: --out LOG.csv is required\n");
     return iadctl::kExitBadInput;
   }
+  // the outputs, before any work: none of them an input, each writable; the effective config
+  // goes beside a regular log only (--out /dev/null writes no /dev/null.config.yaml)
+  const std::vector<std::filesystem::path> inputs{o.config, o.force_log};
+  if (auto c = iad::io::check_output(o.out, inputs); !c) {
+    std::fprintf(stderr, "iadctl simulate: --out %s\n", c.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
+  if (beside) {
+    if (auto c = iad::io::check_output(config_beside(o.out), inputs); !c) {
+      std::fprintf(stderr, "iadctl simulate: the effective config %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
   auto config = iad::io::load_config(o.config);
   if (!config) {
     std::fprintf(stderr, "%s\n", config.error().message.c_str());
@@ -164,10 +179,12 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
     return iadctl::kExitFailed;
   }
-  const auto cfg_path = config_beside(o.out);
-  if (auto w = iad::io::write_config(cfg_path, *config); !w) {
-    std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
-    return iadctl::kExitFailed;
+  const auto cfg_path = beside ? config_beside(o.out) : std::filesystem::path("(none)");
+  if (beside) {
+    if (auto w = iad::io::write_config(cfg_path, *config); !w) {
+      std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
+      return iadctl::kExitFailed;
+    }
   }
   std::printf("%s: %zu periods (%.3f s) of '%s' with %s, payload %g kg, seed %llu -> %s, %s\n",
               o.config.c_str(), rec->rows(), static_cast<double>(rec->rows()) * rec->period,

@@ -55,8 +55,8 @@ void Validator::in_range(std::string_view key, double v, double lo, double hi) {
 
 void Validator::cutoff(std::string_view key, double f, double period) {
   if (!(f >= 0.0 && f < 0.5 / period)) {
-    fail(key, "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(f) +
-                  ")");
+    fail(key,
+         "must be in [0, " + format_number(0.5 / period) + ") Hz (got " + format_number(f) + ")");
   }
 }
 

@@ -1,6 +1,7 @@
 add_library(iad_io
   config.cpp
   csv_log.cpp
+  files.cpp
   json.cpp
   replay.cpp
 )

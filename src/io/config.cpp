@@ -14,6 +14,8 @@
 
 #include "config_schema.hpp"
 #include "iad/core/validation.hpp"
+#include "iad/io/files.hpp"
+#include "iad/io/json.hpp"
 
 namespace iad::io {
 namespace {
@@ -567,19 +569,8 @@ Expected<Config> from_diagnostics(std::vector<ConfigDiagnostic> d, Config config
 }
 
 Expected<std::string> slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for reading");
-  // a config is a few kB; anything this large is not one (and would take long to parse)
-  constexpr std::uintmax_t kMaxBytes = 1u << 20;
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxBytes) {
-    return unexpected(ErrorCode::ParseError, path.string() + ": " + std::to_string(size) +
-                                                 " bytes: larger than 1 MiB, not a config");
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // a config is a few kB; anything larger than kConfigMaxBytes is not one
+  return read_bounded(path, kConfigMaxBytes, "config");
 }
 
 }  // namespace
@@ -613,7 +604,13 @@ std::vector<ConfigDiagnostic> check_config_text(std::string_view text, std::stri
 
 std::vector<ConfigDiagnostic> check_config(const std::filesystem::path& path) {
   auto text = slurp(path);
-  if (!text) return {{path.string(), 0, 0, "", text.error().message}};
+  if (!text) {
+    // the reader's message names the file already
+    std::string m = text.error().message;
+    const std::string prefix = path.string() + ": ";
+    if (m.rfind(prefix, 0) == 0) m.erase(0, prefix.size());
+    return {{path.string(), 0, 0, "", m}};
+  }
   return check_config_text(*text, path.string());
 }
 
@@ -630,12 +627,7 @@ std::string to_yaml(const Config& config) {
 }
 
 Expected<void> write_config(const std::filesystem::path& path, const Config& config) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for writing");
-  out << to_yaml(config);
-  out.close();
-  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": write error");
-  return {};
+  return write_text(path, to_yaml(config));
 }
 
 std::string config_reference_markdown() {

@@ -1,5 +1,10 @@
 #include "iad/io/csv_log.hpp"
 
+#include <cerrno>
+#include <cstring>
+
+#include "iad/io/files.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -8,6 +13,10 @@
 #include "iad/core/validation.hpp"
 
 namespace iad::io {
+
+namespace {
+constexpr std::size_t kFlushBytes = std::size_t{1} << 16;  // the writer's buffer
+}  // namespace
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -169,31 +178,38 @@ Expected<LogTable> parse_log(std::string_view text, std::string_view source,
 }
 
 Expected<LogTable> read_log(const std::filesystem::path& path, const ReadOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return unexpected(ErrorCode::IoError, path.string() + ": read error");
-  return parse_log(ss.str(), path.string(), options);
+  auto text = read_bounded(path, kLogMaxBytes, "log");
+  if (!text) return unexpected(text.error());
+  return parse_log(*text, path.string(), options);
 }
 
 Expected<LogWriter> LogWriter::open(const std::filesystem::path& path,
                                     std::vector<std::string> names) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
+  auto out = OutputFile::create(path);
+  if (!out) return unexpected(out.error());
+  std::FILE* f = std::fopen(out->write_path().c_str(), "w");
   if (f == nullptr) {
-    return unexpected(ErrorCode::IoError, path.string() + ": cannot open for writing");
+    return unexpected(ErrorCode::IoError,
+                      path.string() + ": cannot open for writing: " + std::strerror(errno));
   }
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    std::fputs(names[i].c_str(), f);
-    std::fputc(i + 1 < names.size() ? ',' : '\n', f);
+  LogWriter w(std::move(*out), f, std::move(names));
+  for (std::size_t i = 0; i < w.names_.size(); ++i) {
+    w.buffer_ += w.names_[i];
+    w.buffer_ += i + 1 < w.names_.size() ? ',' : '\n';
   }
-  return LogWriter(f, path.string(), std::move(names));
+  return w;
+}
+
+LogWriter::LogWriter(OutputFile out, std::FILE* file, std::vector<std::string> names)
+    : out_(std::move(out)), file_(file), names_(std::move(names)) {
+  buffer_.reserve(kFlushBytes + 64 * names_.size());
 }
 
 LogWriter::LogWriter(LogWriter&& other) noexcept
-    : file_(other.file_),
-      path_(std::move(other.path_)),
+    : out_(std::move(other.out_)),
+      file_(other.file_),
       names_(std::move(other.names_)),
+      buffer_(std::move(other.buffer_)),
       failed_(other.failed_) {
   other.file_ = nullptr;
 }
@@ -201,9 +217,10 @@ LogWriter::LogWriter(LogWriter&& other) noexcept
 LogWriter& LogWriter::operator=(LogWriter&& other) noexcept {
   if (this != &other) {
     if (file_ != nullptr) std::fclose(file_);
+    out_ = std::move(other.out_);
     file_ = other.file_;
-    path_ = std::move(other.path_);
     names_ = std::move(other.names_);
+    buffer_ = std::move(other.buffer_);
     failed_ = other.failed_;
     other.file_ = nullptr;
   }
@@ -211,7 +228,13 @@ LogWriter& LogWriter::operator=(LogWriter&& other) noexcept {
 }
 
 LogWriter::~LogWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (file_ != nullptr) std::fclose(file_);  // not closed: the target stays as it was
+}
+
+void LogWriter::flush() noexcept {
+  if (buffer_.empty()) return;
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) failed_ = true;
+  buffer_.clear();
 }
 
 void LogWriter::row(std::span<const double> values) {
@@ -219,24 +242,25 @@ void LogWriter::row(std::span<const double> values) {
   char buf[32];
   for (std::size_t i = 0; i < names_.size(); ++i) {
     const double v = i < values.size() ? values[i] : std::nan("");
-    // %.17g round-trips every double; nan and inf are written as such
-    const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-    if (std::fwrite(buf, 1, static_cast<std::size_t>(n), file_) != static_cast<std::size_t>(n)) {
-      failed_ = true;
-    }
-    std::fputc(i + 1 < names_.size() ? ',' : '\n', file_);
+    // the shortest text that reads back as the same double; nan and inf as such
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    buffer_.append(buf, r.ptr);
+    buffer_ += i + 1 < names_.size() ? ',' : '\n';
   }
+  if (buffer_.size() >= kFlushBytes) flush();
 }
 
 Expected<void> LogWriter::close() {
   if (file_ == nullptr) return {};
+  flush();
   const bool flush_failed = std::fflush(file_) != 0 || std::ferror(file_) != 0;
   const bool close_failed = std::fclose(file_) != 0;
   file_ = nullptr;
   if (failed_ || flush_failed || close_failed) {
-    return unexpected(ErrorCode::IoError, path_ + ": write error");
+    return unexpected(ErrorCode::IoError, out_.path().string() + ": write error (" +
+                                              "the file that was there is kept)");
   }
-  return {};
+  return out_.commit();
 }
 
 Expected<void> write_log(const std::filesystem::path& path, const LogTable& table) {

@@ -1,5 +1,7 @@
 #include "iad/io/json.hpp"
 
+#include "iad/io/files.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -140,12 +142,16 @@ std::string JsonTree::dump() const {
 }
 
 Expected<void> write_text(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for writing");
-  out << text;
-  out.close();
-  if (!out) return unexpected(ErrorCode::IoError, path.string() + ": write error");
-  return {};
+  auto file = OutputFile::create(path);  // a temporary file, renamed over the target at the end
+  if (!file) return unexpected(file.error());
+  {
+    std::ofstream out(file->write_path(), std::ios::binary);
+    if (!out) return unexpected(ErrorCode::IoError, path.string() + ": cannot open for writing");
+    out << text;
+    out.close();
+    if (!out) return unexpected(ErrorCode::IoError, path.string() + ": write error");
+  }
+  return file->commit();
 }
 
 }  // namespace iad::io

@@ -2,6 +2,11 @@
 // enormous file with a clear error and exit 2, never a crash.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -77,4 +82,105 @@ TEST(BadFiles, ForceLogReaderAnswersEveryBadFileWithExitTwo) {
                             "' --out '" + cli::binary("bad_sim_out.csv") + "'");
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output.substr(0, 300);
   }
+}
+
+// ---- the user's files (issue 11 item 2): an output that is an input is refused before any
+// work, by identity (not by name), and every pre-existing file is byte-identical afterwards
+
+namespace {
+
+struct Kept {
+  std::string path, content;
+};
+
+Kept keep(const std::string& name, const std::string& content) {
+  return {make(name, content), content};
+}
+
+void expect_kept(const std::vector<Kept>& files) {
+  for (const auto& f : files)
+    EXPECT_EQ(slurp(f.path), f.content) << f.path << " was changed";
+}
+
+}  // namespace
+
+TEST(Files, AnOutputThatIsAnInputIsRefusedAndLeftAlone) {
+  const auto config = keep("same_config.yaml", slurp(cli::source("configs/iad4.yaml")));
+  auto r = cli::run("simulate --config '" + config.path +
+                    "' --scenario sine --seconds 0.2 --out '" + cli::binary("same_log.csv") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto log = keep("same_log_copy.csv", slurp(cli::binary("same_log.csv")));
+  // the same file under another name: a hard link and a path with ./ in it
+  const std::string link = cli::binary("same_log_link.csv");
+  std::remove(link.c_str());
+  ASSERT_EQ(::link(log.path.c_str(), link.c_str()), 0);
+  const std::string dotted = cli::binary("./bad_same_log_copy.csv");
+  const struct {
+    std::string args;
+    const char* what;
+  } cases[] = {
+      {"simulate --config '" + config.path + "' --scenario sine --seconds 0.2 --out '" +
+           config.path + "'",
+       "simulate --out CONFIG"},
+      {"replay '" + log.path + "' --config '" + config.path + "' --out '" + link + "'",
+       "replay --out LOG (a hard link)"},
+      {"replay '" + log.path + "' --config '" + config.path + "' --out '" + dotted + "'",
+       "replay --out LOG (./ in the name)"},
+      {"identify '" + log.path + "' --axis x --force-constant 50 --out '" + log.path + "'",
+       "identify --out LOG"},
+      {"run --config '" + config.path + "' --seconds 0.05 --out '" + config.path + "'",
+       "run --out CONFIG"},
+  };
+  for (const auto& c : cases) {
+    r = cli::run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.what << "\n" << r.output;
+    EXPECT_NE(r.output.find("is also an input"), std::string::npos) << c.what << "\n" << r.output;
+  }
+  // a simulate whose config is LOG.config.yaml would rewrite it as the effective config
+  const auto beside = keep("same_beside.config.yaml", config.content);
+  r = cli::run("simulate --config '" + beside.path + "' --scenario sine --seconds 0.2 --out '" +
+               cli::binary("bad_same_beside.csv") + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is also an input"), std::string::npos) << r.output;
+  expect_kept({config, log, beside});
+}
+
+TEST(Files, AFailedRunLeavesTheFileThatWasThere) {
+  const auto existing = keep("kept_log.csv", "time,x_force\n0,1\n0.002,2\n");
+  // the run fails after its output was checked: the log that was there is kept whole
+  auto r = cli::run("run --config configs/iad4.yaml --seconds 1e-9 --out '" + existing.path + "'");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  // an unwritable folder is found before the work
+  r = cli::run("simulate --config configs/iad4.yaml --scenario sine --out /proc/no_such/log.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cannot be used"), std::string::npos) << r.output;
+  // a device is written in place, and gets no effective config beside it
+  r = cli::run("simulate --config configs/iad4.yaml --scenario sine --seconds 0.1 --out /dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(std::filesystem::exists("/dev/null.config.yaml"));
+  expect_kept({existing});
+}
+
+TEST(Files, SpecialFilesAreRefusedAtOnceWithTheirKind) {
+  const std::string fifo = cli::binary("bad_fifo.yaml");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const struct {
+    std::string args;
+    const char* says;
+  } cases[] = {
+      {"check-config /dev/zero", "is a device, not a regular file"},
+      {"check-config /dev/urandom", "is a device, not a regular file"},
+      {"check-config '" + fifo + "'", "is a FIFO, not a regular file"},
+      {"check-config /tmp", "is a directory"},
+      {"replay /dev/zero --config configs/iad4.yaml --out /dev/null", "is a device"},
+      {"identify '" + fifo + "' --axis x --force-constant 50", "is a FIFO"},
+      {"check-config /no/such/file.yaml", "No such file or directory"},
+  };
+  for (const auto& c : cases) {
+    const auto r = cli::run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+  }
+  std::remove(fifo.c_str());
 }

@@ -169,13 +169,14 @@ TEST(Reproduce, SmoothSaturationAndTransitionLowerTheJerk) {
 TEST(Reproduce, WritesMetricsReportCsvsAndNonEmptyFigures) {
   const auto& out = quick_run().out;
   for (const char* f :
-       {"metrics.json",   "report.md", "fig2.csv",        "fig3.csv", "fig4.csv",  "fig5.csv",
-        "fig6.csv",       "fig7.csv",  "fig8.csv",        "fig9.csv", "fig10.csv", "fig11.csv",
-        "fig11_maze.csv", "fig12.csv", "fig12_paths.csv", "fig2.png", "fig3.png",  "fig4.png",
-        "fig5.png",       "fig6.png",  "fig7.png",        "fig8.png", "fig9.png",  "fig10.png",
-        "fig11.png",      "fig12.png"}) {
+       {"metrics.json",   "report.md", "fig2.csv",        "fig3.csv",  "fig4.csv",  "fig5.csv",
+        "fig6.csv",       "fig7.csv",  "fig8.csv",        "fig9.csv",  "fig10.csv", "fig11.csv",
+        "fig11_maze.csv", "fig12.csv", "fig12_paths.csv", "fig2.png",  "fig3.png",  "fig4.png",
+        "fig5.png",       "fig6.png",  "fig7.png",        "fig8.png",  "fig9.png",  "fig10.png",
+        "fig11.png",      "fig12.png", "safety.csv",      "safety.png"}) {
     ASSERT_TRUE(std::filesystem::exists(out / f)) << f;
-    EXPECT_GT(std::filesystem::file_size(out / f), 100u) << f;
+    // more than a header: the maze's polyline, in shortest numbers, is the smallest (about 99 B)
+    EXPECT_GT(std::filesystem::file_size(out / f), 60u) << f;
   }
   EXPECT_NE(quick_run().summary.report.find("| fig5 | jerk, basic saturation"), std::string::npos);
   for (const char* row : {"| table1 | M_X identified", "| fig7_8 | X: velocity error reduction",

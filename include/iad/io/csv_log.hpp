@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "iad/core/expected.hpp"
+#include "iad/io/files.hpp"
 
 namespace iad::io {
 
@@ -62,8 +63,10 @@ Expected<LogTable> read_log(const std::filesystem::path& path, const ReadOptions
 Expected<LogTable> parse_log(std::string_view text, std::string_view source,
                              const ReadOptions& options = {});
 
-/// Writes a log row by row with full precision (%.17g). Not RT: the rt loop hands rows to a
-/// writer thread that owns this.
+/// Writes a log row by row, each number in its shortest round-trip form (std::to_chars; nan and
+/// inf as such), through OutputFile (files.hpp): the target is replaced only by close(), so a
+/// run that fails or is killed leaves the file that was there. Not RT: the rt loop hands rows
+/// to a writer thread that owns this.
 class LogWriter {
  public:
   static Expected<LogWriter> open(const std::filesystem::path& path,
@@ -78,15 +81,17 @@ class LogWriter {
   /// One row; values.size() must equal names().size() (extra values are ignored, missing ones
   /// written as nan).
   void row(std::span<const double> values);
-  /// Flushes and closes; reports a write error.
+  /// Flushes, closes and puts the file in place; reports a write error (the target is then
+  /// left as it was).
   Expected<void> close();
 
  private:
-  LogWriter(std::FILE* file, std::string path, std::vector<std::string> names)
-      : file_(file), path_(std::move(path)), names_(std::move(names)) {}
+  LogWriter(OutputFile out, std::FILE* file, std::vector<std::string> names);
+  void flush() noexcept;
+  OutputFile out_;
   std::FILE* file_{nullptr};
-  std::string path_;
   std::vector<std::string> names_;
+  std::string buffer_;
   bool failed_{false};
 };
 

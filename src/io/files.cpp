@@ -1,0 +1,187 @@
+#include "iad/io/files.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace iad::io {
+
+namespace {
+
+std::string why() {
+  return std::strerror(errno);
+}
+
+const char* kind_of(mode_t mode) {
+  if (S_ISDIR(mode)) return "is a directory";
+  if (S_ISFIFO(mode)) return "is a FIFO, not a regular file";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "is a device, not a regular file";
+  if (S_ISSOCK(mode)) return "is a socket, not a regular file";
+  return "is not a regular file";
+}
+
+std::string bytes(std::uintmax_t n) {
+  if (n >= (std::uintmax_t{1} << 30) && n % (std::uintmax_t{1} << 30) == 0) {
+    return std::to_string(n >> 30) + " GiB";
+  }
+  if (n >= (std::uintmax_t{1} << 20) && n % (std::uintmax_t{1} << 20) == 0) {
+    return std::to_string(n >> 20) + " MiB";
+  }
+  return std::to_string(n) + " bytes";
+}
+
+}  // namespace
+
+Expected<std::string> read_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::string_view what) {
+  const std::string name = path.string();
+  // opened without blocking, so that a FIFO without a writer does not hang the open
+  const int fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return unexpected(ErrorCode::IoError, name + ": cannot open: " + why());
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    const std::string e = why();
+    ::close(fd);
+    return unexpected(ErrorCode::IoError, name + ": cannot read: " + e);
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return unexpected(ErrorCode::ParseError, name + ": " + kind_of(st.st_mode) + " (a " +
+                                                 std::string(what) + " must be a file)");
+  }
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > max_bytes) {
+    ::close(fd);
+    return unexpected(ErrorCode::ParseError, name + ": " + std::to_string(size) +
+                                                 " bytes: larger than the " + bytes(max_bytes) +
+                                                 " a " + std::string(what) + " may have");
+  }
+  std::string text;
+  text.resize(static_cast<std::size_t>(size));
+  std::size_t got = 0;
+  while (got < text.size()) {
+    const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string e = why();
+      ::close(fd);
+      return unexpected(ErrorCode::IoError, name + ": read error: " + e);
+    }
+    if (n == 0) break;  // shorter than it was: the file shrank while read
+    got += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  text.resize(got);
+  return text;
+}
+
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  struct stat sa {
+  }, sb{};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+Expected<OutputFile> OutputFile::create(const std::filesystem::path& path,
+                                        std::span<const std::filesystem::path> inputs) {
+  const std::string name = path.string();
+  if (name.empty()) return unexpected(ErrorCode::InvalidArgument, "an empty output path");
+  for (const auto& in : inputs) {
+    if (!in.empty() && same_file(path, in)) {
+      return unexpected(ErrorCode::InvalidArgument,
+                        name + ": is also an input (" + in.string() +
+                            "): refusing to write over it; give another output");
+    }
+  }
+  OutputFile out;
+  out.path_ = path;
+  struct stat st {};
+  if (::stat(name.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) {
+      return unexpected(ErrorCode::InvalidArgument, name + ": is a directory, not a file");
+    }
+    if (!S_ISREG(st.st_mode)) {
+      // a device or a FIFO: written in place (/dev/null), and it must be writable
+      if (::access(name.c_str(), W_OK) != 0) {
+        return unexpected(ErrorCode::IoError, name + ": cannot write: " + why());
+      }
+      out.regular_ = false;
+      out.write_ = path;
+      return out;
+    }
+  }
+  // a regular file: a temporary file beside it, renamed over it on commit
+  std::filesystem::path folder = path.parent_path();
+  if (folder.empty()) folder = ".";
+  struct stat fs {};
+  if (::stat(folder.c_str(), &fs) != 0) {
+    return unexpected(ErrorCode::IoError,
+                      name + ": its folder " + folder.string() + " cannot be used: " + why());
+  }
+  if (!S_ISDIR(fs.st_mode)) {
+    return unexpected(ErrorCode::IoError, name + ": " + folder.string() + " is not a folder");
+  }
+  std::string leaf = path.filename().string();
+  leaf.insert(0, 1, '.');
+  leaf.append(".XXXXXX");
+  std::string tmp = (folder / leaf).string();
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) {
+    return unexpected(ErrorCode::IoError,
+                      name + ": cannot write in " + folder.string() + ": " + why());
+  }
+  ::close(fd);
+  out.write_ = tmp;
+  out.pending_ = true;
+  return out;
+}
+
+Expected<void> check_output(const std::filesystem::path& path,
+                            std::span<const std::filesystem::path> inputs) {
+  auto out = OutputFile::create(path, inputs);
+  if (!out) return unexpected(out.error());
+  return {};  // the temporary file goes with `out`
+}
+
+OutputFile::OutputFile(OutputFile&& other) noexcept
+    : path_(std::move(other.path_)),
+      write_(std::move(other.write_)),
+      regular_(other.regular_),
+      pending_(other.pending_) {
+  other.pending_ = false;
+}
+
+OutputFile& OutputFile::operator=(OutputFile&& other) noexcept {
+  if (this != &other) {
+    if (pending_) ::unlink(write_.c_str());
+    path_ = std::move(other.path_);
+    write_ = std::move(other.write_);
+    regular_ = other.regular_;
+    pending_ = other.pending_;
+    other.pending_ = false;
+  }
+  return *this;
+}
+
+OutputFile::~OutputFile() {
+  if (pending_) ::unlink(write_.c_str());
+}
+
+Expected<void> OutputFile::commit() {
+  if (!pending_) return {};
+  // the file mode a plain create would have given it (mkstemp makes it 0600)
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::chmod(write_.c_str(), 0666 & ~mask);
+  if (::rename(write_.c_str(), path_.c_str()) != 0) {
+    const std::string e = why();
+    return unexpected(ErrorCode::IoError, path_.string() + ": cannot write: " + e);
+  }
+  pending_ = false;
+  return {};
+}
+
+}  // namespace iad::io
