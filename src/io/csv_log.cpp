@@ -242,8 +242,11 @@ void LogWriter::row(std::span<const double> values) {
   char buf[32];
   for (std::size_t i = 0; i < names_.size(); ++i) {
     const double v = i < values.size() ? values[i] : std::nan("");
-    // the shortest text that reads back as the same double; nan and inf as such
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    // the shortest text that reads back as the same double; nan and inf as such. Small whole
+    // numbers (flags, modes, zeros: half the columns) take the integer path, the same text
+    const auto r = std::fabs(v) <= 9999.0 && v == std::trunc(v) && !std::signbit(v)
+                       ? std::to_chars(buf, buf + sizeof buf, static_cast<int>(v))
+                       : std::to_chars(buf, buf + sizeof buf, v);
     buffer_.append(buf, r.ptr);
     buffer_ += i + 1 < names_.size() ? ',' : '\n';
   }
