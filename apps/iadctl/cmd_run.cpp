@@ -1,10 +1,18 @@
 /// iadctl run --config FILE [--device sim] [--realtime] [--seconds S] [--seed N] --out LOG.csv
 /// The controller drives a device in the real-time loop at its period, with the safety
-/// monitor; telemetry goes to the log through the lock-free ring; prints timing statistics.
+/// functions; telemetry goes to the log through the lock-free ring; prints timing statistics.
+/// SIGINT or SIGTERM stops the device first (the enabling input released: SS2), then the loop:
+/// the report is printed and the log complete. Exit codes: 0 a run without a latched fault
+/// (a signal included), 1 a latched fault or a loop that missed most of its periods, 2 bad
+/// usage or input.
+#include <atomic>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
 #include "command.hpp"
+#include "iad/core/device.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/files.hpp"
@@ -14,6 +22,50 @@
 #include "iad/sim/simulated_device.hpp"
 
 namespace {
+
+// the signal handler's view of the run: a lock-free flag (async-signal-safe)
+std::atomic<bool> g_signalled{false};
+extern "C" void on_signal(int) {
+  g_signalled.store(true, std::memory_order_relaxed);
+}
+
+/// The device as the loop sees it: once a signal came, its enabling input is released, and the
+/// loop is asked to end once every axis has stopped (SOS, or STO) and has been measured at rest
+/// (|v̂| <= standstill_velocity) for 0.1 s, or after max_stop_s.
+class StopOnSignal final : public iad::Device<4> {
+ public:
+  StopOnSignal(iad::Device<4>& device, iad::rt::RtLoop<4>& loop, const iad::Vec<4>& standstill,
+               double max_stop_s)
+      : device_(device), loop_(loop), standstill_(standstill), max_stop_s_(max_stop_s) {}
+  iad::SensorFrame<4> read() noexcept override {
+    iad::SensorFrame<4> f = device_.read();
+    if (g_signalled.load(std::memory_order_relaxed)) {
+      f.enabling = false;
+      stopping_ += device_.period();
+    }
+    return f;
+  }
+  void write(const iad::CommandFrame<4>& command) noexcept override {
+    device_.write(command);
+    if (stopping_ <= 0.0) return;
+    const auto& s = command.safety;
+    bool at_rest = !s.ramping.any() && s.stopped();
+    for (int i = 0; i < 4; ++i)
+      at_rest = at_rest && std::fabs(command.velocity_measured[i]) <= standstill_[i];
+    rest_ = at_rest ? rest_ + device_.period() : 0.0;
+    if (rest_ >= 0.1 || stopping_ >= max_stop_s_) loop_.request_stop();
+  }
+  double period() const noexcept override { return device_.period(); }
+  bool signalled() const noexcept { return stopping_ > 0.0; }
+
+ private:
+  iad::Device<4>& device_;
+  iad::rt::RtLoop<4>& loop_;
+  iad::Vec<4> standstill_;
+  double max_stop_s_;
+  double stopping_{0.0};  // since the signal [s]
+  double rest_{0.0};      // at rest, stopped [s]
+};
 
 struct Options {
   std::string config{"configs/iad4.yaml"};
@@ -109,7 +161,16 @@ int run(const Options& o) {
     row[j] = r.faults_latched;
     writer.row(row);
   };
-  const auto report = loop->run(ctl, dev, hooks);
+  // a signal stops the device, then the loop (5 s at most for the stop)
+  StopOnSignal device_view(dev, *loop, config->controller.safety.standstill_velocity, 5.0);
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const auto report = loop->run(ctl, device_view, hooks);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (!report) {
     std::fprintf(stderr, "iadctl run: %s\n", report.error().message.c_str());
     return iadctl::kExitFailed;
@@ -119,9 +180,18 @@ int run(const Options& o) {
     return iadctl::kExitFailed;
   }
   std::fputs(iad::rt::format_report(*report).c_str(), stdout);
+  if (device_view.signalled())
+    std::printf("stopped on a signal: the device first, then the loop\n");
   std::printf("safety: %s%s%s\nlog: %s\n", iad::to_string(ctl.safety().mode),
               ctl.safety().any_latched() ? ", first fault " : "",
               ctl.safety().any_latched() ? iad::to_string(ctl.safety().first) : "", o.out.c_str());
+  // a latched fault, or a loop that missed most of its periods, is a failed run
+  const bool missed_most = report->periods_missed > report->periods_run;
+  if (ctl.safety().any_latched() || missed_most) {
+    std::fprintf(stderr, "iadctl run: %s\n",
+                 missed_most ? "the loop missed most of its periods" : "a fault latched");
+    return iadctl::kExitFailed;
+  }
   return iadctl::kExitOk;
 }
 

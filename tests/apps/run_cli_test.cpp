@@ -1,4 +1,11 @@
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
 
 #include "cli.hpp"
 #include "iad/core/safety_monitor.hpp"
@@ -8,7 +15,9 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
   const std::string out = cli::binary("run_cli.csv");
   const auto r =
       cli::run("run --config configs/iad4.yaml --device sim --seconds 0.3 --out '" + out + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // a loaded machine may latch an overrun: then the run says so and exits 1
+  const bool any_latched = r.output.find("a fault latched") != std::string::npos;
+  ASSERT_EQ(r.exit_code, any_latched ? 1 : 0) << r.output;
   for (const char* s : {"jitter", "p99", "overruns", "step", "telemetry"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
@@ -43,4 +52,50 @@ TEST(RunCli, BadArgumentsExitTwo) {
   EXPECT_EQ(cli::run("run --device robot --out /tmp/x.csv").exit_code, 2);
   EXPECT_EQ(cli::run("run").exit_code, 2);
   EXPECT_EQ(cli::run("run --config /nonexistent.yaml --out /tmp/x.csv").exit_code, 2);
+}
+
+// SIGINT and SIGTERM stop the device through its safe stop, then the loop: the report is printed,
+// the log is complete to its last row, and the exit code says whether a fault latched
+TEST(RunCli, ASignalStopsTheDeviceThenTheLoopAndLeavesACompleteLog) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    const std::string out = cli::binary("run_cli_signal.csv");
+    const std::string text = cli::binary("run_cli_signal.txt");
+    std::remove(out.c_str());
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (std::freopen(text.c_str(), "w", stdout) == nullptr) _exit(127);
+      dup2(fileno(stdout), fileno(stderr));
+      execl(cli::iadctl().c_str(), "iadctl", "run", "--config",
+            cli::source("configs/iad4.yaml").c_str(), "--seconds", "30", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    usleep(800 * 1000);
+    ASSERT_EQ(kill(pid, sig), 0);
+    int status = 0;
+    pid_t done = 0;
+    for (int i = 0; i < 200 && done == 0; ++i) {  // at most 10 s
+      done = waitpid(pid, &status, WNOHANG);
+      if (done == 0) usleep(50 * 1000);
+    }
+    if (done == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      FAIL() << "did not end within 10 s of signal " << sig;
+    }
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal " << sig;
+    std::ifstream in(text);
+    const std::string output{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const bool latched = output.find("a fault latched") != std::string::npos;
+    EXPECT_EQ(WEXITSTATUS(status), latched ? 1 : 0) << output;
+    EXPECT_NE(output.find("stopped on a signal"), std::string::npos) << output;
+    EXPECT_NE(output.find("jitter"), std::string::npos) << output;
+    const auto t = iad::io::read_log(out, {{"time", "x_velocity", "safety_mode"}});
+    ASSERT_TRUE(t) << t.error().message;  // every row complete, or the reader refuses it
+    EXPECT_LT(t->rows(), 15000u) << "stopped early";
+    // the device was stopped first: at rest and stopped in the last row
+    EXPECT_LE(std::fabs(t->column("x_velocity").back()), 0.005 + 1e-12);  // standstill_velocity
+    EXPECT_GE(t->column("safety_mode").back(), 2.0);
+  }
 }
