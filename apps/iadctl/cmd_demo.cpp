@@ -1,5 +1,6 @@
 /// iadctl demo --config FILE: the shaping chain's response to a sine force, as a table
 /// (the setting of paper Fig. 5, ALGORITHMS §12.1), with the jerk of each saturation shape.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -20,6 +21,16 @@ int run(const Options& o) {
   const auto config = iad::io::load_config(o.config);
   if (!config) {
     std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  if (!iadctl::flag_in_range("demo", "--amplitude", o.amplitude, 0.0, 1e4, "N", false) ||
+      !iadctl::flag_in_range("demo", "--frequency", o.frequency, 0.0, 100.0, "Hz") ||
+      !iadctl::flag_in_range("demo", "--seconds", o.seconds, 0.0, 600.0, "s")) {
+    return iadctl::kExitBadInput;
+  }
+  if (o.seconds / config->controller.period > 1e6) {
+    std::fprintf(stderr, "iadctl demo: --seconds %g: at most 1e6 periods of %g s\n", o.seconds,
+                 config->controller.period);
     return iadctl::kExitBadInput;
   }
   // Fig. 5: admittance and velocity saturation only; the jerk cap, the virtual limits and the
@@ -60,7 +71,9 @@ int run(const Options& o) {
               p.saturation.limit[0], p.saturation.delta[0], o.config.c_str());
   std::printf("%6s %8s | %9s %9s %9s %9s | %9s %9s\n", "t [s]", "f [N]", "v none", "v basic",
               "v cubic", "v quintic", "a basic", "a cubic");
-  const std::size_t every = static_cast<std::size_t>(0.1 / p.period + 0.5);
+  // a row every 0.1 s, or every period when the period is longer
+  const std::size_t every =
+      std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / p.period + 0.5));
   for (std::size_t k = 0; k < runs[0].time.size(); k += every) {
     std::printf("%6.2f %8.2f | %9.4f %9.4f %9.4f %9.4f | %9.4f %9.4f\n", runs[0].time[k],
                 runs[0].force[k], runs[0].velocity_desired[k], runs[1].velocity_desired[k],

@@ -32,6 +32,7 @@ struct Options {
   double validation{0.0};
   bool json{false};
   std::string out;
+  bool force_constant_given{false};
 };
 
 struct AxisResult {
@@ -161,6 +162,22 @@ int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
 }
 
 int run(Options o) {
+  if (o.force_constant_given) {
+    if (!iadctl::flag_in_range("identify", "--force-constant", o.force_constant, 0.0, 1e6, "N/A")) {
+      return iadctl::kExitBadInput;
+    }
+    if (!o.config.empty()) {
+      std::fprintf(stderr,
+                   "iadctl identify: give --force-constant K or --config FILE, not both (K for "
+                   "every axis, or each axis's drive.force_constant)\n");
+      return iadctl::kExitBadInput;
+    }
+  }
+  if (!iadctl::flag_in_range("identify", "--current-max", o.current_max, 0.0, 1e4, "A", false) ||
+      !iadctl::flag_in_range("identify", "--cutoff", o.cutoff_hz, 0.0, 1e4, "Hz") ||
+      !iadctl::flag_in_range("identify", "--command-lag", o.command_lag, 0.0, 1.0, "s", false)) {
+    return iadctl::kExitBadInput;
+  }
   if (!o.out.empty()) {
     const std::vector<std::filesystem::path> inputs{o.log, o.config};
     if (auto c = iad::io::check_output(o.out, inputs); !c) {
@@ -278,7 +295,11 @@ const iadctl::Register reg{
       sub.add_flag("--json", o->json, "print one JSON object keyed by axis name");
       sub.add_option("--out", o->out,
                      "write time, A_command_filtered and A_command_model (paper Fig. 2)");
-      return [o] { return run(*o); };
+      CLI::App* app = &sub;
+      return [o, app] {
+        o->force_constant_given = app->count("--force-constant") > 0;
+        return run(*o);
+      };
     }};
 
 }  // namespace

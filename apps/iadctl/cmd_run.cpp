@@ -85,6 +85,9 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl run: --out LOG.csv is required\n");
     return iadctl::kExitBadInput;
   }
+  if (!iadctl::flag_in_range("run", "--seconds", o.seconds, 0.0, 86400.0, "s")) {
+    return iadctl::kExitBadInput;
+  }
   const std::vector<std::filesystem::path> inputs{o.config};
   if (auto c = iad::io::check_output(o.out, inputs); !c) {
     std::fprintf(stderr, "iadctl run: --out %s\n", c.error().message.c_str());

@@ -29,7 +29,13 @@ struct Options {
   std::string out;
   bool list{false};
   bool quiet{false};
+  bool seconds_given{false};
+  bool payload_given{false};
 };
+
+/// The recording keeps every period in memory (about 1 KB each, with the log's copy): a run
+/// is bounded before anything is allocated.
+constexpr double kMaxPeriods = 4e6;
 
 std::filesystem::path config_beside(const std::filesystem::path& log) {
   std::filesystem::path p = log;
@@ -89,6 +95,14 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl simulate: --out LOG.csv is required\n");
     return iadctl::kExitBadInput;
   }
+  if (o.payload_given && !iadctl::flag_in_range("simulate", "--payload", o.payload, 0.0,
+                                                iad::sim::PlantParams::kPayloadMax, "kg", false)) {
+    return iadctl::kExitBadInput;
+  }
+  if (o.seconds_given &&
+      !iadctl::flag_in_range("simulate", "--seconds", o.seconds, 0.0, 1e6, "s")) {
+    return iadctl::kExitBadInput;
+  }
   // the outputs, before any work: none of them an input, each writable; the effective config
   // goes beside a regular log only (--out /dev/null writes no /dev/null.config.yaml)
   const std::vector<std::filesystem::path> inputs{o.config, o.force_log};
@@ -128,11 +142,21 @@ int run(const Options& o) {
     }
     config->controller.type = *r.controller;
   }
-  if (o.payload >= 0.0) {
+  if (o.payload_given) {
     r.payload = o.payload;
     config->simulation->device.plant.payload = o.payload;
   }
-  if (o.seconds > 0.0) r.seconds = o.seconds;
+  if (o.seconds_given) {
+    const double period = config->simulation->device.period;
+    if (o.seconds / period > kMaxPeriods) {
+      std::fprintf(stderr,
+                   "iadctl simulate: --seconds %g: at most %g s at the %g s period (the recording "
+                   "keeps every period in memory, about 1 KB each)\n",
+                   o.seconds, kMaxPeriods * period, period);
+      return iadctl::kExitBadInput;
+    }
+    r.seconds = o.seconds;
+  }
   r.seed = o.seed;
   r.subject = o.subject;
   for (const auto& spec : o.faults) {
@@ -222,7 +246,12 @@ const iadctl::Register reg{
       sub.add_option("--out", o->out, "the log to write (CSV)");
       sub.add_flag("--list", o->list, "list the scenarios and the fault kinds");
       sub.add_flag("--quiet", o->quiet, "no progress");
-      return [=] { return run(*o); };
+      CLI::App* app = &sub;
+      return [=] {
+        o->seconds_given = app->count("--seconds") > 0;
+        o->payload_given = app->count("--payload") > 0;
+        return run(*o);
+      };
     }};
 
 }  // namespace

@@ -27,6 +27,12 @@ struct CommandInfo {
 
 std::vector<CommandInfo>& registry();
 
+/// A numeric flag's range: lo < v <= hi (open_lo) or lo <= v <= hi; NaN and infinities are
+/// never in range. Prints "iadctl CMD: FLAG must be in (lo, hi] UNIT (got v)" and returns false
+/// otherwise.
+bool flag_in_range(const char* command, const char* flag, double v, double lo, double hi,
+                   const char* unit, bool open_lo = true);
+
 struct Register {
   Register(std::string name, std::string description, Setup setup) {
     registry().push_back({std::move(name), std::move(description), std::move(setup)});

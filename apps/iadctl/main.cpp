@@ -1,5 +1,6 @@
 /// iadctl: the command-line tool. Parses, calls one library function, maps errors to exit codes.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -9,6 +10,14 @@ namespace iadctl {
 std::vector<CommandInfo>& registry() {
   static std::vector<CommandInfo> commands;
   return commands;
+}
+
+bool flag_in_range(const char* command, const char* flag, double v, double lo, double hi,
+                   const char* unit, bool open_lo) {
+  if (std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi) return true;
+  std::fprintf(stderr, "iadctl %s: %s must be in %s%g, %g] %s (got %g)\n", command, flag,
+               open_lo ? "(" : "[", lo, hi, unit, v);
+  return false;
 }
 }  // namespace iadctl
 
@@ -33,6 +42,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    // an unknown command: say so, and name the commands
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string names;
+      for (const auto& c : commands)
+        names += (names.empty() ? "" : ", ") + c.name;
+      std::fprintf(stderr, "iadctl: unknown command '%s' (commands: %s; iadctl --help)\n", argv[1],
+                   names.c_str());
+      return iadctl::kExitBadInput;
+    }
     app.exit(e);
     return iadctl::kExitBadInput;
   }

@@ -184,3 +184,33 @@ TEST(Files, SpecialFilesAreRefusedAtOnceWithTheirKind) {
   }
   std::remove(fifo.c_str());
 }
+
+// every numeric flag has a range; NaN is an error; what sizes memory is bounded before any
+// allocation (issue 11 item 4); an unknown command is named
+TEST(Flags, OutOfRangeAndNanFlagsExitTwoNamingTheFlag) {
+  const std::string log = cli::binary("flags_log.csv");
+  ASSERT_EQ(cli::run("simulate --scenario sine --seconds 0.2 --out '" + log + "'").exit_code, 0);
+  const struct {
+    std::string args;
+    const char* says;
+  } cases[] = {
+      {"simulate --seconds -1 --out /dev/null", "--seconds must be in (0, 1e+06] s (got -1)"},
+      {"simulate --seconds 0 --out /dev/null", "--seconds must be in"},
+      {"simulate --seconds nan --out /dev/null", "(got nan)"},
+      {"simulate --payload -5 --out /dev/null", "--payload must be in [0, 113] kg"},
+      {"simulate --payload nan --out /dev/null", "--payload must be in"},
+      {"simulate --seconds 1e6 --out /dev/null", "at most 8000 s at the 0.002 s period"},
+      {"demo --seconds 1e9", "--seconds must be in (0, 600] s"},
+      {"demo --frequency nan", "--frequency must be in"},
+      {"run --seconds nan --out /dev/null", "--seconds must be in"},
+      {"identify '" + log + "' --axis x --force-constant nan", "--force-constant must be in"},
+      {"identify '" + log + "' --axis x --force-constant 50 --config configs/iad4.yaml",
+       "not both"},
+      {"bogus", "unknown command 'bogus' (commands: check-config"},
+  };
+  for (const auto& c : cases) {
+    const auto r = cli::run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
