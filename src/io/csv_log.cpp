@@ -1,23 +1,25 @@
 #include "iad/io/csv_log.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
-#include <cstring>
-
-#include "iad/io/files.hpp"
-
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <cstring>
 #include <sstream>
+#include <unordered_map>
+
+#include "iad/io/files.hpp"
 
 #include "iad/core/validation.hpp"
 
 namespace iad::io {
 
 namespace {
-constexpr std::size_t kFlushBytes = std::size_t{1} << 16;  // the writer's buffer
-}  // namespace
-namespace {
+constexpr std::size_t kFlushBytes = std::size_t{1} << 16;     // the writer's buffer
+constexpr std::size_t kReadChunk = std::size_t{1} << 20;      // the reader's first buffer
+constexpr std::size_t kMaxLineBytes = std::size_t{64} << 20;  // a header of 10^6 columns fits
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t'))
@@ -91,96 +93,260 @@ void LogTable::add_row(std::span<const double> values) {
   }
 }
 
-Expected<LogTable> parse_log(std::string_view text, std::string_view source,
-                             const ReadOptions& options) {
+struct LogReader::State {
+  std::string source;
+  ReadOptions options;
+  std::vector<std::string> names;
+  std::unordered_map<std::string_view, int> index;  // keys view into names
+  int fd{-1};
+  std::string buffer;  // [pos, end) not yet consumed
+  std::size_t pos{0};
+  std::size_t end{0};
+  bool eof{false};
+  std::size_t line_no{0};
+  std::size_t rows{0};
+  int time_col{-1};
+  double prev_time{std::nan("")};
   std::vector<std::string_view> cells;
-  std::size_t pos = 0;
-  std::size_t line_no = 0;
-  auto next_line = [&](std::string_view& line) {
-    if (pos >= text.size()) return false;
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    line = text.substr(pos, end - pos);
-    pos = end + 1;
-    ++line_no;
-    return true;
-  };
 
+  ~State() {
+    if (fd >= 0) ::close(fd);
+  }
+
+  /// The next line (without its newline), refilling the buffer from the file.
+  Expected<bool> next_line(std::string_view& line) {
+    for (;;) {
+      const char* b = buffer.data() + pos;
+      const void* nl = std::memchr(b, '\n', end - pos);
+      if (nl != nullptr) {
+        const auto n = static_cast<std::size_t>(static_cast<const char*>(nl) - b);
+        line = std::string_view(b, n);
+        pos += n + 1;
+        ++line_no;
+        return true;
+      }
+      if (eof) {
+        if (pos == end) return false;
+        line = std::string_view(b, end - pos);  // a last line without a newline
+        pos = end;
+        ++line_no;
+        return true;
+      }
+      // keep the partial line, make room, read more
+      if (pos > 0) {
+        std::memmove(buffer.data(), buffer.data() + pos, end - pos);
+        end -= pos;
+        pos = 0;
+      }
+      if (end == buffer.size()) {
+        if (buffer.size() >= kMaxLineBytes) {
+          return parse_error(
+              source, line_no + 1, 0,
+              "a line longer than " + std::to_string(kMaxLineBytes >> 20) + " MiB: not a log");
+        }
+        buffer.resize(buffer.size() * 2);
+      }
+      auto got = read_some(fd, buffer.data() + end, buffer.size() - end, source);
+      if (!got) return unexpected(got.error());
+      if (*got == 0) eof = true;
+      end += *got;
+    }
+  }
+};
+
+namespace {
+
+/// A cell as quoted in a message: at most 40 characters of it.
+std::string quote_cell(std::string_view cell) {
+  constexpr std::size_t kMax = 40;
+  std::string q(1, '\'');
+  q.append(cell.substr(0, kMax));
+  if (cell.size() <= kMax) return q += '\'';
+  q.append("...' (");
+  q.append(std::to_string(cell.size()));
+  q.append(" characters)");
+  return q;
+}
+
+Expected<LogReader> start(std::unique_ptr<LogReader::State> s) {
   std::string_view line;
   // header: the first non-empty line
   bool have_header = false;
-  while (next_line(line)) {
+  for (;;) {
+    auto got = s->next_line(line);
+    if (!got) return unexpected(got.error());
+    if (!*got) break;
     if (!trim(line).empty()) {
       have_header = true;
       break;
     }
   }
-  if (!have_header) return parse_error(source, 1, 0, "empty file: no header row");
-  split(line, cells);
-  std::vector<std::string> names;
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    if (cells[c].empty()) return parse_error(source, line_no, c + 1, "empty column name");
-    for (const auto& n : names) {
-      if (n == cells[c]) {
-        return parse_error(source, line_no, c + 1,
-                           "duplicate column '" + std::string(cells[c]) + "'");
-      }
-    }
-    names.emplace_back(cells[c]);
+  if (!have_header) return parse_error(s->source, 1, 0, "empty file: no header row");
+  split(line, s->cells);
+  s->names.reserve(s->cells.size());
+  for (std::size_t c = 0; c < s->cells.size(); ++c) {
+    if (s->cells[c].empty()) return parse_error(s->source, s->line_no, c + 1, "empty column name");
+    s->names.emplace_back(s->cells[c]);
   }
-  LogTable table(std::string(source), names);
-  if (auto r = table.require(options.required); !r) return unexpected(r.error());
+  s->index.reserve(s->names.size());
+  for (std::size_t c = 0; c < s->names.size(); ++c) {
+    if (!s->index.emplace(s->names[c], static_cast<int>(c)).second) {
+      return parse_error(s->source, s->line_no, c + 1,
+                         "duplicate column " + quote_cell(s->names[c]));
+    }
+  }
+  for (const auto& n : s->options.required) {
+    if (s->index.find(n) == s->index.end()) {
+      return unexpected(ErrorCode::ParseError, s->source + ": missing column '" + n +
+                                                   "' (the header has " +
+                                                   std::to_string(s->names.size()) + " columns)");
+    }
+  }
+  if (const auto t = s->index.find("time"); t != s->index.end()) s->time_col = t->second;
+  return LogReader::from_state(std::move(s));
+}
 
-  const int time_col = table.index("time");
-  std::vector<double> row(names.size());
-  double prev_time = std::nan("");
-  while (next_line(line)) {
-    if (trim(line).empty()) continue;
-    split(line, cells);
-    if (cells.size() != names.size()) {
-      return parse_error(source, line_no, 0,
-                         "expected " + std::to_string(names.size()) + " cells, found " +
-                             std::to_string(cells.size()));
+}  // namespace
+
+LogReader::LogReader(std::unique_ptr<State> s) : s_(std::move(s)) {}
+LogReader::LogReader(LogReader&&) noexcept = default;
+LogReader& LogReader::operator=(LogReader&&) noexcept = default;
+LogReader::~LogReader() = default;
+
+LogReader LogReader::from_state(std::unique_ptr<State> s) {
+  return LogReader(std::move(s));
+}
+
+Expected<LogReader> LogReader::open(const std::filesystem::path& path, const ReadOptions& options) {
+  auto file = open_bounded(path, kLogMaxBytes, "log");
+  if (!file) return unexpected(file.error());
+  auto s = std::make_unique<State>();
+  s->fd = file->fd;
+  s->source = path.string();
+  s->options = options;
+  s->buffer.resize(kReadChunk);
+  return start(std::move(s));
+}
+
+Expected<LogReader> LogReader::from_text(std::string text, std::string source,
+                                         const ReadOptions& options) {
+  auto s = std::make_unique<State>();
+  s->source = std::move(source);
+  s->options = options;
+  s->buffer = std::move(text);
+  s->end = s->buffer.size();
+  s->eof = true;
+  return start(std::move(s));
+}
+
+const std::string& LogReader::source() const {
+  return s_->source;
+}
+const std::vector<std::string>& LogReader::names() const {
+  return s_->names;
+}
+int LogReader::index(std::string_view name) const {
+  const auto i = s_->index.find(name);
+  return i == s_->index.end() ? -1 : i->second;
+}
+std::size_t LogReader::rows() const {
+  return s_->rows;
+}
+
+Expected<bool> LogReader::next(std::span<double> row) {
+  State& s = *s_;
+  const std::vector<std::string>& names = s.names;
+  std::string_view line;
+  for (;;) {
+    auto got = s.next_line(line);
+    if (!got) return unexpected(got.error());
+    if (!*got) {
+      if (s.rows == 0) return parse_error(s.source, s.line_no, 0, "no data rows");
+      return false;
     }
-    for (std::size_t c = 0; c < cells.size(); ++c) {
-      if (!parse_double(cells[c], row[c])) {
-        return parse_error(
-            source, line_no, c + 1,
-            "column '" + names[c] + "': not a number: '" + std::string(cells[c]) + "'");
-      }
-    }
-    if (time_col >= 0) {
-      const double t = row[static_cast<std::size_t>(time_col)];
-      if (!std::isfinite(t)) {
-        return parse_error(source, line_no, static_cast<std::size_t>(time_col) + 1,
-                           "column 'time': not finite");
-      }
-      if (std::isfinite(prev_time)) {
-        if (options.time_increasing && !(t > prev_time)) {
-          return parse_error(source, line_no, static_cast<std::size_t>(time_col) + 1,
-                             "column 'time': not increasing (" + format_number(t) + " after " +
-                                 format_number(prev_time) + ")");
-        }
-        if (options.period > 0.0 && std::fabs((t - prev_time) - options.period) >
-                                        options.period_tolerance * options.period) {
-          return parse_error(source, line_no, static_cast<std::size_t>(time_col) + 1,
-                             "column 'time': step " + format_number(t - prev_time) +
-                                 " s differs from the period " + format_number(options.period) +
-                                 " s");
-        }
-      }
-      prev_time = t;
-    }
-    table.add_row(row);
+    if (!trim(line).empty()) break;
   }
-  if (table.rows() == 0) return parse_error(source, line_no, 0, "no data rows");
+  split(line, s.cells);
+  if (s.cells.size() != names.size()) {
+    return parse_error(s.source, s.line_no, 0,
+                       "expected " + std::to_string(names.size()) + " cells, found " +
+                           std::to_string(s.cells.size()));
+  }
+  for (std::size_t c = 0; c < s.cells.size(); ++c) {
+    if (!parse_double(s.cells[c], row[c])) {
+      return parse_error(s.source, s.line_no, c + 1,
+                         "column '" + names[c] + "': not a number: " + quote_cell(s.cells[c]));
+    }
+  }
+  if (s.time_col >= 0) {
+    const double t = row[static_cast<std::size_t>(s.time_col)];
+    const auto col = static_cast<std::size_t>(s.time_col) + 1;
+    if (!std::isfinite(t))
+      return parse_error(s.source, s.line_no, col, "column 'time': not finite");
+    if (std::isfinite(s.prev_time)) {
+      if (s.options.time_increasing && !(t > s.prev_time)) {
+        return parse_error(s.source, s.line_no, col,
+                           "column 'time': not increasing (" + format_number(t) + " after " +
+                               format_number(s.prev_time) + ")");
+      }
+      const double period = s.options.period;
+      if (period > 0.0 &&
+          std::fabs((t - s.prev_time) - period) > s.options.period_tolerance * period) {
+        return parse_error(s.source, s.line_no, col,
+                           "column 'time': step " + format_number(t - s.prev_time) +
+                               " s differs from the period " + format_number(period) + " s");
+      }
+    }
+    s.prev_time = t;
+  }
+  ++s.rows;
+  return true;
+}
+
+namespace {
+
+Expected<LogTable> read_all(LogReader& reader, const ReadOptions& options) {
+  // the columns kept: all, or `keep` plus `required`, in the file's order
+  std::vector<int> kept;
+  for (std::size_t c = 0; c < reader.names().size(); ++c) {
+    const std::string& n = reader.names()[c];
+    const auto in = [&n](const std::vector<std::string>& v) {
+      return std::find(v.begin(), v.end(), n) != v.end();
+    };
+    if (options.keep.empty() || in(options.keep) || in(options.required)) {
+      kept.push_back(static_cast<int>(c));
+    }
+  }
+  std::vector<std::string> names;
+  for (const int c : kept)
+    names.push_back(reader.names()[static_cast<std::size_t>(c)]);
+  LogTable table(reader.source(), names);
+  std::vector<double> row(reader.names().size());
+  std::vector<double> keep_row(kept.size());
+  for (;;) {
+    auto more = reader.next(row);
+    if (!more) return unexpected(more.error());
+    if (!*more) break;
+    for (std::size_t j = 0; j < kept.size(); ++j)
+      keep_row[j] = row[static_cast<std::size_t>(kept[j])];
+    table.add_row(keep_row);
+  }
   return table;
 }
 
+}  // namespace
+
+Expected<LogTable> parse_log(std::string_view text, std::string_view source,
+                             const ReadOptions& options) {
+  auto reader = LogReader::from_text(std::string(text), std::string(source), options);
+  if (!reader) return unexpected(reader.error());
+  return read_all(*reader, options);
+}
+
 Expected<LogTable> read_log(const std::filesystem::path& path, const ReadOptions& options) {
-  auto text = read_bounded(path, kLogMaxBytes, "log");
-  if (!text) return unexpected(text.error());
-  return parse_log(*text, path.string(), options);
+  auto reader = LogReader::open(path, options);
+  if (!reader) return unexpected(reader.error());
+  return read_all(*reader, options);
 }
 
 Expected<LogWriter> LogWriter::open(const std::filesystem::path& path,

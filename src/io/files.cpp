@@ -35,7 +35,7 @@ std::string bytes(std::uintmax_t n) {
 
 }  // namespace
 
-Expected<std::string> read_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
+Expected<BoundedFile> open_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
                                    std::string_view what) {
   const std::string name = path.string();
   // opened without blocking, so that a FIFO without a writer does not hang the open
@@ -59,6 +59,26 @@ Expected<std::string> read_bounded(const std::filesystem::path& path, std::uintm
                                                  " bytes: larger than the " + bytes(max_bytes) +
                                                  " a " + std::string(what) + " may have");
   }
+  return BoundedFile{fd, size};
+}
+
+Expected<std::size_t> read_some(int fd, char* data, std::size_t n, const std::string& name) {
+  for (;;) {
+    const ssize_t got = ::read(fd, data, n);
+    if (got >= 0) return static_cast<std::size_t>(got);
+    if (errno != EINTR && errno != EAGAIN) {
+      return unexpected(ErrorCode::IoError, name + ": read error: " + why());
+    }
+  }
+}
+
+Expected<std::string> read_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::string_view what) {
+  const std::string name = path.string();
+  auto file = open_bounded(path, max_bytes, what);
+  if (!file) return unexpected(file.error());
+  const int fd = file->fd;
+  const std::uintmax_t size = file->size;
   std::string text;
   text.resize(static_cast<std::size_t>(size));
   std::size_t got = 0;

@@ -1,12 +1,14 @@
 #pragma once
-/// CSV logs in the format of ARCHITECTURE.md: one header row, then one row per control period;
-/// column `time` (s) and per axis `A_force`, `A_position`, `A_velocity`, `A_velocity_desired`,
-/// `A_acceleration_desired`, `A_command`. Readers take columns by name, in any order.
+/// CSV logs in the format of docs/log_format.md: one header row, then one row per control
+/// period; the columns of the log schema (iad/core/log_schema.hpp), by name, in any order.
+/// Readers take columns by name and read as a stream: a log of a whole shift costs the memory
+/// of the columns kept, not of the file.
 ///
 /// Not RT code. Errors name the file, the line and the column.
 
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,6 +55,41 @@ struct ReadOptions {
   double period_tolerance{0.05};
   /// Rows must have strictly increasing `time` (when the column exists).
   bool time_increasing{true};
+  /// read_log only: when not empty, the table keeps these columns (and the required ones) and
+  /// drops the others after checking them.
+  std::vector<std::string> keep{};
+};
+
+/// A log read row by row: the header at open(), then next() until it returns false. Every
+/// check of read_log is made as the rows come (a malformed row is an error when it is reached).
+class LogReader {
+ public:
+  static Expected<LogReader> open(const std::filesystem::path& path,
+                                  const ReadOptions& options = {});
+  /// Over text in memory; `source` names it in messages.
+  static Expected<LogReader> from_text(std::string text, std::string source,
+                                       const ReadOptions& options = {});
+  LogReader(LogReader&&) noexcept;
+  LogReader& operator=(LogReader&&) noexcept;
+  ~LogReader();
+
+  const std::string& source() const;
+  const std::vector<std::string>& names() const;
+  /// Column index, or -1 when absent.
+  int index(std::string_view name) const;
+  bool has(std::string_view name) const { return index(name) >= 0; }
+  /// The next row into `row` (names().size() values): true, or false after the last row. An
+  /// error for a malformed row, and for a log without any row.
+  Expected<bool> next(std::span<double> row);
+  /// Rows returned so far.
+  std::size_t rows() const;
+
+  struct State;
+  static LogReader from_state(std::unique_ptr<State> s);
+
+ private:
+  explicit LogReader(std::unique_ptr<State> s);
+  std::unique_ptr<State> s_;
 };
 
 /// Reads a CSV log. Rejects: an unreadable file, an empty file, a duplicate or empty column

@@ -25,8 +25,21 @@ namespace iad::io {
 
 /// A config is a few kB: anything above 1 MiB is not one.
 inline constexpr std::uintmax_t kConfigMaxBytes = std::uintmax_t{1} << 20;
-/// A log: 4 GiB, an 8-hour shift of the 4-axis device's replay columns and more.
-inline constexpr std::uintmax_t kLogMaxBytes = std::uintmax_t{4} << 30;
+/// A log: 16 GiB. An 8-hour shift of the 4-axis device at 2 ms is 14.4 million rows: about
+/// 2.4 GB for `run`'s columns, 9.3 GB for `simulate`'s (docs/log_format.md). Logs are read as a
+/// stream, so the size costs time, not memory (except for the columns a reader keeps).
+inline constexpr std::uintmax_t kLogMaxBytes = std::uintmax_t{16} << 30;
+
+/// An open regular file checked against a size limit; the caller closes fd.
+struct BoundedFile {
+  int fd{-1};
+  std::uintmax_t size{0};
+};
+/// Opens a regular file of at most max_bytes for reading, with read_bounded's checks and messages.
+Expected<BoundedFile> open_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::string_view what);
+/// read(2) of at most n bytes, retried on EINTR; 0 at the end of the file.
+Expected<std::size_t> read_some(int fd, char* data, std::size_t n, const std::string& name);
 
 /// The whole of a regular file of at most max_bytes; `what` names it in messages ("config").
 Expected<std::string> read_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
