@@ -4,6 +4,7 @@
 
 #include "command.hpp"
 #include "iad/io/config.hpp"
+#include "iad/io/log_format.hpp"
 
 namespace {
 
@@ -16,9 +17,13 @@ std::string axes(const iad::Vec<4>& v) {
   return s + "]";
 }
 
-int run(const std::string& file, bool reference) {
+int run(const std::string& file, bool reference, bool log_reference) {
   if (reference) {
     std::fputs(iad::io::config_reference_markdown().c_str(), stdout);
+    return iadctl::kExitOk;
+  }
+  if (log_reference) {
+    std::fputs(iad::io::log_reference().c_str(), stdout);
     return iadctl::kExitOk;
   }
   if (file.empty()) {
@@ -75,9 +80,12 @@ const iadctl::Register reg{
       auto file = std::make_shared<std::string>();
       auto reference = std::make_shared<bool>(false);
       sub.add_option("FILE", *file, "the YAML config");
+      auto log_reference = std::make_shared<bool>(false);
       sub.add_flag("--reference", *reference,
                    "print the reference of every key (docs/config_reference.md)");
-      return [=] { return run(*file, *reference); };
+      sub.add_flag("--log-reference", *log_reference,
+                   "print the reference of every log column (docs/log_format.md)");
+      return [=] { return run(*file, *reference, *log_reference); };
     }};
 
 }  // namespace

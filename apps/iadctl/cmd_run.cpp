@@ -1,10 +1,12 @@
-/// iadctl run --config FILE [--device sim] [--realtime] [--seconds S] [--seed N] --out LOG.csv
+/// iadctl run --config FILE [--device sim] [--realtime] [--seconds S] [--seed N] [--rotate S]
+///            --out LOG.csv
 /// The controller drives a device in the real-time loop at its period, with the safety
 /// functions; telemetry goes to the log through the lock-free ring; prints timing statistics.
 /// SIGINT or SIGTERM stops the device first (the enabling input released: SS2), then the loop:
 /// the report is printed and the log complete. Exit codes: 0 a run without a latched fault
 /// (a signal included), 1 a latched fault or a loop that missed most of its periods, 2 bad
-/// usage or input.
+/// usage or input. The log has the log schema's sensor and controller columns; beside it go the
+/// effective config and LOG.meta.json; --rotate S starts a new part every S seconds of the run.
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -16,6 +18,8 @@
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/files.hpp"
+#include "iad/io/json.hpp"
+#include "iad/io/log_format.hpp"
 #include "iad/rt/rt_loop.hpp"
 #include "iad/rt/run_report.hpp"
 #include "iad/sim/operators.hpp"
@@ -73,7 +77,91 @@ struct Options {
   bool realtime{false};
   double seconds{5.0};
   std::uint64_t seed{1};
+  double rotate{0.0};
+  bool rotate_given{false};
   std::string out;
+};
+
+/// Part k of a rotated log: LOG.csv, LOG.1.csv, LOG.2.csv, ...
+std::filesystem::path part_path(const std::filesystem::path& log, int part) {
+  if (part == 0) return log;
+  std::filesystem::path p = log;
+  p.replace_filename(log.stem().string() + "." + std::to_string(part) + log.extension().string());
+  return p;
+}
+
+/// The log of a run, in parts when rotated: each part is a complete log (its header, its rows,
+/// its record beside it), put in place when the next one starts. Used by the writer thread only.
+class RunLog {
+ public:
+  RunLog(std::filesystem::path path, std::vector<std::filesystem::path> inputs,
+         iad::io::LogMeta meta, double rotate, bool beside)
+      : path_(std::move(path)),
+        inputs_(std::move(inputs)),
+        meta_(std::move(meta)),
+        rotate_(rotate),
+        beside_(beside) {}
+
+  iad::Expected<void> open_part(double first_time) {
+    const auto p = part_path(path_, part_);
+    if (part_ > 0) {
+      if (auto c = iad::io::check_output(p, inputs_); !c) return iad::unexpected(c.error());
+    }
+    auto w = iad::io::LogWriter::open(p, meta_.columns);
+    if (!w) return iad::unexpected(w.error());
+    writer_.emplace(std::move(*w));
+    first_time_ = first_time;
+    return {};
+  }
+
+  /// One row (the time is the row's first value); a new part first when it is due.
+  void row(std::span<const double> values) {
+    if (!error_.empty()) return;
+    const double t = values[0];
+    if (!writer_) {
+      if (auto o = open_part(t); !o) return fail(o.error());
+    } else if (rotate_ > 0.0 && t - first_time_ >= rotate_ - 1e-9) {
+      if (auto c = close_part(); !c) return fail(c.error());
+      ++part_;
+      if (auto o = open_part(t); !o) return fail(o.error());
+    }
+    writer_->row(values);
+  }
+
+  iad::Expected<void> close() {
+    if (!error_.empty()) return iad::unexpected(iad::ErrorCode::IoError, error_);
+    if (!writer_) {  // no row came: the file that was there stays
+      return iad::unexpected(iad::ErrorCode::IoError,
+                             path_.string() + ": no period ran: no log written");
+    }
+    return close_part();
+  }
+  int parts() const { return part_ + 1; }
+
+ private:
+  iad::Expected<void> close_part() {
+    const auto p = part_path(path_, part_);
+    const std::uint64_t rows = writer_->rows();
+    if (auto c = writer_->close(); !c) return iad::unexpected(c.error());
+    writer_.reset();
+    if (!beside_) return {};
+    iad::io::LogMeta m = meta_;
+    m.rows = rows;
+    m.extra.emplace_back("part", std::to_string(part_));
+    m.extra.emplace_back("first_time", iad::io::json_number(first_time_));
+    return iad::io::write_log_meta(p, m);
+  }
+  void fail(const iad::Error& e) { error_ = e.message; }
+
+  std::filesystem::path path_;
+  std::vector<std::filesystem::path> inputs_;
+  iad::io::LogMeta meta_;
+  double rotate_;
+  bool beside_;
+  std::optional<iad::io::LogWriter> writer_;
+  int part_{0};
+  double first_time_{0.0};
+  std::string error_;
 };
 
 int run(const Options& o) {
@@ -88,10 +176,24 @@ int run(const Options& o) {
   if (!iadctl::flag_in_range("run", "--seconds", o.seconds, 0.0, 86400.0, "s")) {
     return iadctl::kExitBadInput;
   }
+  if (o.rotate_given &&
+      !iadctl::flag_in_range("run", "--rotate", o.rotate, 1.0, 86400.0, "s", false)) {
+    return iadctl::kExitBadInput;
+  }
   const std::vector<std::filesystem::path> inputs{o.config};
   if (auto c = iad::io::check_output(o.out, inputs); !c) {
     std::fprintf(stderr, "iadctl run: --out %s\n", c.error().message.c_str());
     return iadctl::kExitBadInput;
+  }
+  // the effective config and the log's record go beside a regular log only
+  const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
+  if (beside) {
+    for (const auto& p : {iad::io::config_beside(o.out), iad::io::meta_beside(o.out)}) {
+      if (auto c = iad::io::check_output(p, inputs); !c) {
+        std::fprintf(stderr, "iadctl run: beside the log: %s\n", c.error().message.c_str());
+        return iadctl::kExitBadInput;
+      }
+    }
   }
   const auto config = iad::io::load_config(o.config);
   if (!config) {
@@ -101,6 +203,11 @@ int run(const Options& o) {
   if (!config->simulation) {
     std::fprintf(stderr, "iadctl run: %s has no 'simulation' section for --device sim\n",
                  o.config.c_str());
+    return iadctl::kExitBadInput;
+  }
+  if (o.seconds < config->controller.period) {
+    std::fprintf(stderr, "iadctl run: --seconds %g: shorter than one period (%g s)\n", o.seconds,
+                 config->controller.period);
     return iadctl::kExitBadInput;
   }
   auto controller = iad::Controller<4>::create(config->controller);
@@ -118,34 +225,28 @@ int run(const Options& o) {
       return iadctl::kExitBadInput;
     }
   }
-  std::vector<std::string> names{"time"};
-  for (const auto a : iad::kIadAxisNames) {
-    for (const char* f :
-         {"force", "position", "velocity", "velocity_desired", "acceleration_desired", "command"}) {
-      names.push_back(iad::io::axis_column(a, f));
-    }
-  }
-  for (const auto a : iad::kIadAxisNames)
-    names.push_back(iad::io::axis_column(a, "brake_command"));
-  names.push_back("status");
-  names.push_back("safety_mode");
-  names.push_back("faults_active");  // bit i: iad::Fault i (docs/safety.md)
-  names.push_back("faults_latched");
-  auto log = iad::io::LogWriter::open(o.out, names);
-  if (!log) {
-    std::fprintf(stderr, "iadctl run: %s\n", log.error().message.c_str());
-    return iadctl::kExitFailed;
-  }
+  iad::io::LogMeta meta;
+  meta.command = "run";
+  meta.config_yaml = iad::io::to_yaml(*config);
+  meta.config = beside ? iad::io::config_beside(o.out) : std::filesystem::path();
+  meta.period = config->controller.period;
+  meta.columns = iad::log_schema::log_columns(
+      {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
+  meta.extra = {{"device", iad::io::json_quote(o.device)},
+                {"seed", std::to_string(o.seed)},
+                {"realtime", o.realtime ? "true" : "false"}};
+  RunLog log(o.out, inputs, meta, o.rotate_given ? o.rotate : 0.0, beside);
+  const std::vector<std::string>& names = meta.columns;
 
   iad::sim::SimulatedDevice& dev = *device;
   iad::sim::SineForce& oper = *op;
   iad::Controller<4>& ctl = *controller;
-  iad::io::LogWriter& writer = *log;
   std::vector<double> row(names.size());
   iad::rt::LoopHooks<4> hooks;
   hooks.advance = [&dev, &oper] { dev.advance(oper.force(dev.state())); };
   hooks.on_overrun = [&ctl](int missed) { ctl.notify_overrun(missed); };
-  hooks.consumer = [&writer, &row](const iad::rt::TelemetryRecord<4>& r) {  // writer thread
+  // the row in the schema's order (log_schema.hpp): time, per axis, the global columns
+  hooks.consumer = [&log, &row](const iad::rt::TelemetryRecord<4>& r) {  // writer thread
     std::size_t j = 0;
     row[j++] = r.time;
     for (std::size_t i = 0; i < 4; ++i) {
@@ -154,15 +255,16 @@ int run(const Options& o) {
       row[j++] = r.velocity_measured[i];
       row[j++] = r.velocity_desired[i];
       row[j++] = r.acceleration_desired[i];
+      row[j++] = r.position_reference[i];
       row[j++] = r.current[i];
-    }
-    for (int i = 0; i < 4; ++i)
       row[j++] = (r.brake >> i) & 1u;
+      row[j++] = static_cast<double>(r.stop[i]);
+    }
     row[j++] = static_cast<double>(static_cast<int>(r.status));
     row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
     row[j++] = r.faults_active;
     row[j] = r.faults_latched;
-    writer.row(row);
+    log.row(row);
   };
   // a signal stops the device, then the loop (5 s at most for the stop)
   StopOnSignal device_view(dev, *loop, config->controller.safety.standstill_velocity, 5.0);
@@ -178,9 +280,15 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl run: %s\n", report.error().message.c_str());
     return iadctl::kExitFailed;
   }
-  if (auto c = writer.close(); !c) {
+  if (auto c = log.close(); !c) {
     std::fprintf(stderr, "iadctl run: %s\n", c.error().message.c_str());
     return iadctl::kExitFailed;
+  }
+  if (beside) {
+    if (auto w = iad::io::write_text(meta.config, meta.config_yaml); !w) {
+      std::fprintf(stderr, "iadctl run: %s\n", w.error().message.c_str());
+      return iadctl::kExitFailed;
+    }
   }
   std::fputs(iad::rt::format_report(*report).c_str(), stdout);
   if (device_view.signalled())
@@ -188,6 +296,10 @@ int run(const Options& o) {
   std::printf("safety: %s%s%s\nlog: %s\n", iad::to_string(ctl.safety().mode),
               ctl.safety().any_latched() ? ", first fault " : "",
               ctl.safety().any_latched() ? iad::to_string(ctl.safety().first) : "", o.out.c_str());
+  if (log.parts() > 1) {
+    std::printf("log parts: %d (%s to %s)\n", log.parts(), o.out.c_str(),
+                part_path(o.out, log.parts() - 1).c_str());
+  }
   // a latched fault, or a loop that missed most of its periods, is a failed run
   const bool missed_most = report->periods_missed > report->periods_run;
   if (ctl.safety().any_latched() || missed_most) {
@@ -208,8 +320,14 @@ const iadctl::Register reg{
                    "ask for SCHED_FIFO and mlockall (says if not granted)");
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();
       sub.add_option("--seed", o->seed, "seed of the simulated sensors")->capture_default_str();
+      sub.add_option("--rotate", o->rotate,
+                     "start a new log part every S seconds: LOG.csv, LOG.1.csv, ... (1 to 86400)");
       sub.add_option("--out", o->out, "the log to write (CSV)");
-      return [=] { return run(*o); };
+      CLI::App* app = &sub;
+      return [=] {
+        o->rotate_given = app->count("--rotate") > 0;
+        return run(*o);
+      };
     }};
 
 }  // namespace

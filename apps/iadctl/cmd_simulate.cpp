@@ -1,8 +1,9 @@
 /// iadctl simulate --config FILE [--scenario NAME] [--controller pid|ct|openloop] [--payload KG]
 ///                 [--seconds S] [--seed N] [--subject K] [--force-log CSV] --out LOG.csv
 ///                 [--fault KIND@S[:D][/AXIS][=VALUE]]...
-/// One closed-loop run of the simulated IAD with an operator model; writes the log and the
-/// effective configuration beside it (LOG.config.yaml).
+/// One closed-loop run of the simulated IAD with an operator model; streams the log (the log
+/// schema's sensor, controller and plant columns) and writes beside it the effective
+/// configuration (LOG.config.yaml) and what produced the log (LOG.meta.json).
 #include <unistd.h>
 
 #include <cstdio>
@@ -12,6 +13,8 @@
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/files.hpp"
+#include "iad/io/json.hpp"
+#include "iad/io/log_format.hpp"
 #include "iad/sim/scenario.hpp"
 
 namespace {
@@ -33,21 +36,23 @@ struct Options {
   bool payload_given{false};
 };
 
-/// The recording keeps every period in memory (about 1 KB each, with the log's copy): a run
-/// is bounded before anything is allocated.
-constexpr double kMaxPeriods = 4e6;
+/// The log streams (constant memory); a run is bounded in periods by a day at 2 ms, so that its
+/// log stays within what the readers take (iad::io::kLogMaxBytes).
+constexpr double kMaxPeriods = 86400.0 / 0.002;
+constexpr double kMaxSeconds = 86400.0;
+/// A force log drives the plant from memory (32 bytes a period): 8 hours at most.
+constexpr double kMaxForceLogSeconds = 8.0 * 3600.0;
 
-std::filesystem::path config_beside(const std::filesystem::path& log) {
-  std::filesystem::path p = log;
-  p.replace_extension(".config.yaml");
-  return p;
-}
+using iad::io::config_beside;
+using iad::io::meta_beside;
 
 /// Reads the operator force of a `replay` run: columns time and A_force (absent axes: zero).
 iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, double period) {
   iad::io::ReadOptions ro;
   ro.required = {"time"};
   ro.period = period;
+  for (const auto a : iad::kIadAxisNames)
+    ro.keep.push_back(iad::io::axis_column(a, "force"));
   auto t = iad::io::read_log(path, ro);
   if (!t) return iad::unexpected(t.error());
   bool any = false;
@@ -57,13 +62,12 @@ iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, 
     return iad::unexpected(iad::ErrorCode::ParseError,
                            path + ": no force column (x_force, y_force, z_force or theta_force)");
   }
-  // the recording of a replay holds about 100 doubles per period: bound it (10 minutes)
   const double seconds = static_cast<double>(t->rows()) * period;
-  if (seconds > 600.0) {
+  if (seconds > kMaxForceLogSeconds) {
     return iad::unexpected(iad::ErrorCode::ParseError,
                            path + ": " + std::to_string(t->rows()) + " rows (" +
                                std::to_string(static_cast<long long>(seconds)) +
-                               " s): longer than the 600 s a replay may last");
+                               " s): longer than the 8 hours a force log may drive");
   }
   std::vector<iad::Vec<4>> force(t->rows(), iad::Vec<4>::Zero());
   for (int i = 0; i < 4; ++i) {
@@ -100,7 +104,7 @@ int run(const Options& o) {
     return iadctl::kExitBadInput;
   }
   if (o.seconds_given &&
-      !iadctl::flag_in_range("simulate", "--seconds", o.seconds, 0.0, 1e6, "s")) {
+      !iadctl::flag_in_range("simulate", "--seconds", o.seconds, 0.0, kMaxSeconds, "s")) {
     return iadctl::kExitBadInput;
   }
   // the outputs, before any work: none of them an input, each writable; the effective config
@@ -114,6 +118,10 @@ int run(const Options& o) {
   if (beside) {
     if (auto c = iad::io::check_output(config_beside(o.out), inputs); !c) {
       std::fprintf(stderr, "iadctl simulate: the effective config %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    if (auto c = iad::io::check_output(meta_beside(o.out), inputs); !c) {
+      std::fprintf(stderr, "iadctl simulate: the log's record %s\n", c.error().message.c_str());
       return iadctl::kExitBadInput;
     }
   }
@@ -150,9 +158,8 @@ int run(const Options& o) {
     const double period = config->simulation->device.period;
     if (o.seconds / period > kMaxPeriods) {
       std::fprintf(stderr,
-                   "iadctl simulate: --seconds %g: at most %g s at the %g s period (the recording "
-                   "keeps every period in memory, about 1 KB each)\n",
-                   o.seconds, kMaxPeriods * period, period);
+                   "iadctl simulate: --seconds %g: at most %.0f periods, %g s at the %g s period\n",
+                   o.seconds, kMaxPeriods, kMaxPeriods * period, period);
       return iadctl::kExitBadInput;
     }
     r.seconds = o.seconds;
@@ -185,6 +192,17 @@ int run(const Options& o) {
       std::fflush(stderr);
     };
   }
+  // the log streams as the run goes; it replaces the target only once complete
+  auto log = iad::io::LogWriter::open(
+      o.out, iad::log_schema::log_columns({iad::log_schema::Source::Sensor,
+                                           iad::log_schema::Source::Controller,
+                                           iad::log_schema::Source::Plant}));
+  if (!log) {
+    std::fprintf(stderr, "iadctl simulate: %s\n", log.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  iad::io::LogWriter& writer = *log;
+  r.row_sink = [&writer](std::span<const double> row) { writer.row(row); };
   const auto rec = iad::sim::run_scenario(*config->simulation, config->controller, r);
   if (tty) std::fprintf(stderr, "\r%24s\r", "");
   if (!rec) {
@@ -192,28 +210,43 @@ int run(const Options& o) {
     return rec.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
                                                                : iadctl::kExitFailed;
   }
-  iad::io::LogTable table(o.out, rec->names);
-  std::vector<double> row(rec->names.size());
-  for (std::size_t k = 0; k < rec->rows(); ++k) {
-    for (std::size_t c = 0; c < row.size(); ++c)
-      row[c] = rec->columns[c][k];
-    table.add_row(row);
-  }
-  if (auto w = iad::io::write_log(o.out, table); !w) {
+  if (auto w = writer.close(); !w) {
     std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
     return iadctl::kExitFailed;
   }
+  const std::uint64_t rows = writer.rows();
   const auto cfg_path = beside ? config_beside(o.out) : std::filesystem::path("(none)");
   if (beside) {
-    if (auto w = iad::io::write_config(cfg_path, *config); !w) {
+    iad::io::LogMeta meta;
+    meta.command = "simulate";
+    meta.config_yaml = iad::io::to_yaml(*config);
+    meta.config = cfg_path;
+    meta.period = rec->period;
+    meta.rows = rows;
+    meta.columns = writer.names();
+    std::string faults = "[";
+    for (const auto& f : o.faults)
+      faults += (faults.size() > 1 ? ", " : "") + iad::io::json_quote(f);
+    meta.extra = {{"scenario", iad::io::json_quote(rec->scenario)},
+                  {"controller", iad::io::json_quote(rec->controller)},
+                  {"seed", std::to_string(rec->seed)},
+                  {"subject", std::to_string(rec->subject)},
+                  {"payload", iad::io::json_number(rec->payload)},
+                  {"faults", faults + "]"}};
+    if (auto w = iad::io::write_text(cfg_path, meta.config_yaml); !w) {
+      std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
+      return iadctl::kExitFailed;
+    }
+    if (auto w = iad::io::write_log_meta(o.out, meta); !w) {
       std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
       return iadctl::kExitFailed;
     }
   }
   std::printf("%s: %zu periods (%.3f s) of '%s' with %s, payload %g kg, seed %llu -> %s, %s\n",
-              o.config.c_str(), rec->rows(), static_cast<double>(rec->rows()) * rec->period,
-              rec->scenario.c_str(), rec->controller.c_str(), rec->payload,
-              static_cast<unsigned long long>(rec->seed), o.out.c_str(), cfg_path.c_str());
+              o.config.c_str(), static_cast<std::size_t>(rows),
+              static_cast<double>(rows) * rec->period, rec->scenario.c_str(),
+              rec->controller.c_str(), rec->payload, static_cast<unsigned long long>(rec->seed),
+              o.out.c_str(), cfg_path.c_str());
   if (rec->controller != "excitation") {
     const std::vector<std::string_view> names(iad::kIadAxisNames.begin(), iad::kIadAxisNames.end());
     std::fputs(rec->safety.summary(names).c_str(), stdout);

@@ -3,9 +3,11 @@ add_library(iad_io
   csv_log.cpp
   files.cpp
   json.cpp
+  log_format.cpp
   replay.cpp
 )
 add_library(iad::io ALIAS iad_io)
+set_source_files_properties(log_format.cpp PROPERTIES COMPILE_DEFINITIONS IADCTL_VERSION="${PROJECT_VERSION}")
 if(NOT TARGET iad_sim)
   message(FATAL_ERROR "the io part needs the sim part (IAD_PARTS): configs describe the simulated device")
 endif()

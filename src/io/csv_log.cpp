@@ -376,6 +376,7 @@ LogWriter::LogWriter(LogWriter&& other) noexcept
       file_(other.file_),
       names_(std::move(other.names_)),
       buffer_(std::move(other.buffer_)),
+      rows_(other.rows_),
       failed_(other.failed_) {
   other.file_ = nullptr;
 }
@@ -387,6 +388,7 @@ LogWriter& LogWriter::operator=(LogWriter&& other) noexcept {
     file_ = other.file_;
     names_ = std::move(other.names_);
     buffer_ = std::move(other.buffer_);
+    rows_ = other.rows_;
     failed_ = other.failed_;
     other.file_ = nullptr;
   }
@@ -416,6 +418,7 @@ void LogWriter::row(std::span<const double> values) {
     buffer_.append(buf, r.ptr);
     buffer_ += i + 1 < names_.size() ? ',' : '\n';
   }
+  ++rows_;
   if (buffer_.size() >= kFlushBytes) flush();
 }
 

@@ -1,5 +1,7 @@
 #include "iad/sim/scenario.hpp"
 
+#include "iad/core/log_schema.hpp"
+
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -231,7 +233,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     driver = to_string(cp.type);
   }
 
-  // the recording, allocated up front
+  // the recording: the log schema's columns, allocated up front (or streamed to the sink)
   const auto n = static_cast<std::size_t>(std::llround(seconds / period));
   Recording rec;
   rec.scenario = std::string(name);
@@ -240,17 +242,15 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   rec.subject = options.subject;
   rec.payload = s.device.plant.payload;
   rec.period = period;
-  rec.names.emplace_back("time");
-  for (std::string_view axis : kIadAxisNames) {
-    for (std::string_view col : kRecordingAxisColumns) {
-      rec.names.push_back(std::string(axis) + "_" + std::string(col));
-    }
+  rec.names = log_schema::log_columns(
+      {log_schema::Source::Sensor, log_schema::Source::Controller, log_schema::Source::Plant});
+  if (rec.names.size() != kRecordingColumns) {
+    return unexpected(ErrorCode::InvalidArgument,
+                      "internal: the recording's row does not match the log schema");
   }
-  rec.names.emplace_back("status");
-  rec.names.emplace_back("safety_mode");
-  rec.names.emplace_back("payload");
-  rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
-  const std::size_t status_col = rec.names.size() - 3;
+  const bool stream = static_cast<bool>(options.row_sink);
+  if (!stream) rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
+  std::array<double, kRecordingColumns> row{};
   auto injector = FaultInjector::create(options.faults, period);
   if (!injector) return unexpected(injector.error());
 
@@ -258,7 +258,6 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   Operator& oper = **op;
   FaultInjector& faults = *injector;
   const std::size_t every = n / 100 + 1;
-  constexpr std::size_t kCols = kRecordingAxisColumns.size();
   CommandFrame<4> cmd;
   int missed = 0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -285,31 +284,39 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     dev.write(to_drive);
     const PlantState st = dev.state();
     if (ctl) rec.safety.observe(t, cmd.safety);
-    rec.columns[status_col][k] = static_cast<double>(static_cast<int>(cmd.status));
-    rec.columns[status_col + 1][k] = static_cast<double>(static_cast<int>(cmd.safety.mode));
-    rec.columns[status_col + 2][k] = st.payload;
 
-    rec.columns[0][k] = t;  // the true time (a dropped-out frame repeats its own)
+    // the row, in the schema's order (log_schema.hpp): time, per axis, the global columns
+    std::size_t j = 0;
+    row[j++] = t;  // the true time (a dropped-out frame repeats its own)
     for (int i = 0; i < 4; ++i) {
       const AxisState& a = st.axes[static_cast<std::size_t>(i)];
-      const double values[kCols] = {frame.force[i],
-                                    frame.position[i],
-                                    cmd.velocity_measured[i],
-                                    cmd.velocity_desired[i],
-                                    cmd.acceleration_desired[i],
-                                    cmd.current[i],
-                                    cmd.position_reference[i],
-                                    a.drive_position,
-                                    a.drive_velocity,
-                                    a.structure_position,
-                                    a.structure_velocity,
-                                    a.current,
-                                    st.operator_force[i],
-                                    a.brake_engaged ? 1.0 : 0.0,
-                                    static_cast<double>(axis_stop(cmd.safety, i))};
-      const std::size_t base = 1 + static_cast<std::size_t>(i) * kCols;
-      for (std::size_t c = 0; c < kCols; ++c)
-        rec.columns[base + c][k] = values[c];
+      row[j++] = frame.force[i];
+      row[j++] = frame.position[i];
+      row[j++] = cmd.velocity_measured[i];
+      row[j++] = cmd.velocity_desired[i];
+      row[j++] = cmd.acceleration_desired[i];
+      row[j++] = cmd.position_reference[i];
+      row[j++] = cmd.current[i];
+      row[j++] = cmd.brake.test(i) ? 1.0 : 0.0;
+      row[j++] = static_cast<double>(axis_stop(cmd.safety, i));
+      row[j++] = a.drive_position;
+      row[j++] = a.drive_velocity;
+      row[j++] = a.structure_position;
+      row[j++] = a.structure_velocity;
+      row[j++] = a.current;
+      row[j++] = st.operator_force[i];
+      row[j++] = a.brake_engaged ? 1.0 : 0.0;
+    }
+    row[j++] = static_cast<double>(static_cast<int>(cmd.status));
+    row[j++] = static_cast<double>(static_cast<int>(cmd.safety.mode));
+    row[j++] = static_cast<double>(cmd.safety.active.bits);
+    row[j++] = static_cast<double>(cmd.safety.latched.bits);
+    row[j] = st.payload;
+    if (stream) {
+      options.row_sink(row);
+    } else {
+      for (std::size_t c = 0; c < kRecordingColumns; ++c)
+        rec.columns[c][k] = row[c];
     }
     dev.advance();
     if (options.progress && (k + 1) % every == 0) {

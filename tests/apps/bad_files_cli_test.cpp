@@ -186,7 +186,7 @@ TEST(Files, SpecialFilesAreRefusedAtOnceWithTheirKind) {
 }
 
 // every numeric flag has a range; NaN is an error; what sizes memory is bounded before any
-// allocation (issue 11 item 4); an unknown command is named
+// allocation; an unknown command is named
 TEST(Flags, OutOfRangeAndNanFlagsExitTwoNamingTheFlag) {
   const std::string log = cli::binary("flags_log.csv");
   ASSERT_EQ(cli::run("simulate --scenario sine --seconds 0.2 --out '" + log + "'").exit_code, 0);
@@ -194,12 +194,14 @@ TEST(Flags, OutOfRangeAndNanFlagsExitTwoNamingTheFlag) {
     std::string args;
     const char* says;
   } cases[] = {
-      {"simulate --seconds -1 --out /dev/null", "--seconds must be in (0, 1e+06] s (got -1)"},
+      {"simulate --seconds -1 --out /dev/null", "--seconds must be in (0, 86400] s (got -1)"},
       {"simulate --seconds 0 --out /dev/null", "--seconds must be in"},
       {"simulate --seconds nan --out /dev/null", "(got nan)"},
       {"simulate --payload -5 --out /dev/null", "--payload must be in [0, 113] kg"},
       {"simulate --payload nan --out /dev/null", "--payload must be in"},
-      {"simulate --seconds 1e6 --out /dev/null", "at most 8000 s at the 0.002 s period"},
+      {"simulate --seconds 1e6 --out /dev/null", "--seconds must be in (0, 86400] s"},
+      {"run --seconds 1e-9 --out /dev/null", "shorter than one period"},
+      {"run --rotate 0.5 --out /dev/null", "--rotate must be in [1, 86400] s"},
       {"demo --seconds 1e9", "--seconds must be in (0, 600] s"},
       {"demo --frequency nan", "--frequency must be in"},
       {"run --seconds nan --out /dev/null", "--seconds must be in"},

@@ -8,11 +8,17 @@
 /// axis name, an underscore, the field). Canonical order: `time`, then for each axis in turn
 /// its fields in the table's order, then the other global columns.
 ///
-/// Header-only constants; nothing here allocates.
+/// Header-only; only log_columns() allocates (it is not for the real-time path).
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <initializer_list>
+#include <string>
 #include <string_view>
+#include <vector>
+
+#include "iad/core/types.hpp"
 
 namespace iad::log_schema {
 
@@ -94,5 +100,26 @@ inline constexpr std::array<Column, 24> kColumns{{
 /// The columns of a run's log (every column but the identification's and the reserved ones).
 inline constexpr std::size_t kRunColumns = 22;
 static_assert(kColumns[kRunColumns].name == "command_filtered");
+
+/// The names of the run-log columns whose source is one of `sources`, in canonical order:
+/// `time`, each axis's fields, the other global columns.
+inline std::vector<std::string> log_columns(std::initializer_list<Source> sources) {
+  const auto wanted = [&sources](const Column& c) {
+    return std::find(sources.begin(), sources.end(), c.source) != sources.end();
+  };
+  std::vector<std::string> names;
+  if (wanted(kColumns[0])) names.emplace_back(kColumns[0].name);  // time
+  for (const auto axis : kIadAxisNames) {
+    for (std::size_t i = 0; i < kRunColumns; ++i) {
+      const Column& c = kColumns[i];
+      if (c.per_axis && wanted(c)) names.push_back(std::string(axis) + "_" + std::string(c.name));
+    }
+  }
+  for (std::size_t i = 1; i < kRunColumns; ++i) {
+    const Column& c = kColumns[i];
+    if (!c.per_axis && wanted(c)) names.emplace_back(c.name);
+  }
+  return names;
+}
 
 }  // namespace iad::log_schema

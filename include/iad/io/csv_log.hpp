@@ -6,6 +6,7 @@
 ///
 /// Not RT code. Errors name the file, the line and the column.
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -115,6 +116,8 @@ class LogWriter {
   ~LogWriter();
 
   const std::vector<std::string>& names() const { return names_; }
+  /// Rows written so far.
+  std::uint64_t rows() const { return rows_; }
   /// One row; values.size() must equal names().size() (extra values are ignored, missing ones
   /// written as nan).
   void row(std::span<const double> values);
@@ -129,6 +132,7 @@ class LogWriter {
   std::FILE* file_{nullptr};
   std::vector<std::string> names_;
   std::string buffer_;
+  std::uint64_t rows_{0};
   bool failed_{false};
 };
 

@@ -25,10 +25,11 @@ namespace iad::io {
 
 /// A config is a few kB: anything above 1 MiB is not one.
 inline constexpr std::uintmax_t kConfigMaxBytes = std::uintmax_t{1} << 20;
-/// A log: 16 GiB. An 8-hour shift of the 4-axis device at 2 ms is 14.4 million rows: about
-/// 2.4 GB for `run`'s columns, 9.3 GB for `simulate`'s (docs/log_format.md). Logs are read as a
-/// stream, so the size costs time, not memory (except for the columns a reader keeps).
-inline constexpr std::uintmax_t kLogMaxBytes = std::uintmax_t{16} << 30;
+/// A log: 32 GiB. An 8-hour shift of the 4-axis device at 2 ms is 14.4 million rows, a day
+/// 43.2 million (the longest run simulate and run accept), at 170 to 700 bytes a row
+/// (docs/log_format.md). Logs are read as a stream: the size costs time, not memory (except
+/// for the columns a reader keeps).
+inline constexpr std::uintmax_t kLogMaxBytes = std::uintmax_t{32} << 30;
 
 /// An open regular file checked against a size limit; the caller closes fd.
 struct BoundedFile {

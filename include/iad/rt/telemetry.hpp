@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "iad/core/frames.hpp"
+#include "iad/core/safe_stop.hpp"
 #include "iad/core/status.hpp"
 
 namespace iad::rt {
@@ -34,6 +35,7 @@ struct TelemetryRecord {
   std::uint32_t faults_active{0};                ///< CommandFrame::safety.active (bit i: Fault i)
   std::uint32_t faults_latched{0};               ///< CommandFrame::safety.latched (bit i: Fault i)
   std::uint32_t brake{0};                        ///< CommandFrame::brake (bit i: axis i)
+  std::array<AxisStop, N> stop{};                ///< each axis's stop (axis_stop())
 };
 
 static_assert(std::is_trivially_copyable_v<TelemetryRecord<4>>);
@@ -57,6 +59,7 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
     r.acceleration_desired[k] = out.acceleration_desired[i];
     r.position_reference[k] = out.position_reference[i];
     r.current[k] = out.current[i];
+    r.stop[k] = axis_stop(out.safety, i);
   }
   r.status = out.status;
   r.frame_cause = out.frame_cause;

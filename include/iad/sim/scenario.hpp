@@ -67,18 +67,13 @@ struct RunOptions {
   std::vector<Vec<4>> replay_force;          ///< force samples at the period, for "replay"
   std::vector<FaultEvent> faults;            ///< injected faults (faults.hpp)
   std::function<void(double fraction_done)> progress;  ///< optional, about every 1 %
+  /// When set, each period's row (Recording::names' order) goes here and the Recording keeps
+  /// no columns: a run of any length in constant memory.
+  std::function<void(std::span<const double> row)> row_sink;
 };
 
-/// Per-period time series, as named columns of equal length (the CSV log of ARCHITECTURE.md
-/// plus the true state). Columns, in order: time, then for each axis A in x, y, z, theta:
-/// A_force, A_position, A_velocity, A_velocity_desired, A_acceleration_desired, A_command
-/// (measured / as the controller sees them; command = the current written [A]), then
-/// A_position_reference, A_drive_position, A_drive_velocity, A_structure_position,
-/// A_structure_velocity, A_current (actual motor current [A]), A_operator_force (true f_H),
-/// A_brake (1 while the axis's holding brake acts, else 0), A_stop (the axis's stop: 0 normal,
-/// 1 ramping, 2 holding, 3 torque off);
-/// then `status` (the frame's worst Status as an integer), `safety_mode` (SafetyMode as an
-/// integer: 0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped) and `payload` [kg].
+/// Per-period time series, as named columns of equal length: the log schema's sensor,
+/// controller and plant columns (iad/core/log_schema.hpp, docs/log_format.md), in its order.
 struct Recording {
   std::string scenario;
   std::string controller;  ///< pid, ct, openloop, or excitation
@@ -95,22 +90,8 @@ struct Recording {
   const std::vector<double>* column(std::string_view name) const noexcept;
 };
 
-/// The per-axis column suffixes of a Recording, in order.
-inline constexpr std::array<std::string_view, 15> kRecordingAxisColumns{"force",
-                                                                        "position",
-                                                                        "velocity",
-                                                                        "velocity_desired",
-                                                                        "acceleration_desired",
-                                                                        "command",
-                                                                        "position_reference",
-                                                                        "drive_position",
-                                                                        "drive_velocity",
-                                                                        "structure_position",
-                                                                        "structure_velocity",
-                                                                        "current",
-                                                                        "operator_force",
-                                                                        "brake",
-                                                                        "stop"};
+/// The columns of a Recording: time, 16 per axis, 5 global.
+inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 5;
 
 struct ScenarioInfo {
   std::string_view name;
