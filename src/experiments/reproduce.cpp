@@ -1,5 +1,6 @@
 #include "iad/experiments/reproduce.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -8,6 +9,8 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
+
+#include "iad/io/files.hpp"
 
 namespace iad::experiments {
 namespace {
@@ -40,10 +43,35 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
+/// The outputs of the last run in a folder, one file name per line (outputs.txt): a rerun
+/// removes those it does not write again, so the folder holds one run, and nothing else of
+/// the user's is ever touched.
+constexpr const char* kManifest = "outputs.txt";
+
+std::vector<std::string> read_manifest(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  auto text = io::read_bounded(dir / kManifest, io::kConfigMaxBytes, "list of outputs");
+  if (!text) return names;
+  std::istringstream in(*text);
+  std::string line;
+  while (std::getline(in, line)) {
+    // a plain file name of this folder, nothing else
+    if (!line.empty() && line.find('/') == std::string::npos && line != "." && line != "..")
+      names.push_back(line);
+  }
+  return names;
+}
+
 }  // namespace
 
 Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (!config.simulation) {
+    return unexpected(ErrorCode::InvalidArgument,
+                      config.source +
+                          ": no 'simulation' section: the experiments run on the "
+                          "simulated device");
+  }
   // which experiments
   std::vector<const Experiment*> chosen;
   for (const auto& name : options.only) {
@@ -116,6 +144,19 @@ Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOp
   }
   if (!failures.empty())
     return unexpected(ErrorCode::RunFailed, "experiments failed:\n" + failures);
+  // the last run's data and figures that this one does not write again go, before the plots
+  std::vector<std::string> written{kManifest, "metrics.json", "report.md"};
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    for (const auto& [stem, table] : results[i]->series) {
+      written.push_back(stem + ".csv");
+      written.push_back(stem + ".png");
+    }
+  }
+  for (const auto& old : read_manifest(options.out)) {
+    if (std::find(written.begin(), written.end(), old) == written.end()) {
+      std::filesystem::remove(options.out / old, ec);
+    }
+  }
   if (auto w = io::write_text(options.out / "metrics.json", summary.metrics.dump()); !w) {
     return unexpected(w.error());
   }
@@ -180,6 +221,11 @@ Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOp
   if (auto w = io::write_text(options.out / "report.md", summary.report); !w) {
     return unexpected(w.error());
   }
+  std::string manifest;
+  for (const auto& n : written) {
+    if (std::filesystem::exists(options.out / n)) manifest += n + "\n";
+  }
+  if (auto w = io::write_text(options.out / kManifest, manifest); !w) return unexpected(w.error());
   return summary;
 }
 

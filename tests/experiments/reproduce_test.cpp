@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -192,4 +193,40 @@ TEST(Reproduce, UnknownExperimentIsAnError) {
   const auto s = iad::experiments::reproduce(*config, o);
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message.find("fig99"), std::string::npos);
+}
+
+// A reused folder holds one run: the last run's outputs that this one does not write go; a
+// file of the user's in the folder stays
+TEST(Reproduce, AReusedFolderKeepsNoStaleOutputsAndNothingOfTheUsers) {
+  const auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
+  ASSERT_TRUE(config);
+  const auto dir = std::filesystem::path(IAD_BINARY_DIR) / "reproduce_reused";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "notes.txt") << "mine\n"; }
+  iad::experiments::ReproduceOptions o;
+  o.out = dir;
+  o.quick = true;
+  o.plots = false;
+  o.only = {"fig4"};
+  ASSERT_TRUE(iad::experiments::reproduce(*config, o));
+  ASSERT_TRUE(std::filesystem::exists(dir / "fig4.csv"));
+  o.only = {"fig5"};
+  ASSERT_TRUE(iad::experiments::reproduce(*config, o));
+  EXPECT_TRUE(std::filesystem::exists(dir / "fig5.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "fig4.csv"));  // stale: gone
+  EXPECT_TRUE(std::filesystem::exists(dir / "notes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "metrics.json"));
+}
+
+TEST(Reproduce, AConfigWithoutASimulationIsBadInput) {
+  auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
+  ASSERT_TRUE(config);
+  config->simulation.reset();
+  iad::experiments::ReproduceOptions o;
+  o.out = std::filesystem::path(IAD_BINARY_DIR) / "reproduce_nosim";
+  const auto s = iad::experiments::reproduce(*config, o);
+  ASSERT_FALSE(s);
+  EXPECT_EQ(s.error().code, iad::ErrorCode::InvalidArgument);  // iadctl: exit 2
+  EXPECT_NE(s.error().message.find("simulation"), std::string::npos);
 }
