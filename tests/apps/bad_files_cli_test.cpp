@@ -84,7 +84,7 @@ TEST(BadFiles, ForceLogReaderAnswersEveryBadFileWithExitTwo) {
   }
 }
 
-// ---- the user's files (issue 11 item 2): an output that is an input is refused before any
+// ---- the user's files: an output that is an input is refused before any
 // work, by identity (not by name), and every pre-existing file is byte-identical afterwards
 
 namespace {
@@ -142,7 +142,19 @@ TEST(Files, AnOutputThatIsAnInputIsRefusedAndLeftAlone) {
                cli::binary("bad_same_beside.csv") + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("is also an input"), std::string::npos) << r.output;
-  expect_kept({config, log, beside});
+  // nor may the record beside a log, of simulate, replay or run, be one of the inputs
+  const auto meta = keep("same_meta.meta.json", config.content);
+  for (const std::string& args : {"simulate --config '" + meta.path + "' --seconds 0.2 --out '" +
+                                      cli::binary("bad_same_meta.csv") + "'",
+                                  "replay '" + log.path + "' --config '" + meta.path + "' --out '" +
+                                      cli::binary("bad_same_meta.csv") + "'",
+                                  "run --config '" + meta.path + "' --seconds 0.05 --out '" +
+                                      cli::binary("bad_same_meta.csv") + "'"}) {
+    r = cli::run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("is also an input"), std::string::npos) << args << "\n" << r.output;
+  }
+  expect_kept({config, log, beside, meta});
 }
 
 TEST(Files, AFailedRunLeavesTheFileThatWasThere) {
@@ -158,7 +170,19 @@ TEST(Files, AFailedRunLeavesTheFileThatWasThere) {
   r = cli::run("simulate --config configs/iad4.yaml --scenario sine --seconds 0.1 --out /dev/null");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(std::filesystem::exists("/dev/null.config.yaml"));
-  expect_kept({existing});
+  // a replay whose log is malformed far down fails without touching the output there
+  std::string rows =
+      "time,x_force,x_position,y_force,y_position,z_force,z_position,theta_force,"
+      "theta_position\n";
+  for (int k = 0; k < 2000; ++k)
+    rows += std::to_string(0.002 * k) + ",0,0,0,0,0,0,0,0\n";
+  const auto bad = keep("bad_late_row.csv", rows + "4,0,0,0,0,0,0,0,oops\n");
+  const auto out = keep("kept_replay.csv", "time\n0\n");
+  r = cli::run("replay '" + bad.path + "' --config configs/iad4.yaml --out '" + out.path + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(":2002:9: column 'theta_position': not a number"), std::string::npos)
+      << r.output;
+  expect_kept({existing, bad, out});
 }
 
 TEST(Files, SpecialFilesAreRefusedAtOnceWithTheirKind) {
