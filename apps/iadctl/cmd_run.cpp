@@ -268,14 +268,15 @@ int run(const Options& o) {
   };
   // a signal stops the device, then the loop (5 s at most for the stop)
   StopOnSignal device_view(dev, *loop, config->controller.safety.standstill_velocity, 5.0);
-  struct sigaction sa {};
+  struct sigaction sa {
+  }, old_int{}, old_term{};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
   const auto report = loop->run(ctl, device_view, hooks);
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
+  sigaction(SIGINT, &old_int, nullptr);  // the loop is over: a signal now ends the process
+  sigaction(SIGTERM, &old_term, nullptr);
   if (!report) {
     std::fprintf(stderr, "iadctl run: %s\n", report.error().message.c_str());
     return iadctl::kExitFailed;

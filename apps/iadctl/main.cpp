@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "iad/io/files.hpp"
 
 namespace iadctl {
 std::vector<CommandInfo>& registry() {
@@ -22,6 +23,7 @@ bool flag_in_range(const char* command, const char* flag, double v, double lo, d
 }  // namespace iadctl
 
 int main(int argc, char** argv) {
+  iad::io::remove_temporaries_on_signal();  // Ctrl-C or a kill leaves no half-written file
   CLI::App app{"iadctl: admittance control of intelligent assist devices"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "iadctl 0.1.0");

@@ -1,9 +1,11 @@
 #include "iad/io/files.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -33,7 +35,50 @@ std::string bytes(std::uintmax_t n) {
   return std::to_string(n) + " bytes";
 }
 
+// The temporary files not yet renamed, for a signal handler to remove: fixed slots of plain
+// char arrays (a handler may not allocate or lock). State 0 free, 1 being filled, 2 ready.
+constexpr int kSlots = 64;
+constexpr std::size_t kSlotPath = 4096;
+struct Slot {
+  std::atomic<int> state{0};
+  char path[kSlotPath];
+};
+Slot g_slots[kSlots];
+
+int hold_slot(const std::string& path) noexcept {
+  if (path.size() >= kSlotPath) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int free = 0;
+    if (g_slots[i].state.compare_exchange_strong(free, 1)) {
+      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+      g_slots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // more pending outputs than slots: that one is not removed on a signal
+}
+
+void free_slot(int i) noexcept {
+  if (i >= 0) g_slots[i].state.store(0);
+}
+
+extern "C" void remove_temporaries_and_die(int sig) {
+  for (auto& slot : g_slots) {
+    if (slot.state.load() == 2) ::unlink(slot.path);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 }  // namespace
+
+void remove_temporaries_on_signal() noexcept {
+  struct sigaction sa {};
+  sa.sa_handler = remove_temporaries_and_die;
+  sigemptyset(&sa.sa_mask);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
+    ::sigaction(sig, &sa, nullptr);
+}
 
 Expected<BoundedFile> open_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
                                    std::string_view what) {
@@ -156,6 +201,7 @@ Expected<OutputFile> OutputFile::create(const std::filesystem::path& path,
   ::close(fd);
   out.write_ = tmp;
   out.pending_ = true;
+  out.slot_ = hold_slot(tmp);
   return out;
 }
 
@@ -170,24 +216,30 @@ OutputFile::OutputFile(OutputFile&& other) noexcept
     : path_(std::move(other.path_)),
       write_(std::move(other.write_)),
       regular_(other.regular_),
-      pending_(other.pending_) {
+      pending_(other.pending_),
+      slot_(other.slot_) {
   other.pending_ = false;
+  other.slot_ = -1;
 }
 
 OutputFile& OutputFile::operator=(OutputFile&& other) noexcept {
   if (this != &other) {
     if (pending_) ::unlink(write_.c_str());
+    free_slot(slot_);
     path_ = std::move(other.path_);
     write_ = std::move(other.write_);
     regular_ = other.regular_;
     pending_ = other.pending_;
+    slot_ = other.slot_;
     other.pending_ = false;
+    other.slot_ = -1;
   }
   return *this;
 }
 
 OutputFile::~OutputFile() {
   if (pending_) ::unlink(write_.c_str());
+  free_slot(slot_);
 }
 
 Expected<void> OutputFile::commit() {
@@ -201,6 +253,8 @@ Expected<void> OutputFile::commit() {
     return unexpected(ErrorCode::IoError, path_.string() + ": cannot write: " + e);
   }
   pending_ = false;
+  free_slot(slot_);
+  slot_ = -1;
   return {};
 }
 

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -238,5 +240,53 @@ TEST(Flags, OutOfRangeAndNanFlagsExitTwoNamingTheFlag) {
     const auto r = cli::run(c.args);
     EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.says), std::string::npos) << c.args << "\n" << r.output;
+  }
+}
+
+// Ctrl-C or a kill in the middle of a simulate: the process ends by the signal, the log that
+// was there is byte-identical, and no temporary file is left in the folder
+TEST(Files, ASignalMidRunLeavesTheFolderAsItWas) {
+  namespace fs = std::filesystem;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    const fs::path dir = cli::binary("signal_folder");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string log = (dir / "log.csv").string();
+    { std::ofstream(log) << "time,x_force\n0,1\n"; }
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      if (std::freopen("/dev/null", "w", stdout) == nullptr) _exit(127);
+      execl(cli::iadctl().c_str(), "iadctl", "simulate", "--config",
+            cli::source("configs/iad4.yaml").c_str(), "--seconds", "86400", "--quiet", "--out",
+            log.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // wait for the temporary file: the run is under way
+    bool started = false;
+    for (int i = 0; i < 200 && !started; ++i) {  // at most 10 s
+      usleep(50 * 1000);
+      for (const auto& e : fs::directory_iterator(dir))
+        started = started || e.path().filename() != "log.csv";
+    }
+    EXPECT_TRUE(started) << "no temporary file appeared";
+    ASSERT_EQ(kill(pid, sig), 0);
+    int status = 0;
+    pid_t done = 0;
+    for (int i = 0; i < 200 && done == 0; ++i) {
+      done = waitpid(pid, &status, WNOHANG);
+      if (done == 0) usleep(50 * 1000);
+    }
+    if (done == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      FAIL() << "did not end within 10 s of signal " << sig;
+    }
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << sig;
+    std::vector<std::string> left;
+    for (const auto& e : fs::directory_iterator(dir))
+      left.push_back(e.path().filename().string());
+    EXPECT_EQ(left, std::vector<std::string>{"log.csv"}) << "signal " << sig;
+    EXPECT_EQ(slurp(log), "time,x_force\n0,1\n");
   }
 }

@@ -79,6 +79,13 @@ class OutputFile {
   std::filesystem::path write_;
   bool regular_{true};
   bool pending_{false};
+  int slot_{-1};  // where a signal handler finds the temporary file
 };
+
+/// Installs handlers of SIGINT, SIGTERM, SIGHUP and SIGQUIT that remove every temporary file of
+/// an OutputFile not yet committed, then end the process by the same signal: Ctrl-C or a kill
+/// leaves the folder as it was. (A command with its own handler, such as `run`, commits or
+/// abandons its outputs itself.)
+void remove_temporaries_on_signal() noexcept;
 
 }  // namespace iad::io
