@@ -185,6 +185,18 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl run: --out %s\n", c.error().message.c_str());
     return iadctl::kExitBadInput;
   }
+  // the parts of a rotated log: none of them an input either
+  if (o.rotate_given) {
+    const auto parts = static_cast<int>(std::ceil(o.seconds / o.rotate));
+    for (int k = 1; k < parts; ++k) {
+      for (const auto& p : {part_path(o.out, k), iad::io::meta_beside(part_path(o.out, k))}) {
+        if (iad::io::same_file(p, o.config)) {
+          std::fprintf(stderr, "iadctl run: --rotate: %s is also an input (--config)\n", p.c_str());
+          return iadctl::kExitBadInput;
+        }
+      }
+    }
+  }
   // the effective config and the log's record go beside a regular log only
   const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
   if (beside) {

@@ -156,7 +156,13 @@ TEST(Files, AnOutputThatIsAnInputIsRefusedAndLeftAlone) {
     EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.output;
     EXPECT_NE(r.output.find("is also an input"), std::string::npos) << args << "\n" << r.output;
   }
-  expect_kept({config, log, beside, meta});
+  // nor a later part of a rotated run's log
+  const auto part = keep("rot.2.csv", config.content);
+  r = cli::run("run --config '" + part.path + "' --seconds 3 --rotate 1 --out '" +
+               cli::binary("bad_rot.csv") + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is also an input"), std::string::npos) << r.output;
+  expect_kept({config, log, beside, meta, part});
 }
 
 TEST(Files, AFailedRunLeavesTheFileThatWasThere) {
