@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "iad/io/csv_log.hpp"
+#include "iad/io/files.hpp"
 
 namespace {
 
@@ -54,7 +55,7 @@ void BM_LogWriter(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// the writer before issue 11: snprintf("%.17g") and a write per cell
+// the writer it replaced: snprintf("%.17g") and a write per cell
 void BM_PreviousWriter(benchmark::State& state) {
   const auto in = rows(4096);
   std::FILE* f = std::fopen("/dev/null", "w");
@@ -73,9 +74,37 @@ void BM_PreviousWriter(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// the reader: the same rows as text, parsed row by row (LogReader over memory), for the time an
+// 8-hour log (14.4 million rows) takes to read
+void BM_LogReader(benchmark::State& state) {
+  const auto in = rows(4096);
+  const std::string path = "/tmp/iadctl_log_benchmark.csv";
+  {
+    auto w = *iad::io::LogWriter::open(path, names());
+    for (const auto& r : in)
+      w.row(r);
+    (void)w.close();
+  }
+  const auto text = iad::io::read_bounded(path, iad::io::kLogMaxBytes, "log");
+  std::remove(path.c_str());
+  std::vector<double> row(kColumns);
+  std::size_t total = 0;
+  for (auto _ : state) {
+    auto r = *iad::io::LogReader::from_text(*text, "bench");
+    while (*r.next(row))
+      benchmark::DoNotOptimize(row.data());
+    total += in.size();
+  }
+  state.counters["rows_per_s"] =
+      benchmark::Counter(static_cast<double>(total), benchmark::Counter::kIsRate);
+  state.counters["bytes_per_row"] =
+      static_cast<double>(text->size()) / static_cast<double>(in.size());
+}
+
 }  // namespace
 
 BENCHMARK(BM_LogWriter);
 BENCHMARK(BM_PreviousWriter);
+BENCHMARK(BM_LogReader);
 
 BENCHMARK_MAIN();
