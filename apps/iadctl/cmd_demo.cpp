@@ -19,10 +19,7 @@ struct Options {
 
 int run(const Options& o) {
   const auto config = iad::io::load_config(o.config);
-  if (!config) {
-    std::fprintf(stderr, "%s\n", config.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!config) return iadctl::bad_config(config.error());
   if (!iadctl::flag_in_range("demo", "--amplitude", o.amplitude, 0.0, 1e4, "N", false) ||
       !iadctl::flag_in_range("demo", "--frequency", o.frequency, 0.0, 100.0, "Hz") ||
       !iadctl::flag_in_range("demo", "--seconds", o.seconds, 0.0, 600.0, "s")) {
@@ -57,10 +54,7 @@ int run(const Options& o) {
   for (const auto& s : shapes) {
     p.saturation.shape = s.shape;
     auto r = iad::experiments::run_shaping(p, in);
-    if (!r) {
-      std::fprintf(stderr, "iadctl demo: %s\n", r.error().message.c_str());
-      return iadctl::kExitBadInput;
-    }
+    if (!r) return iadctl::fail("demo", r.error());
     runs.push_back(std::move(*r));
   }
 

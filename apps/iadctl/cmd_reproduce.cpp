@@ -26,10 +26,7 @@ int run(const Options& o) {
     return iadctl::kExitOk;
   }
   const auto config = iad::io::load_config(o.config);
-  if (!config) {
-    std::fprintf(stderr, "%s\n", config.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!config) return iadctl::bad_config(config.error());
   iad::experiments::ReproduceOptions r;
   r.out = o.out;
   r.quick = o.quick;
@@ -39,11 +36,7 @@ int run(const Options& o) {
   r.seed = o.seed;
   r.progress = [](const std::string& s) { std::fprintf(stderr, "  %s\n", s.c_str()); };
   const auto summary = iad::experiments::reproduce(*config, r);
-  if (!summary) {
-    std::fprintf(stderr, "iadctl reproduce: %s\n", summary.error().message.c_str());
-    return summary.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
-                                                                   : iadctl::kExitFailed;
-  }
+  if (!summary) return iadctl::fail("reproduce", summary.error());
   std::printf("%s\n", summary->table.c_str());
   std::printf("wrote %s/metrics.json, %s/report.md, %zu figures (%.1f s)\n", o.out.c_str(),
               o.out.c_str(), summary->figures.size(), summary->seconds);

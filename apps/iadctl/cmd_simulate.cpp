@@ -187,11 +187,7 @@ int run(const Options& o) {
   }
   const auto rec = iad::sim::run_scenario(*config->simulation, config->controller, r);
   if (tty) std::fprintf(stderr, "\r%24s\r", "");
-  if (!rec) {
-    std::fprintf(stderr, "iadctl simulate: %s\n", rec.error().message.c_str());
-    return rec.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
-                                                               : iadctl::kExitFailed;
-  }
+  if (!rec) return iadctl::fail("simulate", rec.error());
   iad::io::LogTable table(o.out, rec->names);
   std::vector<double> row(rec->names.size());
   for (std::size_t k = 0; k < rec->rows(); ++k) {

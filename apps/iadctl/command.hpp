@@ -3,18 +3,36 @@
 /// with a static `Register`; main() builds the CLI from the registry. A command's setup adds
 /// its options to its subcommand and returns the function that runs it (its exit code).
 ///
-/// Exit codes (ARCHITECTURE.md): 0 success, 1 the run failed, 2 bad usage, config or input.
+/// Exit codes (ARCHITECTURE.md, README.md "Exit codes"): 0 success, 1 the run failed (or, for
+/// identify, a result with warnings), 2 bad usage, config or input.
 
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "iad/core/expected.hpp"
+
 namespace iadctl {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailed = 1;
 inline constexpr int kExitBadInput = 2;
+
+/// The exit code of a library error: the user's input (a value out of range, a file that does
+/// not parse: InvalidArgument, ParseError) is kExitBadInput; an I/O failure (IoError: an output
+/// that cannot be written) or a run that could not complete (RunFailed) is kExitFailed. Every
+/// command maps a library error with it, except for reading its input files: an input that
+/// cannot be read at all is bad input whatever the code (bad_input).
+int exit_code(const iad::Error& error) noexcept;
+
+/// Prints "iadctl COMMAND: MESSAGE" on stderr and returns exit_code(error).
+int fail(const char* command, const iad::Error& error);
+/// Prints "iadctl COMMAND: MESSAGE" on stderr and returns kExitBadInput (an input file that
+/// cannot be opened, read or parsed).
+int bad_input(const char* command, const iad::Error& error);
+/// A config that does not load: its message names the file, line and key; kExitBadInput.
+int bad_config(const iad::Error& error);
 
 using Runner = std::function<int()>;
 using Setup = std::function<Runner(CLI::App& sub)>;

@@ -12,6 +12,33 @@ std::vector<CommandInfo>& registry() {
   return commands;
 }
 
+int exit_code(const iad::Error& error) noexcept {
+  switch (error.code) {
+    case iad::ErrorCode::InvalidArgument:
+    case iad::ErrorCode::ParseError:
+      return kExitBadInput;
+    case iad::ErrorCode::IoError:
+    case iad::ErrorCode::RunFailed:
+      return kExitFailed;
+  }
+  return kExitFailed;
+}
+
+int fail(const char* command, const iad::Error& error) {
+  std::fprintf(stderr, "iadctl %s: %s\n", command, error.message.c_str());
+  return exit_code(error);
+}
+
+int bad_input(const char* command, const iad::Error& error) {
+  std::fprintf(stderr, "iadctl %s: %s\n", command, error.message.c_str());
+  return kExitBadInput;
+}
+
+int bad_config(const iad::Error& error) {
+  std::fprintf(stderr, "%s\n", error.message.c_str());
+  return kExitBadInput;
+}
+
 bool flag_in_range(const char* command, const char* flag, double v, double lo, double hi,
                    const char* unit, bool open_lo) {
   if (std::isfinite(v) && (open_lo ? v > lo : v >= lo) && v <= hi) return true;
