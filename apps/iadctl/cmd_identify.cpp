@@ -1,6 +1,7 @@
 /// iadctl identify LOG.csv [--axis x|y|z|theta|all] [--method ls|rls|aml] [--force-constant K]
 ///                         [--json] [--out FIT.csv]: m, f_v, f_c per axis from a log (paper
-/// Table 1), with the condition number and the fit. Bad input: a message naming the cause, exit 2.
+/// Table 1), with the condition number and the fit. Bad input: a message naming the cause, exit 2;
+/// an estimate that cannot be trusted (ident::fit_warnings): each warning on stderr, exit 1.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -40,6 +41,12 @@ struct AxisResult {
   iad::ident::AxisFit fit;
 };
 
+// an axis of the log that `--axis all` leaves out, and why
+struct Skipped {
+  std::string axis;
+  std::string reason;
+};
+
 // The force constant of an axis: --force-constant for every axis, else the per-axis K_f of
 // --config's controller.drive.force_constant, else unknown (results in amperes only).
 std::optional<double> force_constant_for(const Options& o, const std::string& axis) {
@@ -53,7 +60,7 @@ std::optional<double> force_constant_for(const Options& o, const std::string& ax
 }
 
 // ---- one JSON object keyed by axis name (io::JsonTree nests the dotted keys)
-std::string to_json(const std::vector<AxisResult>& results) {
+std::string to_json(const std::vector<AxisResult>& results, const std::vector<Skipped>& skipped) {
   iad::io::JsonTree tree;
   for (const auto& r : results) {
     const auto& f = r.fit;
@@ -75,7 +82,10 @@ std::string to_json(const std::vector<AxisResult>& results) {
     tree.set(a + "fit_percent_validation", f.fit_percent_validation);
     tree.set(a + "samples_used", static_cast<double>(f.samples_used));
     tree.set(a + "excitation_ok", f.excitation.ok());
+    tree.set(a + "warnings", iad::io::JsonStrings(f.warnings));
   }
+  for (const auto& s : skipped)
+    tree.set(s.axis + ".skipped", s.reason);
   std::string out = tree.dump();
   if (!out.empty() && out.back() == '\n') out.pop_back();
   return out;
@@ -111,26 +121,16 @@ void print_table(const Options& o, const iad::ident::IdentifyOptions& io,
   }
 }
 
-void print_warnings(const iad::ident::IdentifyOptions& io, const std::vector<AxisResult>& results) {
-  iad::ident::ExcitationCriteria c;
-  c.min_sign_changes = io.min_sign_changes;
-  c.v_dead = io.v_dead;
-  c.max_fraction_slow = io.max_fraction_slow;
-  c.current_max = io.current_max;
-  c.max_condition_number = io.max_condition_number;
+// each warning of each axis on stderr; true when there is one
+bool print_warnings(const std::vector<AxisResult>& results) {
+  bool any = false;
   for (const auto& r : results) {
-    if (r.fit.ill_conditioned) {
-      std::fprintf(stderr,
-                   "iadctl identify: warning: axis %s is ILL-CONDITIONED (condition number %.3g > "
-                   "%g): the estimate is unreliable\n",
-                   r.axis.c_str(), r.fit.condition_number, io.max_condition_number);
-    }
-    for (const auto& p : r.fit.excitation.problems(c)) {
-      if (p.rfind("condition number", 0) == 0) continue;  // reported above
-      std::fprintf(stderr, "iadctl identify: warning: axis %s excitation: %s\n", r.axis.c_str(),
-                   p.c_str());
+    for (const auto& w : r.fit.warnings) {
+      std::fprintf(stderr, "iadctl identify: warning: %s: %s\n", r.axis.c_str(), w.c_str());
+      any = true;
     }
   }
+  return any;
 }
 
 int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
@@ -140,10 +140,7 @@ int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
     names.push_back(iad::io::axis_column(r.axis, "command_model"));
   }
   auto w = iad::io::LogWriter::open(path, names);
-  if (!w) {
-    std::fprintf(stderr, "iadctl identify: %s\n", w.error().message.c_str());
-    return iadctl::kExitFailed;
-  }
+  if (!w) return iadctl::fail("identify", w.error());
   const auto& t = results.front().fit.time;
   std::vector<double> row(names.size());
   for (std::size_t k = 0; k < t.size(); ++k) {
@@ -154,10 +151,7 @@ int write_fit(const std::string& path, const std::vector<AxisResult>& results) {
     }
     w->row(row);
   }
-  if (auto c = w->close(); !c) {
-    std::fprintf(stderr, "iadctl identify: %s\n", c.error().message.c_str());
-    return iadctl::kExitFailed;
-  }
+  if (auto c = w->close(); !c) return iadctl::fail("identify", c.error());
   return iadctl::kExitOk;
 }
 
@@ -187,67 +181,84 @@ int run(Options o) {
   }
   if (!o.config.empty()) {
     const auto config = iad::io::load_config(o.config);
-    if (!config) {
-      std::fprintf(stderr, "%s\n", config.error().message.c_str());
-      return iadctl::kExitBadInput;
-    }
+    if (!config) return iadctl::bad_config(config.error());
     o.config_force_constant = config->controller.drive.force_constant;
   }
   const auto method = iad::ident::parse_method(o.method);
-  if (!method) {
-    std::fprintf(stderr, "iadctl identify: %s\n", method.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!method) return iadctl::bad_input("identify", method.error());
   iad::io::ReadOptions read;
   read.required = {"time"};
   const auto log = iad::io::read_log(o.log, read);
-  if (!log) {
-    std::fprintf(stderr, "iadctl identify: %s\n", log.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!log) return iadctl::bad_input("identify", log.error());
 
-  // the axes to identify: one named axis (its columns required), or every axis present
+  iad::ident::IdentifyOptions io;
+  io.method = *method;
+  io.current_max = o.current_max;
+  io.fir_taps = o.fir_taps;
+  io.command_lag = o.command_lag;
+  io.cutoff_hz = o.cutoff_hz;
+  io.validation_fraction = o.validation;
+  const auto& time = log->column("time");
+  const auto position = [&](const std::string& a) -> const std::vector<double>& {
+    return log->column(iad::io::axis_column(a, "position"));
+  };
+  const auto command = [&](const std::string& a) -> const std::vector<double>& {
+    return log->column(iad::io::axis_column(a, "command"));
+  };
+
+  // the axes to identify: one named axis (its columns required), or every axis the log has
+  // and excites (a held axis of a one-axis identification log is skipped, and said so)
   std::vector<std::string> axes;
+  std::vector<Skipped> skipped;
   if (o.axis == "all") {
+    std::string why;
     for (const auto name : iad::kIadAxisNames) {
       const std::string a(name);
-      if (log->has(iad::io::axis_column(a, "position")) &&
-          log->has(iad::io::axis_column(a, "command"))) {
+      if (!log->has(iad::io::axis_column(a, "position")) ||
+          !log->has(iad::io::axis_column(a, "command"))) {
+        continue;
+      }
+      const auto idle = iad::ident::not_excited(time, position(a), command(a), io);
+      if (!idle) {
+        std::fprintf(stderr, "iadctl identify: %s: axis %s: %s\n", o.log.c_str(), a.c_str(),
+                     idle.error().message.c_str());
+        return iadctl::exit_code(idle.error());
+      }
+      if (*idle) {
+        skipped.push_back({a, **idle});
+        why += (why.empty() ? "" : "; ") + a + ": " + **idle;
+      } else {
         axes.push_back(a);
       }
     }
-    if (axes.empty()) {
+    if (axes.empty() && skipped.empty()) {
       std::fprintf(stderr,
                    "iadctl identify: %s: no axis has both A_position and A_command columns "
                    "(A in x, y, z, theta)\n",
                    o.log.c_str());
       return iadctl::kExitBadInput;
     }
+    if (axes.empty()) {
+      std::fprintf(stderr, "iadctl identify: %s: the log excites no axis (%s)\n", o.log.c_str(),
+                   why.c_str());
+      return iadctl::kExitBadInput;
+    }
+    for (const auto& sk : skipped) {
+      std::fprintf(stderr, "iadctl identify: note: %s: skipped, not excited: %s\n", sk.axis.c_str(),
+                   sk.reason.c_str());
+    }
   } else {
     const std::vector<std::string> cols{iad::io::axis_column(o.axis, "position"),
                                         iad::io::axis_column(o.axis, "command")};
-    if (auto ok = log->require(cols); !ok) {
-      std::fprintf(stderr, "iadctl identify: %s\n", ok.error().message.c_str());
-      return iadctl::kExitBadInput;
-    }
+    if (auto ok = log->require(cols); !ok) return iadctl::bad_input("identify", ok.error());
     axes.push_back(o.axis);
   }
 
   // identify each axis; any bad axis is an error (never a silent estimate)
   std::vector<AxisResult> results;
-  const auto& time = log->column("time");
-  iad::ident::IdentifyOptions io;
   for (const auto& a : axes) {
-    io.method = *method;
-    io.current_max = o.current_max;
-    io.fir_taps = o.fir_taps;
-    io.command_lag = o.command_lag;
-    io.cutoff_hz = o.cutoff_hz;
-    io.validation_fraction = o.validation;
     io.force_constant = force_constant_for(o, a).value_or(0.0);
-    const auto fit =
-        iad::ident::identify_axis(time, log->column(iad::io::axis_column(a, "position")),
-                                  log->column(iad::io::axis_column(a, "command")), io);
+    const auto fit = iad::ident::identify_axis(time, position(a), command(a), io);
     if (!fit) {
       std::fprintf(stderr, "iadctl identify: %s: axis %s: %s\n", o.log.c_str(), a.c_str(),
                    fit.error().message.c_str());
@@ -257,13 +268,16 @@ int run(Options o) {
   }
 
   if (o.json) {
-    std::printf("%s\n", to_json(results).c_str());
+    std::printf("%s\n", to_json(results, skipped).c_str());
   } else {
     print_table(o, io, results);
   }
-  print_warnings(io, results);
-  if (!o.out.empty()) return write_fit(o.out, results);
-  return iadctl::kExitOk;
+  // an estimate that cannot be trusted is a failed identification (exit 1), fit file included
+  const bool warned = print_warnings(results);
+  if (!o.out.empty()) {
+    if (const int rc = write_fit(o.out, results); rc != iadctl::kExitOk) return rc;
+  }
+  return warned ? iadctl::kExitFailed : iadctl::kExitOk;
 }
 
 const iadctl::Register reg{
@@ -271,7 +285,10 @@ const iadctl::Register reg{
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
       sub.add_option("LOG", o->log, "log with time, A_position, A_command")->required();
-      sub.add_option("--axis", o->axis, "x, y, z, theta or all (every axis present)")
+      sub.add_option(
+             "--axis", o->axis,
+             "x, y, z, theta or all (every axis the log has and excites; the others are named "
+             "as skipped)")
           ->check(CLI::IsMember({"x", "y", "z", "theta", "all"}));
       sub.add_option("--method", o->method, "ls, rls or aml (default: aml, the paper's)")
           ->check(CLI::IsMember({"ls", "rls", "aml"}));

@@ -93,8 +93,10 @@ std::vector<std::string> ExcitationReport::problems(const ExcitationCriteria& c)
                   format_number(c.current_max));
   }
   if (!well_conditioned) {
-    out.push_back("condition number " + format_number(condition_number) + " (need < " +
-                  format_number(c.max_condition_number) + ")");
+    out.push_back("condition number " + format_number(condition_number) + " > " +
+                  format_number(c.max_condition_number) +
+                  ": the excitation is too poor to trust the estimate (speed and acceleration "
+                  "must vary independently, as with the multisine of the identify scenarios)");
   }
   return out;
 }
@@ -123,7 +125,7 @@ ExcitationReport check_excitation(std::span<const double> xd, std::span<const do
   r.enough_reversals = r.sign_changes >= c.min_sign_changes;
   r.not_too_slow = r.fraction_slow < c.max_fraction_slow;
   r.no_saturation = r.saturated_samples == 0;
-  r.well_conditioned = condition_number < c.max_condition_number;
+  r.well_conditioned = condition_number <= c.max_condition_number;
   return r;
 }
 

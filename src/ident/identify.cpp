@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -86,8 +87,11 @@ Expected<void> check_series(std::span<const double> time, std::span<const double
   return {};
 }
 
+// `not_excited` (optional) is set when the failure is that the axis never moves or never
+// reverses, that is when the record does not excite the axis
 Expected<Prepared> prepare(std::span<const double> time, std::span<const double> position,
-                           std::span<const double> command, const IdentifyOptions& o) {
+                           std::span<const double> command, const IdentifyOptions& o,
+                           bool* not_excited = nullptr) {
   {
     Validator v;
     o.validate(v);
@@ -139,6 +143,7 @@ Expected<Prepared> prepare(std::span<const double> time, std::span<const double>
     p.used.push_back(k);
   }
   if (moving == 0) {
+    if (not_excited != nullptr) *not_excited = true;
     return unexpected(bad("the axis never moves: |velocity| < v_dead = " + format_number(o.v_dead) +
                           " on every sample"));
   }
@@ -146,6 +151,7 @@ Expected<Prepared> prepare(std::span<const double> time, std::span<const double>
   for (const std::size_t k : p.used)
     (p.xd[k] > 0.0 ? pos : neg) = true;
   if (!(pos && neg) && !p.used.empty()) {
+    if (not_excited != nullptr) *not_excited = true;
     return unexpected(bad(std::string("the axis never reverses (velocity always ") +
                           (pos ? "positive" : "negative") +
                           "): Coulomb friction cannot be separated, the regressor is "
@@ -265,6 +271,59 @@ void IdentifyOptions::validate(Validator& v) const {
   v.in_range("max_fraction_slow", max_fraction_slow, 0.0, 1.0);
 }
 
+namespace {
+// 4 significant digits: a warning names a value, it does not carry it
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+}  // namespace
+
+std::vector<std::string> fit_warnings(const AxisFit& fit, const IdentifyOptions& o) {
+  std::vector<std::string> out;
+  // physically impossible: a model that pushes the wrong way or feeds energy in
+  const auto si = [](const std::optional<double>& v, const char* name, const char* unit) {
+    return v ? std::string(" (") + name + " = " + short_number(*v) + " " + unit + ")"
+             : std::string();
+  };
+  if (!(fit.inertia_A > 0.0)) {
+    out.push_back("mass m_I = " + short_number(fit.inertia_A) + " A s^2/m" +
+                  si(fit.mass, "M", "kg") +
+                  " is not positive: physically impossible (is the command the force on this "
+                  "axis, with the sign of the position?)");
+  }
+  if (fit.viscous_A < 0.0) {
+    out.push_back("viscous friction f_vI = " + short_number(fit.viscous_A) + " A s/m" +
+                  si(fit.viscous, "f_v", "N s/m") + " is negative: physically impossible");
+  }
+  if (fit.coulomb_A < 0.0) {
+    out.push_back("Coulomb friction f_cI = " + short_number(fit.coulomb_A) + " A" +
+                  si(fit.coulomb, "f_c", "N") + " is negative: physically impossible");
+  }
+  // excitation too poor to trust
+  ExcitationCriteria c;
+  c.min_sign_changes = o.min_sign_changes;
+  c.v_dead = o.v_dead;
+  c.max_fraction_slow = o.max_fraction_slow;
+  c.current_max = o.current_max;
+  c.max_condition_number = o.max_condition_number;
+  for (auto& p : fit.excitation.problems(c))
+    out.push_back("excitation: " + p);
+  return out;
+}
+
+Expected<std::optional<std::string>> not_excited(std::span<const double> time,
+                                                 std::span<const double> position,
+                                                 std::span<const double> command,
+                                                 const IdentifyOptions& o) {
+  bool idle = false;
+  auto p = prepare(time, position, command, o, &idle);
+  if (p) return std::optional<std::string>{};
+  if (idle) return std::optional<std::string>{p.error().message};
+  return unexpected(p.error());
+}
+
 Expected<AxisFit> identify_axis(std::span<const double> time, std::span<const double> position,
                                 std::span<const double> command, const IdentifyOptions& o) {
   auto prepared = prepare(time, position, command, o);
@@ -349,6 +408,7 @@ Expected<AxisFit> identify_axis(std::span<const double> time, std::span<const do
   criteria.current_max = o.current_max;
   criteria.max_condition_number = o.max_condition_number;
   fit.excitation = check_excitation(xd_valid, command, fit.condition_number, criteria);
+  fit.warnings = fit_warnings(fit, o);
 
   // measured and reconstructed command over the valid range (paper Fig. 2)
   const std::size_t m = p.last - p.first;

@@ -97,6 +97,11 @@ void emit(const Node& n, int depth, std::string& out) {
             out += json_number(v);
           } else if constexpr (std::is_same_v<T, bool>) {
             out += v ? "true" : "false";
+          } else if constexpr (std::is_same_v<T, JsonStrings>) {
+            out += "[";
+            for (std::size_t i = 0; i < v.size(); ++i)
+              out += (i ? ", " : "") + json_quote(v[i]);
+            out += "]";
           } else {
             out += json_quote(v);
           }

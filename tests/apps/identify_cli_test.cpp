@@ -73,6 +73,114 @@ TEST(IdentifyCli, NoSiKeysWithoutForceConstant) {
   EXPECT_NE(r.output.find("\"method\": \"rls\""), std::string::npos);
 }
 
+// ---- warnings: an estimate that cannot be trusted is exit 1, with each warning on stderr
+
+// a position (m) sampled every 2 ms, and a command u = m xdd + f_v xd + f_c sign(xd) from its
+// central differences, scaled by `gain` (-1: the force anti-correlated with the acceleration)
+void write_plant_log(const std::string& path, const std::vector<double>& x, double gain) {
+  const std::size_t n = x.size();
+  const double T = 0.002;
+  std::vector<double> xd(n, 0.0), xdd(n, 0.0);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    xd[k] = (x[k + 1] - x[k - 1]) / (2 * T);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    xdd[k] = (xd[k + 1] - xd[k - 1]) / (2 * T);
+  std::ofstream out(path);
+  out.precision(17);
+  out << "time,y_position,y_command\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = xd[k] > 0 ? 1.0 : (xd[k] < 0 ? -1.0 : 0.0);
+    out << static_cast<double>(k) * T << "," << x[k] << ","
+        << gain * (7.1 * xdd[k] + 0.6 * xd[k] + 1.4 * s) << "\n";
+  }
+}
+
+TEST(IdentifyCli, NegativeMassWarnsAndExitsOne) {
+  const Record x = x_record();
+  const auto log = cli::binary("identify_negative_mass.csv");
+  write_plant_log(log, x.position, -1.0);
+  auto r = cli::run("identify '" + log + "' --method ls --current-max 0 --force-constant 50");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("iadctl identify: warning: y: mass m_I = -7.0"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("kg) is not positive: physically impossible"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("iadctl identify: warning: y: viscous friction f_vI = -"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("iadctl identify: warning: y: Coulomb friction f_cI = -"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("M [kg]"), std::string::npos) << r.output;  // the table is printed
+  // --json: the same warnings in the axis's "warnings" array, exit 1 too
+  r = cli::run("identify '" + log + "' --method ls --current-max 0 --json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("\"warnings\": [\"mass m_I = -7.0"), std::string::npos) << r.output;
+  // the sign the right way round: no warning, exit 0, an empty array
+  write_plant_log(log, x.position, 1.0);
+  r = cli::run("identify '" + log + "' --method ls --current-max 0 --json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"warnings\": []"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("warning:"), std::string::npos) << r.output;
+}
+
+TEST(IdentifyCli, PoorExcitationWarnsAndExitsOne) {
+  // a triangle wave: constant speed 0.3 m/s between reversals every 2 s, so viscous and Coulomb
+  // friction are nearly collinear (condition number about 26, the bound is 10)
+  std::vector<double> x;
+  for (int k = 0; k <= 20000; ++k) {
+    const double ph = std::fmod(k * 0.002 / 4.0, 1.0);
+    x.push_back(ph < 0.5 ? 1.2 * ph - 0.3 : 0.9 - 1.2 * ph);
+  }
+  const auto log = cli::binary("identify_triangle.csv");
+  write_plant_log(log, x, 1.0);
+  auto r = cli::run("identify '" + log + "' --axis y --current-max 0");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("iadctl identify: warning: y: excitation: condition number 2"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("> 10: the excitation is too poor to trust the estimate"),
+            std::string::npos)
+      << r.output;
+  r = cli::run("identify '" + log + "' --axis y --current-max 0 --json");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("\"ill_conditioned\": true"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"warnings\": [\"excitation: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"excitation: condition number 2"), std::string::npos) << r.output;
+}
+
+// --axis all (the default) on the log of a one-axis identification run: the axis it excites
+// is identified, the held ones are named as skipped, exit 0
+TEST(IdentifyCli, AllAxesSkipsTheAxesALogDoesNotExcite) {
+  const auto log = cli::binary("identify_sim_y.csv");
+  auto r = cli::run("simulate --scenario identify-y --quiet --out '" + log + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = cli::run("identify '" + log + "' --config configs/iad4.yaml");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* a : {"x", "z", "theta"}) {
+    EXPECT_NE(r.output.find("iadctl identify: note: " + std::string(a) +
+                            ": skipped, not excited: the axis never moves"),
+              std::string::npos)
+        << a << "\n"
+        << r.output;
+  }
+  EXPECT_NE(r.output.find("\ny  "), std::string::npos) << r.output;  // the y row of the table
+  EXPECT_EQ(r.output.find("warning"), std::string::npos) << r.output;
+  r = cli::run("identify '" + log + "' --json");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("\"y\": {\n    \"method\""), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"x\": {\n    \"skipped\": \"the axis never moves"), std::string::npos)
+      << r.output;
+  // a log that excites no axis at all is still bad input
+  Record still = x_record();
+  for (double& p : still.position)
+    p = 0.1;
+  r = cli::run("identify '" + write_log("identify_all_still.csv", still) + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("the log excites no axis (x: the axis never moves"), std::string::npos)
+      << r.output;
+}
+
 TEST(IdentifyCli, BadInputExitsTwoWithTheCause) {
   const Record good = x_record();
   // missing column

@@ -163,6 +163,110 @@ TEST(IdentifyAxis, FlagsIllConditionedFit) {
   EXPECT_GT(fit.condition_number_raw, fit.condition_number);
 }
 
+// a triangle wave of position: constant speed between reversals, so the velocity column is
+// nearly the sign column times the speed (f_v and f_c nearly collinear)
+test::Record triangle_record(const Truth& p) {
+  test::Record r;
+  const double speed = 0.3, period = 4.0;
+  const auto n = static_cast<std::size_t>(40.0 / test::kT) + 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * test::kT;
+    const double ph = std::fmod(t / period, 1.0);
+    const double a = speed * period / 4.0;
+    r.time.push_back(t);
+    r.position.push_back(ph < 0.5 ? 4.0 * a * ph - a : 3.0 * a - 4.0 * a * ph);
+  }
+  std::vector<double> xd(n, 0.0), xdd(n, 0.0);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    xd[k] = (r.position[k + 1] - r.position[k - 1]) / (2 * test::kT);
+  for (std::size_t k = 1; k + 1 < n; ++k)
+    xdd[k] = (xd[k + 1] - xd[k - 1]) / (2 * test::kT);
+  for (std::size_t k = 0; k < n; ++k)
+    r.command.push_back(p.m * xdd[k] + p.fv * xd[k] + p.fc * sign(xd[k]));
+  return r;
+}
+
+bool has(const std::vector<std::string>& warnings, const std::string& what) {
+  for (const auto& w : warnings) {
+    if (w.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(FitWarnings, NoneOnAGoodRecord) {
+  const auto fit = *run(test::plant_record(Truth{}), options(Method::Aml));
+  EXPECT_TRUE(fit.warnings.empty()) << fit.warnings.front();
+  EXPECT_TRUE(fit_warnings(fit, options(Method::Aml)).empty());
+  EXPECT_LT(fit.condition_number, kMaxConditionNumber / 2.0);
+}
+
+TEST(FitWarnings, PhysicallyImpossibleValues) {
+  AxisFit fit = *run(test::plant_record(Truth{}), options(Method::Ls));
+  fit.inertia_A = 0.0;
+  fit.mass = 0.0;
+  auto w = fit_warnings(fit, options(Method::Ls));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("mass m_I = 0 A s^2/m (M = 0 kg) is not positive"), std::string::npos)
+      << w[0];
+  fit.inertia_A = 1.0;
+  fit.viscous_A = -0.5;
+  fit.coulomb_A = -0.25;
+  fit.mass.reset();
+  w = fit_warnings(fit, options(Method::Ls));
+  EXPECT_EQ(w.size(), 2u);
+  EXPECT_TRUE(has(w, "viscous friction f_vI = -0.5 A s/m is negative: physically impossible"));
+  EXPECT_TRUE(has(w, "Coulomb friction f_cI = -0.25 A is negative: physically impossible"));
+  fit.viscous_A = 0.0;  // no friction at all is possible
+  fit.coulomb_A = 0.0;
+  EXPECT_TRUE(fit_warnings(fit, options(Method::Ls)).empty());
+}
+
+// a command of the opposite sign (force anti-correlated with acceleration) gives a negative
+// mass: identify_axis warns, it does not fail
+TEST(FitWarnings, NegativeMassFromAReversedCommand) {
+  auto rec = test::algebraic_record(Truth{});
+  for (double& u : rec.command)
+    u = -u;
+  IdentifyOptions o = options(Method::Ls);
+  o.align_command = false;
+  o.current_max = 0.0;
+  const auto fit = run(rec, o);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_LT(fit->inertia_A, 0.0);
+  EXPECT_TRUE(has(fit->warnings, "is not positive: physically impossible"));
+  EXPECT_TRUE(has(fit->warnings, "viscous friction"));
+  EXPECT_TRUE(has(fit->warnings, "Coulomb friction"));
+}
+
+TEST(FitWarnings, PoorExcitationAboveTheConditionNumberBound) {
+  IdentifyOptions o = options(Method::Ls);
+  o.align_command = false;
+  o.current_max = 0.0;
+  o.min_sign_changes = 0;
+  const auto fit = run(triangle_record(Truth{}), o);
+  ASSERT_TRUE(fit) << fit.error().message;
+  EXPECT_GT(fit->condition_number, kMaxConditionNumber);
+  EXPECT_TRUE(fit->ill_conditioned);
+  EXPECT_TRUE(has(fit->warnings, "excitation: condition number"));
+  EXPECT_TRUE(has(fit->warnings, "> 10: the excitation is too poor to trust the estimate"));
+  // the bound is an option
+  o.max_condition_number = 1e3;
+  EXPECT_FALSE(has(run(triangle_record(Truth{}), o)->warnings, "condition number"));
+}
+
+TEST(NotExcited, SaysWhyAStillAxisIsSkipped) {
+  auto rec = test::plant_record(Truth{});
+  EXPECT_FALSE(*not_excited(rec.time, rec.position, rec.command, {}));
+  std::fill(rec.position.begin(), rec.position.end(), 0.4);
+  const auto still = not_excited(rec.time, rec.position, rec.command, {});
+  ASSERT_TRUE(still);
+  ASSERT_TRUE(*still);
+  EXPECT_NE((*still)->find("never moves"), std::string::npos);
+  // a broken record is an error, not a skipped axis
+  rec.command[10] = NAN;
+  EXPECT_FALSE(not_excited(rec.time, rec.position, rec.command, {}));
+}
+
 TEST(IdentifyAxis, ParseMethod) {
   EXPECT_EQ(*parse_method("aml"), Method::Aml);
   EXPECT_EQ(*parse_method("ls"), Method::Ls);

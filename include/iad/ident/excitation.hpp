@@ -14,6 +14,9 @@
 
 namespace iad::ident {
 
+/// The default bound on kappa(Phi_n) (IdentifyOptions::max_condition_number).
+inline constexpr double kMaxConditionNumber = 10.0;
+
 struct MultisineParams {
   /// f_i [Hz], > 0 (eq 30)
   std::array<double, 7> frequencies_hz{0.07, 0.13, 0.23, 0.37, 0.55, 0.80, 1.10};
@@ -62,11 +65,11 @@ class Multisine {
 
 /// Thresholds of the excitation checks (ALGORITHMS.md 2.7).
 struct ExcitationCriteria {
-  int min_sign_changes{20};            ///< velocity reversals, >= 0
-  double v_dead{0.01};                 ///< [m/s], >= 0
-  double max_fraction_slow{0.2};       ///< fraction of samples with |xd| < v_dead must be below
-  double current_max{30.0};            ///< |u| >= current_max counts as saturated [A]; 0 = off
-  double max_condition_number{100.0};  ///< kappa(Phi_n) must be below
+  int min_sign_changes{20};       ///< velocity reversals, >= 0
+  double v_dead{0.01};            ///< [m/s], >= 0
+  double max_fraction_slow{0.2};  ///< fraction of samples with |xd| < v_dead must be below
+  double current_max{30.0};       ///< |u| >= current_max counts as saturated [A]; 0 = off
+  double max_condition_number{kMaxConditionNumber};  ///< kappa(Phi_n) must not exceed it
 };
 
 /// The outcome of the checks; ok() when every check passes.

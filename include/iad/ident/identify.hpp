@@ -9,6 +9,7 @@
 
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -52,14 +53,18 @@ struct IdentifyOptions {
   double v_dead{0.01};         ///< samples with |xd| < v_dead are excluded [m/s or rad/s], >= 0
   double current_max{30.0};    ///< |u| >= current_max is saturated, excluded [A]; 0 = no check
   double force_constant{0.0};  ///< K_f [N/A] for SI results; 0 = unknown
-  double validation_fraction{0.0};     ///< last fraction of the used samples kept for validation,
-                                       ///< in [0, 0.9)
-  int min_samples{200};                ///< minimum estimation samples, >= 10
-  double time_tolerance{0.01};         ///< relative tolerance on each time step, in (0, 0.5)
-  double max_condition_number{100.0};  ///< kappa(Phi_n) above it flags ill_conditioned
-  double forgetting{1.0};              ///< RLS/AML lambda, in (0, 1]
-  double p0{1e4};                      ///< RLS/AML initial covariance (normalised units), > 0
-  int passes{1};                       ///< RLS/AML passes over the data, 1..10
+  double validation_fraction{0.0};  ///< last fraction of the used samples kept for validation,
+                                    ///< in [0, 0.9)
+  int min_samples{200};             ///< minimum estimation samples, >= 10
+  double time_tolerance{0.01};      ///< relative tolerance on each time step, in (0, 0.5)
+  /// kappa(Phi_n) above it flags ill_conditioned and warns: the excitation is too poor to trust
+  /// the estimate. 10 is three times the largest value on the simulated identification logs
+  /// (3.2 to 3.6, docs/identification.md "Warnings"); a one-sine excitation gives about 7, a
+  /// triangle wave (constant speed, so f_v and f_c are nearly collinear) about 26.
+  double max_condition_number{kMaxConditionNumber};
+  double forgetting{1.0};    ///< RLS/AML lambda, in (0, 1]
+  double p0{1e4};            ///< RLS/AML initial covariance (normalised units), > 0
+  int passes{1};             ///< RLS/AML passes over the data, 1..10
   int aml_residual_lag{0};   ///< AML: spacing L of the MA lags [samples], 1..64; 0 = automatic,
                              ///< L = floor(1 / (4 cutoff_hz T)) (12 at 10 Hz, 2 ms)
   int min_sign_changes{20};  ///< excitation check (reported, not enforced)
@@ -86,6 +91,8 @@ struct AxisFit {
   int samples_used{0};                 ///< estimation samples
   int samples_validation{0};           ///< validation samples
   ExcitationReport excitation;         ///< checks of ALGORITHMS.md 2.7 (reported)
+  /// What makes the estimate untrustworthy (fit_warnings), one message each; empty when none.
+  std::vector<std::string> warnings;
   Eigen::Matrix<double, 2, 1> noise_model{Eigen::Matrix<double, 2, 1>::Zero()};  ///< AML c_1, c_2
   int aml_residual_lag{0};  ///< AML: the spacing L of the MA lags used [samples]; 0 otherwise
   /// Paper Fig. 2 over the valid range (edges removed, every sample): time [s], the filtered
@@ -94,6 +101,24 @@ struct AxisFit {
 
   Vec<3> theta() const { return {inertia_A, viscous_A, coulomb_A}; }
 };
+
+/// The warnings of a fit, one message each (no axis name), e.g. "mass m_I = -7.1 A s^2/m (M =
+/// -356 kg) is not positive: physically impossible". Physically impossible results: m_I <= 0,
+/// f_vI < 0, f_cI < 0 (with SI values when K_f is known). Excitation too poor to trust: the
+/// condition number above options.max_condition_number, and every other failed check of
+/// fit.excitation (reversals, slow samples, saturation). identify_axis stores them in
+/// AxisFit::warnings.
+std::vector<std::string> fit_warnings(const AxisFit& fit, const IdentifyOptions& options);
+
+/// Why a log does not excite an axis at all, or nullopt when it does: the axis never moves
+/// (|velocity| < v_dead on every sample) or moves without reversing, the checks identify_axis
+/// fails on. A held axis of a one-axis identification log (iadctl simulate --scenario
+/// identify-y) is such an axis; identifying every axis of a log skips them. Errors: those of
+/// identify_axis on the record itself (sizes, non-finite values, time, options).
+Expected<std::optional<std::string>> not_excited(std::span<const double> time,
+                                                 std::span<const double> position,
+                                                 std::span<const double> command,
+                                                 const IdentifyOptions& options);
 
 /// Identifies one axis. time [s] strictly increasing with a uniform step, position [m or rad],
 /// command [A] (the command computed at each sample), equal sizes. Errors (ErrorCode::

@@ -1,7 +1,7 @@
 #pragma once
 /// A small JSON writer: metrics as dotted keys ("fig5.jerk_basic") become nested objects, in
 /// insertion order. Numbers are written in their shortest round-trip form; NaN and infinities
-/// as null. Not RT code.
+/// as null; a list of strings is an array. Not RT code.
 
 #include <filesystem>
 #include <string>
@@ -13,7 +13,8 @@
 
 namespace iad::io {
 
-using JsonScalar = std::variant<double, std::string, bool>;
+using JsonStrings = std::vector<std::string>;  ///< written as an array of strings
+using JsonScalar = std::variant<double, std::string, bool, JsonStrings>;
 
 /// Ordered (key, value) pairs; a key's dots nest it ("a.b" is {"a": {"b": ...}}).
 class JsonTree {
