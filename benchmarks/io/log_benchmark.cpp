@@ -54,7 +54,7 @@ void BM_LogWriter(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-// the writer before issue 11: snprintf("%.17g") and a write per cell
+// the previous writer, for comparison: snprintf("%.17g") and a write per cell
 void BM_PreviousWriter(benchmark::State& state) {
   const auto in = rows(4096);
   std::FILE* f = std::fopen("/dev/null", "w");

@@ -1,5 +1,5 @@
 // SpscRing against its peer, a std::mutex + std::deque queue, doing the same work in the same
-// run (issue 6 item 2). Items are TelemetryRecord<4> (what the real-time loop pushes).
+// run. Items are TelemetryRecord<4> (what the real-time loop pushes).
 //   build/benchmarks/rt/rt_benchmark
 // BM_*Single: one thread, bursts of 64 pushes then 64 pops; ns per item (push + pop).
 // BM_*TwoThreads: a producer (the benchmark thread) and a consumer thread passing 2^16 items per

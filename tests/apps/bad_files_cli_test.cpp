@@ -1,4 +1,4 @@
-// Issue 6 item 6: every reader (config, CSV log, force log) answers a truncated, binary, empty or
+// Every reader (config, CSV log, force log) answers a truncated, binary, empty or
 // enormous file with a clear error and exit 2, never a crash.
 #include <gtest/gtest.h>
 
@@ -84,7 +84,7 @@ TEST(BadFiles, ForceLogReaderAnswersEveryBadFileWithExitTwo) {
   }
 }
 
-// ---- the user's files (issue 11 item 2): an output that is an input is refused before any
+// ---- the user's files: an output that is an input is refused before any
 // work, by identity (not by name), and every pre-existing file is byte-identical afterwards
 
 namespace {
@@ -186,7 +186,7 @@ TEST(Files, SpecialFilesAreRefusedAtOnceWithTheirKind) {
 }
 
 // every numeric flag has a range; NaN is an error; what sizes memory is bounded before any
-// allocation (issue 11 item 4); an unknown command is named
+// allocation; an unknown command is named
 TEST(Flags, OutOfRangeAndNanFlagsExitTwoNamingTheFlag) {
   const std::string log = cli::binary("flags_log.csv");
   ASSERT_EQ(cli::run("simulate --scenario sine --seconds 0.2 --out '" + log + "'").exit_code, 0);

@@ -1,4 +1,4 @@
-// Controller<N>::step allocates nothing after construction (ARCHITECTURE.md, issue 2 item 3).
+// Controller<N>::step allocates nothing after construction (ARCHITECTURE.md: the step is RT code).
 #include <gtest/gtest.h>
 
 #include <random>

@@ -111,7 +111,7 @@ TEST(Reproduce, SimulatedExperimentsHaveTheDocumentedKeys) {
     EXPECT_TRUE(std::isfinite(metric(m, k))) << k;
 }
 
-// Identification on the simulated device (issue 4 item 5: mass 1 %, f_v 5 %, f_c 3 % with AML).
+// Identification on the simulated device (bounds with AML: mass 1 %, f_v 5 %, f_c 3 %).
 // Quick mode runs the full 40 s excitation, so these are the full run's figures. The
 // identification is told the drive's current-loop time constant (command_lag, a datasheet
 // value, as K_f is): AML x +0.6 %, +0.9 %, -0.5 %; y +0.6 %, -2.1 %, +0.3 %. Without it y's f_v

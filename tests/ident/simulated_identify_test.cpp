@@ -1,7 +1,8 @@
-// Identification on logs of the simulated device (issue 4 item 5, docs/identification.md):
-// the identify-x and identify-y scenarios of configs/iad4.yaml (two-mass plant with the 8/10 Hz
-// flexible mode, Stribeck friction and stiction, current loop, encoder quantisation) run
-// in-process, then identified with LS, RLS and AML against the plant's true values.
+// Identification on logs of the simulated device (docs/identification.md: with AML the mass within
+// 1 %, viscous friction 5 %, Coulomb 3 % of the plant): the identify-x and identify-y scenarios of
+// configs/iad4.yaml (two-mass plant with the 8/10 Hz flexible mode, Stribeck friction and stiction,
+// current loop, encoder quantisation) run in-process, then identified with LS, RLS and AML against
+// the plant's true values.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -64,7 +65,7 @@ void expect_not_worse(double aml, double ls, const char* what) {
   EXPECT_LE(std::abs(aml), 1.5 * std::abs(ls)) << what;
 }
 
-// issue 4 item 5: mass within 1 %, viscous 5 %, Coulomb 3 % of the plant with AML
+// the bounds: mass within 1 %, viscous 5 %, Coulomb 3 % of the plant with AML
 TEST(SimulatedIdentify, XAxisAmlWithinTheBounds) {
   const SimulatedAxis x = simulate(0);
   const Errors ls = identify(x, "x", Method::Ls);
@@ -88,8 +89,8 @@ TEST(SimulatedIdentify, YAxisAmlWithinTheBounds) {
   expect_not_worse(aml.mass, ls.mass, "mass");
   expect_not_worse(aml.coulomb, ls.coulomb, "coulomb");
   EXPECT_NEAR(rls.mass, ls.mass, 1e-4);
-  // NOT the 5 % of issue 4 item 5: with the default options the y viscous friction comes out
-  // -12.6 % (28.0 for 32 N s/m). The cause is not the estimator: the drive's current loop
+  // NOT the 5 % bound on viscous friction: with the default options the y viscous friction comes
+  // out -12.6 % (28.0 for 32 N s/m). The cause is not the estimator: the drive's current loop
   // (tau_i = 0.5 ms, ALGORITHMS eq 66) makes the force lag the command by ~tau_i beyond the
   // D = 1 alignment of eq 12, which biases f_v by about -M tau_i mean(xdd^2)/mean(xd^2)
   // = -356 * 0.0005 * 14 = -2.5 N s/m; LS shows the same -9 % on a plant whose mode is moved

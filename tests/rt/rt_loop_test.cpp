@@ -1,4 +1,4 @@
-// RtLoop: period count, telemetry, overruns, realtime reporting, no allocation (issue 6 item 2).
+// RtLoop: period count, telemetry, overruns, realtime reporting, no allocation in the loop.
 // Timing assertions are structural (counts, orderings, bounds that hold on a loaded machine).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// SpscRing: FIFO order, full and empty, wrap-around, two threads, no allocation (issue 6 item 2).
+// SpscRing: FIFO order, full and empty, wrap-around, two threads, no allocation in push and pop.
 #include <gtest/gtest.h>
 
 #include <atomic>

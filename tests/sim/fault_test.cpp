@@ -1,6 +1,6 @@
-// The fault campaign (issue 10, ../SAFETY.md "How the field tests it"): every fault kind x every
-// phase of motion (at rest, accelerating, at the speed limit, within the braking distance of a
-// bound) x payload 0 and 113 kg x PID and computed torque, on the simulated device with the
+// The fault campaign (docs/safety.md, ../SAFETY.md "How the field tests it"): every fault kind x
+// every phase of motion (at rest, accelerating, at the speed limit, within the braking distance of
+// a bound) x payload 0 and 113 kg x PID and computed torque, on the simulated device with the
 // shipped config, asserting on the PLANT's state (speed on the drive side, bounds on the handle
 // side), never on v_d or a mode flag:
 //   - the speed never exceeds safety.speed_limit (plus what the drive and the push can add in

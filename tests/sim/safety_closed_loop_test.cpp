@@ -1,4 +1,5 @@
-// The runaway and kick paths of issue 10, each on the simulated device with the shipped config,
+// The runaway and kick paths (a sensor dropout under a push, an encoder glitch near a bound,
+// SS1 at rest, a release), each on the simulated device with the shipped config,
 // asserting on the plant: what the drive did (its speed, its travel, its current), not on v_d
 // or a mode flag.
 #include <gtest/gtest.h>
