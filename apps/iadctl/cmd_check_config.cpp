@@ -35,11 +35,9 @@ int run(const std::string& file, bool reference) {
   }
   const auto config = iad::io::load_config(file);
   const auto& c = config->controller;
-  const char* type = c.type == iad::ControllerType::Pid              ? "pid"
-                     : c.type == iad::ControllerType::ComputedTorque ? "ct"
-                                                                     : "openloop";
   std::printf("%s: ok\n", file.c_str());
-  std::printf("  controller        %s, period %s s\n", type, iad::format_number(c.period).c_str());
+  std::printf("  controller        %s, period %s s\n", iad::to_string(c.type),
+              iad::format_number(c.period).c_str());
   std::printf("  admittance mass   %s\n", axes(c.admittance.mass).c_str());
   std::printf("  admittance damp.  %s\n", axes(c.admittance.damping).c_str());
   std::printf("  v_sat / delta     %s / %s\n", axes(c.saturation.limit).c_str(),

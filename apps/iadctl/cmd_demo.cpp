@@ -42,17 +42,11 @@ int run(const Options& o) {
   p.force.lowpass_hz.setZero();
   const iad::experiments::ShapingInput in{0, o.amplitude, o.frequency, o.seconds};
 
-  struct Shape {
-    const char* name;
-    iad::SaturationShape shape;
-  };
-  const Shape shapes[] = {{"none", iad::SaturationShape::None},
-                          {"basic", iad::SaturationShape::Clamp},
-                          {"cubic", iad::SaturationShape::Cubic},
-                          {"quintic", iad::SaturationShape::Quintic}};
+  // every shape, named as in the config (controller.saturation.shape)
+  const auto shapes = iad::enum_names(iad::SaturationShape{});
   std::vector<iad::experiments::ShapingSeries> runs;
   for (const auto& s : shapes) {
-    p.saturation.shape = s.shape;
+    p.saturation.shape = s.value;
     auto r = iad::experiments::run_shaping(p, in);
     if (!r) return iadctl::fail("demo", r.error());
     runs.push_back(std::move(*r));
@@ -63,8 +57,11 @@ int run(const Options& o) {
       o.amplitude, o.frequency, p.admittance.mass[0], p.admittance.damping[0]);
   std::printf("and velocity saturation v_sat = %g m/s, δ = %g m/s (paper Fig. 5; config %s)\n\n",
               p.saturation.limit[0], p.saturation.delta[0], o.config.c_str());
-  std::printf("%6s %8s | %9s %9s %9s %9s | %9s %9s\n", "t [s]", "f [N]", "v none", "v basic",
-              "v cubic", "v quintic", "a basic", "a cubic");
+  std::printf("%6s %8s |", "t [s]", "f [N]");
+  for (const auto& s : shapes)
+    std::printf(" %9s", ("v " + std::string(s.name)).c_str());
+  std::printf(" | %9s %9s\n", ("a " + std::string(shapes[1].name)).c_str(),
+              ("a " + std::string(shapes[2].name)).c_str());
   // a row every 0.1 s, or every period when the period is longer
   const std::size_t every =
       std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / p.period + 0.5));
@@ -79,7 +76,9 @@ int run(const Options& o) {
     std::printf("%-8s %12.4f %12.4f %12.1f\n", shapes[i].name, runs[i].velocity_max,
                 runs[i].acceleration_max, runs[i].jerk_max);
   }
-  std::printf("\npaper Fig. 5: jerk about 270 m/s³ with basic saturation, about 40 with cubic\n");
+  std::printf(
+      "\npaper Fig. 5: jerk about 270 m/s³ with the hard clamp (the paper's basic saturation), "
+      "about 40 with cubic\n");
   return iadctl::kExitOk;
 }
 

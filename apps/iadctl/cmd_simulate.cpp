@@ -129,15 +129,10 @@ int run(const Options& o) {
   iad::sim::RunOptions r;
   r.scenario = o.scenario;
   if (!o.controller.empty()) {
-    if (o.controller == "pid") {
-      r.controller = iad::ControllerType::Pid;
-    } else if (o.controller == "ct") {
-      r.controller = iad::ControllerType::ComputedTorque;
-    } else if (o.controller == "openloop") {
-      r.controller = iad::ControllerType::OpenLoop;
-    } else {
-      std::fprintf(stderr, "iadctl simulate: --controller must be pid, ct or openloop (got '%s')\n",
-                   o.controller.c_str());
+    r.controller = iad::from_string<iad::ControllerType>(o.controller);
+    if (!r.controller) {
+      std::fprintf(stderr, "iadctl simulate: --controller must be %s (got '%s')\n",
+                   iad::enum_choices<iad::ControllerType>().c_str(), o.controller.c_str());
       return iadctl::kExitBadInput;
     }
     config->controller.type = *r.controller;

@@ -234,10 +234,9 @@ int residual_lag(const IdentifyOptions& o, double period) {
 }  // namespace
 
 Expected<Method> parse_method(std::string_view name) {
-  if (name == "ls") return Method::Ls;
-  if (name == "rls") return Method::Rls;
-  if (name == "aml") return Method::Aml;
-  return unexpected(bad("unknown method '" + std::string(name) + "' (ls, rls or aml)"));
+  if (const auto m = from_string<Method>(name)) return *m;
+  return unexpected(
+      bad("unknown method '" + std::string(name) + "' (" + enum_choices<Method>() + ")"));
 }
 
 void IdentifyOptions::validate(Validator& v) const {

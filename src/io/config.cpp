@@ -22,42 +22,7 @@ namespace {
 
 using schema::Key;
 
-// ---- enum names -------------------------------------------------------------------------
-
-template <class E>
-struct EnumNames;
-template <>
-struct EnumNames<ControllerType> {
-  static constexpr std::pair<const char*, ControllerType> kList[] = {
-      {"openloop", ControllerType::OpenLoop},
-      {"pid", ControllerType::Pid},
-      {"ct", ControllerType::ComputedTorque}};
-};
-template <>
-struct EnumNames<SaturationShape> {
-  static constexpr std::pair<const char*, SaturationShape> kList[] = {
-      {"none", SaturationShape::None},
-      {"clamp", SaturationShape::Clamp},
-      {"cubic", SaturationShape::Cubic},
-      {"quintic", SaturationShape::Quintic}};
-};
-template <>
-struct EnumNames<AccelerationLimitMode> {
-  static constexpr std::pair<const char*, AccelerationLimitMode> kList[] = {
-      {"off", AccelerationLimitMode::Off},
-      {"basic", AccelerationLimitMode::Basic},
-      {"smooth", AccelerationLimitMode::Smooth},
-      {"strict", AccelerationLimitMode::Strict}};
-};
-
-template <>
-struct EnumNames<StopFunction> {
-  static constexpr std::pair<const char*, StopFunction> kList[] = {
-      {to_string(StopFunction::Warn), StopFunction::Warn},
-      {to_string(StopFunction::SS2), StopFunction::SS2},
-      {to_string(StopFunction::SS1), StopFunction::SS1},
-      {to_string(StopFunction::STO), StopFunction::STO}};
-};
+// ---- enum names: the tables beside each enum in core (enum_names.hpp) -----------------
 
 /// Keys of earlier versions, and what replaced them.
 std::string renamed(const std::string& path) {
@@ -78,20 +43,12 @@ std::string renamed(const std::string& path) {
 
 template <class E>
 const char* enum_name(E e) {
-  for (const auto& [n, v] : EnumNames<E>::kList) {
-    if (v == e) return n;
-  }
-  return "?";
+  return name_in(enum_names(e), e);
 }
 
 template <class E>
 std::string enum_choices() {
-  std::string s;
-  for (const auto& [n, v] : EnumNames<E>::kList) {
-    if (!s.empty()) s += ", ";
-    s += n;
-  }
-  return s;
+  return iad::enum_choices<E>(", ");
 }
 
 // ---- reader -----------------------------------------------------------------------------
@@ -224,11 +181,9 @@ class Reader {
   bool read_enum(const YAML::Node& n, const std::string& path, E& out) {
     record(path, n);
     if (n.IsScalar()) {
-      for (const auto& [name, value] : EnumNames<E>::kList) {
-        if (n.Scalar() == name) {
-          out = value;
-          return true;
-        }
+      if (const auto value = from_string<E>(n.Scalar())) {
+        out = *value;
+        return true;
       }
     }
     error(mark_of(n), path, "expected one of " + enum_choices<E>() + got(n));

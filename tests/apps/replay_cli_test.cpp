@@ -78,6 +78,9 @@ TEST(ReplayCli, MalformedLogsNameFileLineAndColumnAndExitTwo) {
 TEST(DemoCli, PrintsTheShapingTableWithTheFig5Jerks) {
   const auto r = cli::run("demo --config configs/iad4.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("basic"), std::string::npos);
   EXPECT_NE(r.output.find("max|j| m/s³"), std::string::npos);
+  // the shapes are named as the config names them (controller.saturation.shape)
+  for (const char* name : {"v none", "v clamp", "v cubic", "v quintic", "a clamp", "\nclamp "})
+    EXPECT_NE(r.output.find(name), std::string::npos) << name << "\n" << r.output;
+  EXPECT_EQ(r.output.find("v basic"), std::string::npos) << r.output;
 }

@@ -5,6 +5,7 @@ iad_add_test(core_tests
     command_limits_test.cpp
     controller_test.cpp
     dynamics_model_test.cpp
+    enum_names_test.cpp
     fast_math_test.cpp
     filters_test.cpp
     force_conditioning_test.cpp

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "iad/core/enum_names.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/status.hpp"
 #include "iad/core/types.hpp"
@@ -21,18 +22,17 @@ namespace iad {
 
 enum class AccelerationLimitMode : std::uint8_t { Off, Basic, Smooth, Strict };
 
-constexpr const char* to_string(AccelerationLimitMode m) noexcept {
-  switch (m) {
-    case AccelerationLimitMode::Off:
-      return "off";
-    case AccelerationLimitMode::Basic:
-      return "basic";
-    case AccelerationLimitMode::Smooth:
-      return "smooth";
-    case AccelerationLimitMode::Strict:
-      return "strict";
-  }
-  return "unknown";
+inline constexpr EnumName<AccelerationLimitMode> kAccelerationLimitModeNames[] = {
+    {AccelerationLimitMode::Off, "off"},
+    {AccelerationLimitMode::Basic, "basic"},
+    {AccelerationLimitMode::Smooth, "smooth"},
+    {AccelerationLimitMode::Strict, "strict"}};
+constexpr std::span<const EnumName<AccelerationLimitMode>> enum_names(
+    AccelerationLimitMode) noexcept {
+  return kAccelerationLimitModeNames;
+}
+constexpr const char* to_string(AccelerationLimitMode e) noexcept {
+  return name_in(enum_names(e), e);
 }
 
 template <int N>

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "iad/core/enum_names.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/status.hpp"
 #include "iad/core/types.hpp"
@@ -33,18 +34,15 @@ namespace iad {
 /// The stop a fault requests on an axis, in increasing severity.
 enum class StopFunction : std::uint8_t { Warn, SS2, SS1, STO };
 
-constexpr const char* to_string(StopFunction f) noexcept {
-  switch (f) {
-    case StopFunction::Warn:
-      return "warn";
-    case StopFunction::SS2:
-      return "ss2";
-    case StopFunction::SS1:
-      return "ss1";
-    case StopFunction::STO:
-      return "sto";
-  }
-  return "unknown";
+inline constexpr EnumName<StopFunction> kStopFunctionNames[] = {{StopFunction::Warn, "warn"},
+                                                                {StopFunction::SS2, "ss2"},
+                                                                {StopFunction::SS1, "ss1"},
+                                                                {StopFunction::STO, "sto"}};
+constexpr std::span<const EnumName<StopFunction>> enum_names(StopFunction) noexcept {
+  return kStopFunctionNames;
+}
+constexpr const char* to_string(StopFunction e) noexcept {
+  return name_in(enum_names(e), e);
 }
 
 enum class Fault : std::uint8_t {

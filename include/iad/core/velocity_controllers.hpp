@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "iad/core/dynamics_model.hpp"
+#include "iad/core/enum_names.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/filters.hpp"
 #include "iad/core/status.hpp"
@@ -26,16 +27,15 @@ namespace iad {
 
 enum class ControllerType : std::uint8_t { OpenLoop, Pid, ComputedTorque };
 
-constexpr const char* to_string(ControllerType t) noexcept {
-  switch (t) {
-    case ControllerType::OpenLoop:
-      return "openloop";
-    case ControllerType::Pid:
-      return "pid";
-    case ControllerType::ComputedTorque:
-      return "ct";
-  }
-  return "unknown";
+inline constexpr EnumName<ControllerType> kControllerTypeNames[] = {
+    {ControllerType::OpenLoop, "openloop"},
+    {ControllerType::Pid, "pid"},
+    {ControllerType::ComputedTorque, "ct"}};
+constexpr std::span<const EnumName<ControllerType>> enum_names(ControllerType) noexcept {
+  return kControllerTypeNames;
+}
+constexpr const char* to_string(ControllerType e) noexcept {
+  return name_in(enum_names(e), e);
 }
 
 /// What every velocity controller reads in one period.

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 
+#include "iad/core/enum_names.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/status.hpp"
 #include "iad/core/types.hpp"
@@ -23,18 +24,16 @@ namespace iad {
 
 enum class SaturationShape : std::uint8_t { None, Clamp, Cubic, Quintic };
 
-constexpr const char* to_string(SaturationShape s) noexcept {
-  switch (s) {
-    case SaturationShape::None:
-      return "none";
-    case SaturationShape::Clamp:
-      return "clamp";
-    case SaturationShape::Cubic:
-      return "cubic";
-    case SaturationShape::Quintic:
-      return "quintic";
-  }
-  return "unknown";
+inline constexpr EnumName<SaturationShape> kSaturationShapeNames[] = {
+    {SaturationShape::None, "none"},
+    {SaturationShape::Clamp, "clamp"},
+    {SaturationShape::Cubic, "cubic"},
+    {SaturationShape::Quintic, "quintic"}};
+constexpr std::span<const EnumName<SaturationShape>> enum_names(SaturationShape) noexcept {
+  return kSaturationShapeNames;
+}
+constexpr const char* to_string(SaturationShape e) noexcept {
+  return name_in(enum_names(e), e);
 }
 
 template <int N>

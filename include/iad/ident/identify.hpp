@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "iad/core/enum_names.hpp"
 #include "iad/core/expected.hpp"
 #include "iad/core/types.hpp"
 #include "iad/core/validation.hpp"
@@ -23,16 +24,13 @@ namespace iad::ident {
 
 enum class Method { Ls, Rls, Aml };
 
+inline constexpr EnumName<Method> kMethodNames[] = {
+    {Method::Ls, "ls"}, {Method::Rls, "rls"}, {Method::Aml, "aml"}};
+constexpr std::span<const EnumName<Method>> enum_names(Method) noexcept {
+  return kMethodNames;
+}
 constexpr const char* to_string(Method m) noexcept {
-  switch (m) {
-    case Method::Ls:
-      return "ls";
-    case Method::Rls:
-      return "rls";
-    case Method::Aml:
-      return "aml";
-  }
-  return "unknown";
+  return name_in(enum_names(m), m);
 }
 
 /// "ls", "rls" or "aml".
