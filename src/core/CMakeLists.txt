@@ -8,6 +8,7 @@ add_library(iad_core
   filters.cpp
   input_check.cpp
   jerk_limiter.cpp
+  multisine.cpp
   safe_limits.cpp
   safety_outcome.cpp
   safe_stop.cpp

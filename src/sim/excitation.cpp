@@ -24,33 +24,6 @@ void ExcitationParams::validate(Validator& v) const {
   v.non_negative("kx", kx);
 }
 
-Multisine::Sample Multisine::unscaled(double t) const noexcept {
-  // the sum and its derivatives
-  double g = 0.0, gd = 0.0, gdd = 0.0;
-  for (std::size_t i = 0; i < kExcitationFrequencies.size(); ++i) {
-    const double f = kExcitationFrequencies[i];
-    const double arg = kTwoPi * f * t + phases_[i];
-    const double s = std::sin(arg);
-    const double c = std::cos(arg);
-    g += s / f;
-    gd += kTwoPi * c;
-    gdd -= kTwoPi * kTwoPi * f * s;
-  }
-  // linear fade-in and fade-out w(t)
-  double w = 0.0, wd = 0.0;
-  if (t >= 0.0 && t <= duration_) {
-    w = 1.0;
-    if (fade_ > 0.0 && t < fade_) {
-      w = t / fade_;
-      wd = 1.0 / fade_;
-    } else if (fade_ > 0.0 && t > duration_ - fade_) {
-      w = (duration_ - t) / fade_;
-      wd = -1.0 / fade_;
-    }
-  }
-  return {w * g, wd * g + w * gd, 2.0 * wd * gd + w * gdd};
-}
-
 Expected<Multisine> Multisine::create(const ExcitationParams& params, int axis, double period) {
   Validator v;
   params.validate(v);
@@ -58,33 +31,27 @@ Expected<Multisine> Multisine::create(const ExcitationParams& params, int axis, 
   v.check(period > 0.0, "period", "must be > 0");
   if (!v.ok()) return unexpected(v.to_error("multisine"));
 
-  Multisine m;
-  m.duration_ = params.duration;
-  m.fade_ = params.fade;
+  MultisineParams m;
+  m.frequencies_hz = kExcitationFrequencies;
   Rng rng(params.phase_seed);
-  for (double& phi : m.phases_)
+  for (double& phi : m.phases)
     phi = kTwoPi * rng.uniform();
-
-  // the scale from the peaks of the unscaled signal over the run
-  double xmax = 0.0, vmax = 0.0, amax = 0.0;
-  const auto n = static_cast<std::size_t>(std::ceil(params.duration / period));
-  for (std::size_t k = 0; k <= n; ++k) {
-    const Sample s = m.unscaled(static_cast<double>(k) * period);
-    xmax = std::max(xmax, std::fabs(s.position));
-    vmax = std::max(vmax, std::fabs(s.velocity));
-    amax = std::max(amax, std::fabs(s.acceleration));
-  }
-  const auto a = static_cast<std::size_t>(axis);
-  double scale = params.stroke_max[static_cast<Eigen::Index>(a)] / xmax;
-  scale = std::min(scale, params.velocity_max[static_cast<Eigen::Index>(a)] / vmax);
-  scale = std::min(scale, params.acceleration_max[static_cast<Eigen::Index>(a)] / amax);
-  m.scale_ = scale;
-  return m;
+  m.duration = params.duration;
+  m.fade = params.fade;
+  m.center = 0.0;
+  const auto a = static_cast<Eigen::Index>(axis);
+  m.max_velocity = params.velocity_max[a];
+  m.max_acceleration = params.acceleration_max[a];
+  m.max_excursion = params.stroke_max[a];
+  m.period = period;
+  auto signal = iad::Multisine::create(m);
+  if (!signal) return unexpected(signal.error());
+  return Multisine(*signal);
 }
 
 Multisine::Sample Multisine::sample(double t) const noexcept {
-  const Sample s = unscaled(t);
-  return {scale_ * s.position, scale_ * s.velocity, scale_ * s.acceleration};
+  const ReferenceSample r = signal_.at(t);
+  return {r.x, r.xd, r.xdd};
 }
 
 ExcitationController::ExcitationController(const ExcitationParams& p, int axis, Multisine ref,

@@ -227,5 +227,27 @@ TEST(Multisine, IsScaledToItsBindingBoundAndFadesInAndOut) {
   }
 }
 
+// the simulator's reference is the multisine of core (one implementation of eq 30)
+TEST(Multisine, IsTheCoreMultisineWithTheAxisBoundsAndSeededPhases) {
+  const ExcitationParams p;
+  const auto sim = *Multisine::create(p, 1, kT);
+  iad::MultisineParams m;
+  m.phases = sim.phases();
+  m.duration = p.duration;
+  m.fade = p.fade;
+  m.max_velocity = p.velocity_max[1];
+  m.max_acceleration = p.acceleration_max[1];
+  m.max_excursion = p.stroke_max[1];
+  m.period = kT;
+  const auto core = *iad::Multisine::create(m);
+  EXPECT_EQ(sim.scale(), core.scale());
+  for (double t : {0.0, 0.5, 3.3, 17.0, 39.5, 41.0}) {
+    EXPECT_EQ(sim.sample(t).position, core.at(t).x) << t;
+    EXPECT_EQ(sim.sample(t).velocity, core.at(t).xd) << t;
+    EXPECT_EQ(sim.sample(t).acceleration, core.at(t).xdd) << t;
+  }
+  EXPECT_EQ(kExcitationFrequencies, iad::MultisineParams{}.frequencies_hz);
+}
+
 }  // namespace
 }  // namespace iad::sim

@@ -19,6 +19,7 @@
 
 #include "iad/core/expected.hpp"
 #include "iad/core/frames.hpp"
+#include "iad/core/multisine.hpp"
 #include "iad/core/types.hpp"
 #include "iad/core/validation.hpp"
 
@@ -37,10 +38,11 @@ struct ExcitationParams {
   void validate(Validator& v) const;
 };
 
-inline constexpr std::array<double, 7> kExcitationFrequencies{0.07, 0.13, 0.23, 0.37,
-                                                              0.55, 0.80, 1.10};
+/// f_i of eq 30 (the multisine's, core/multisine.hpp).
+inline constexpr std::array<double, 7> kExcitationFrequencies = kMultisineFrequencies;
 
-/// The reference (30) of one axis, relative to x_c.
+/// The reference (30) of one axis, relative to x_c: iad::Multisine (the one implementation)
+/// with this axis's bounds and the phases drawn from phase_seed.
 class Multisine {
  public:
   struct Sample {
@@ -51,16 +53,12 @@ class Multisine {
   /// Scaled for `axis` (its bounds in params) by sampling the unscaled signal at `period`.
   static Expected<Multisine> create(const ExcitationParams& params, int axis, double period);
   Sample sample(double t) const noexcept;
-  double scale() const noexcept { return scale_; }
-  const std::array<double, 7>& phases() const noexcept { return phases_; }
+  double scale() const noexcept { return signal_.scale(); }
+  const std::array<double, 7>& phases() const noexcept { return signal_.params().phases; }
 
  private:
-  Multisine() = default;
-  Sample unscaled(double t) const noexcept;
-  double duration_{40.0};
-  double fade_{2.0};
-  double scale_{1.0};
-  std::array<double, 7> phases_{};
+  explicit Multisine(iad::Multisine signal) : signal_(signal) {}
+  iad::Multisine signal_;
 };
 
 class ExcitationController {
