@@ -9,6 +9,7 @@ add_library(iad_core
   input_check.cpp
   jerk_limiter.cpp
   multisine.cpp
+  paper_params.cpp
   safe_limits.cpp
   safety_outcome.cpp
   safe_stop.cpp

@@ -1,5 +1,7 @@
 #include "iad/core/controller.hpp"
 
+#include "iad/core/paper_params.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,28 +12,20 @@ using iad::Vec;
 
 namespace {
 
-/// The paper's controller (configs/iad4.yaml in code: core tests do not read files).
+/// The paper's controller (configs/iad4.yaml's controller section, paper_params.hpp) with the
+/// stages these tests look at alone: the chain up to the velocity controller, without the jerk
+/// cap, the virtual limits and the safety functions' thresholds of the config (the defaults,
+/// the speed limit at 1.1 v_sat); the input bounds beyond the workspace and the force range
+/// (500 N on every axis, theta included).
 iad::ControllerParams<4> paper_params(iad::ControllerType type) {
-  iad::ControllerParams<4> p;
+  iad::ControllerParams<4> p = iad::paper_controller_params();
   p.type = type;
   p.input.position_min = Vec<4>(-0.2, -0.2, -0.2, -1.3);
   p.input.position_max = Vec<4>(3.5, 2.35, 0.72, 1.3);
-  p.force.deadband = Vec<4>(1, 1, 1, 0.1);
-  p.force.lowpass_hz.setConstant(20.0);
-  p.admittance.mass = Vec<4>(36, 36, 36, 3.6);
-  p.admittance.damping = Vec<4>(60, 60, 60, 6);
-  p.saturation.limit = Vec<4>(0.7, 0.7, 0.35, 1.0);
-  p.saturation.delta = Vec<4>(0.23, 0.23, 0.115, 0.33);
-  p.acceleration.accel = Vec<4>(2, 2, 2, 3);
-  p.acceleration.decel = Vec<4>(3, 3, 3, 4.5);
-  p.pid.kp = Vec<4>(50, 60, 20, 20);
-  p.pid.gravity_feedforward = true;
-  p.computed_torque.feedback_gain = Vec<4>(40, 40, 16, 16);
-  p.model.mass = Vec<4>(507, 356, 150, 30);
-  p.model.viscous = Vec<4>(369, 32, 200, 10);
-  p.model.coulomb = Vec<4>(92, 71, 40, 5);
-  p.model.gravity = Vec<4>(0, 0, 9.81, 0);
-  p.drive.force_constant = Vec<4>(50, 50, 150, 10);
+  p.input.force_max.setConstant(500.0);
+  p.jerk = {};
+  p.virtual_limits = {};
+  p.safety = {};
   p.safety.speed_limit = 1.1 * p.saturation.limit;
   return p;
 }
@@ -215,7 +209,7 @@ TEST(Controller, BadOrStaleTimeRampsTheCommandToTheSafeState) {
   }
   ASSERT_GT(last.current[0], 1.0);
   const double step = p.drive.current_max[0] * p.period / p.safety.invalid_frame_ramp_time;
-  const double gravity = 150.0 * 9.81 / 150.0;
+  const double gravity = p.model.mass[2] * 9.81 / p.drive.force_constant[2];  // M_z g / K_f
   struct Bad {
     double t;
     iad::Cause cause;
@@ -301,7 +295,7 @@ TEST(Controller, FirstStepHasNoFeedbackAndStartsAtRestUnpowered) {
     f.time = 5.0 + k * p.period;
     out = c.step(f);
   }
-  EXPECT_NEAR(out.current[2], 150.0 * 9.81 / 150.0, 1e-9);
+  EXPECT_NEAR(out.current[2], p.model.mass[2] * 9.81 / p.drive.force_constant[2], 1e-9);
 }
 
 // an invalid position in the first frame enables nothing: no current until every axis is valid

@@ -1,5 +1,7 @@
 #include "iad/io/config.hpp"
 
+#include "iad/core/paper_params.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -57,6 +59,19 @@ TEST(Config, ShippedConfigLoadsWithThePapersValues) {
   EXPECT_EQ(p.model.mass[1], 356.0);
   EXPECT_EQ(p.model.viscous[0], 369.0);
   EXPECT_EQ(p.model.coulomb[1], 71.0);
+}
+
+// the paper's controller is in one place: paper_controller_params() is the controller section of
+// the shipped config, key by key (its YAML, every key written, is the same text)
+TEST(Config, TheShippedControllerIsPaperControllerParams) {
+  const auto shipped = iad::io::load_config(kConfig);
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  iad::io::Config a;
+  a.controller = shipped->controller;
+  iad::io::Config b;
+  b.controller = iad::paper_controller_params();
+  EXPECT_EQ(iad::io::to_yaml(a), iad::io::to_yaml(b));
+  EXPECT_GT(iad::io::to_yaml(a).size(), 2000u);  // the whole section, not an empty document
 }
 
 TEST(Config, EveryValueOfTheShippedConfigHasASourceComment) {
