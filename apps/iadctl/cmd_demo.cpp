@@ -11,7 +11,7 @@
 namespace {
 
 struct Options {
-  std::string config{"configs/iad4.yaml"};
+  std::string config{iadctl::kDefaultConfig};
   double amplitude{70.0};
   double frequency{0.4};
   double seconds{2.5};
@@ -86,7 +86,10 @@ const iadctl::Register reg{
     "demo", "the shaping chain's response to a sine force, as a table (paper Fig. 5)",
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
-      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--config", o->config,
+                     "the YAML config (left out: configs/iad4.yaml here, else beside the binary or "
+                     "in its source tree, README.md)")
+          ->capture_default_str();
       sub.add_option("--amplitude", o->amplitude, "force amplitude F [N]")->capture_default_str();
       sub.add_option("--frequency", o->frequency, "force frequency [Hz]")->capture_default_str();
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();

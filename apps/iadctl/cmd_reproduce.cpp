@@ -8,7 +8,7 @@
 namespace {
 
 struct Options {
-  std::string config{"configs/iad4.yaml"};
+  std::string config{iadctl::kDefaultConfig};
   std::string out{"out"};
   bool quick{false};
   std::vector<std::string> only;
@@ -47,7 +47,10 @@ const iadctl::Register reg{
     "reproduce", "run every experiment of the paper on the simulated IAD and write a report",
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
-      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--config", o->config,
+                     "the YAML config (left out: configs/iad4.yaml here, else beside the binary or "
+                     "in its source tree, README.md)")
+          ->capture_default_str();
       sub.add_option("--out", o->out, "output folder")->capture_default_str();
       sub.add_flag("--quick", o->quick, "shorter runs, fewer subjects");
       sub.add_option("--only", o->only, "run only these experiments (repeatable)");

@@ -7,6 +7,7 @@
 /// identify, a result with warnings), 2 bad usage, config or input.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -33,6 +34,15 @@ int fail(const char* command, const iad::Error& error);
 int bad_input(const char* command, const iad::Error& error);
 /// A config that does not load: its message names the file, line and key; kExitBadInput.
 int bad_config(const iad::Error& error);
+
+/// The config a command uses when --config is left out: this path relative to the working
+/// folder, else the first of default_config_candidates() that exists (main() resolves it
+/// before the command runs, or fails with exit 2 naming every place it looked in).
+inline constexpr const char* kDefaultConfig = "configs/iad4.yaml";
+/// Where the default config is looked for, in order: the working folder, beside the binary
+/// (BIN/configs), an install (BIN/../share/iadctl/configs), the source tree the binary was built
+/// from.
+std::vector<std::filesystem::path> default_config_candidates();
 
 using Runner = std::function<int()>;
 using Setup = std::function<Runner(CLI::App& sub)>;

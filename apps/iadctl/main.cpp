@@ -1,7 +1,10 @@
 /// iadctl: the command-line tool. Parses, calls one library function, maps errors to exit codes.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "command.hpp"
@@ -46,6 +49,56 @@ bool flag_in_range(const char* command, const char* flag, double v, double lo, d
                open_lo ? "(" : "[", lo, hi, unit, v);
   return false;
 }
+std::vector<std::filesystem::path> default_config_candidates() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> out{fs::path(kDefaultConfig)};
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path dir = exe.parent_path();
+    out.push_back(dir / kDefaultConfig);                                     // beside the binary
+    out.push_back(dir.parent_path() / "share" / "iadctl" / kDefaultConfig);  // an install
+  }
+#ifdef IAD_SOURCE_DIR
+  out.push_back(fs::path(IAD_SOURCE_DIR) / kDefaultConfig);  // the source tree it was built from
+#endif
+  return out;
+}
+
+namespace {
+
+// `--config` left out where the command has the shipped config as its default: the first of
+// default_config_candidates() that exists, or false with a message naming every place looked in
+bool resolve_default_config(CLI::App& sub) {
+  CLI::Option* opt = sub.get_option_no_throw("--config");
+  if (opt == nullptr || opt->count() > 0 || opt->get_default_str() != kDefaultConfig) return true;
+  const auto candidates = default_config_candidates();
+  for (const auto& c : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(c, ec)) {
+      if (c != std::filesystem::path(kDefaultConfig)) {
+        opt->add_result(c.string());
+        opt->run_callback();
+        std::fprintf(stderr, "iadctl %s: no --config and no %s here: using %s\n",
+                     sub.get_name().c_str(), kDefaultConfig, c.c_str());
+      }
+      return true;
+    }
+  }
+  std::string looked;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    std::error_code ec;
+    const auto abs = std::filesystem::absolute(candidates[i], ec);
+    looked += (i ? ", " : "") + (ec ? candidates[i] : abs).string();
+  }
+  std::fprintf(stderr,
+               "iadctl %s: no --config given, and the default config is in none of: %s; give "
+               "--config FILE\n",
+               sub.get_name().c_str(), looked.c_str());
+  return false;
+}
+
+}  // namespace
 }  // namespace iadctl
 
 int main(int argc, char** argv) {
@@ -83,6 +136,7 @@ int main(int argc, char** argv) {
   }
   for (auto& [sub, run] : runners) {
     if (sub->parsed()) {
+      if (!iadctl::resolve_default_config(*sub)) return iadctl::kExitBadInput;
       try {
         return run();
       } catch (const std::exception& e) {
