@@ -11,7 +11,7 @@
 namespace {
 
 struct Options {
-  std::string config{"configs/iad4.yaml"};
+  std::string config{iadctl::kDefaultConfig};
   double amplitude{70.0};
   double frequency{0.4};
   double seconds{2.5};
@@ -19,10 +19,7 @@ struct Options {
 
 int run(const Options& o) {
   const auto config = iad::io::load_config(o.config);
-  if (!config) {
-    std::fprintf(stderr, "%s\n", config.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!config) return iadctl::bad_config(config.error());
   if (!iadctl::flag_in_range("demo", "--amplitude", o.amplitude, 0.0, 1e4, "N", false) ||
       !iadctl::flag_in_range("demo", "--frequency", o.frequency, 0.0, 100.0, "Hz") ||
       !iadctl::flag_in_range("demo", "--seconds", o.seconds, 0.0, 600.0, "s")) {
@@ -45,22 +42,13 @@ int run(const Options& o) {
   p.force.lowpass_hz.setZero();
   const iad::experiments::ShapingInput in{0, o.amplitude, o.frequency, o.seconds};
 
-  struct Shape {
-    const char* name;
-    iad::SaturationShape shape;
-  };
-  const Shape shapes[] = {{"none", iad::SaturationShape::None},
-                          {"basic", iad::SaturationShape::Clamp},
-                          {"cubic", iad::SaturationShape::Cubic},
-                          {"quintic", iad::SaturationShape::Quintic}};
+  // every shape, named as in the config (controller.saturation.shape)
+  const auto shapes = iad::enum_names(iad::SaturationShape{});
   std::vector<iad::experiments::ShapingSeries> runs;
   for (const auto& s : shapes) {
-    p.saturation.shape = s.shape;
+    p.saturation.shape = s.value;
     auto r = iad::experiments::run_shaping(p, in);
-    if (!r) {
-      std::fprintf(stderr, "iadctl demo: %s\n", r.error().message.c_str());
-      return iadctl::kExitBadInput;
-    }
+    if (!r) return iadctl::fail("demo", r.error());
     runs.push_back(std::move(*r));
   }
 
@@ -69,8 +57,11 @@ int run(const Options& o) {
       o.amplitude, o.frequency, p.admittance.mass[0], p.admittance.damping[0]);
   std::printf("and velocity saturation v_sat = %g m/s, δ = %g m/s (paper Fig. 5; config %s)\n\n",
               p.saturation.limit[0], p.saturation.delta[0], o.config.c_str());
-  std::printf("%6s %8s | %9s %9s %9s %9s | %9s %9s\n", "t [s]", "f [N]", "v none", "v basic",
-              "v cubic", "v quintic", "a basic", "a cubic");
+  std::printf("%6s %8s |", "t [s]", "f [N]");
+  for (const auto& s : shapes)
+    std::printf(" %9s", ("v " + std::string(s.name)).c_str());
+  std::printf(" | %9s %9s\n", ("a " + std::string(shapes[1].name)).c_str(),
+              ("a " + std::string(shapes[2].name)).c_str());
   // a row every 0.1 s, or every period when the period is longer
   const std::size_t every =
       std::max<std::size_t>(1, static_cast<std::size_t>(0.1 / p.period + 0.5));
@@ -85,7 +76,9 @@ int run(const Options& o) {
     std::printf("%-8s %12.4f %12.4f %12.1f\n", shapes[i].name, runs[i].velocity_max,
                 runs[i].acceleration_max, runs[i].jerk_max);
   }
-  std::printf("\npaper Fig. 5: jerk about 270 m/s³ with basic saturation, about 40 with cubic\n");
+  std::printf(
+      "\npaper Fig. 5: jerk about 270 m/s³ with the hard clamp (the paper's basic saturation), "
+      "about 40 with cubic\n");
   return iadctl::kExitOk;
 }
 
@@ -93,7 +86,10 @@ const iadctl::Register reg{
     "demo", "the shaping chain's response to a sine force, as a table (paper Fig. 5)",
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
-      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--config", o->config,
+                     "the YAML config (left out: configs/iad4.yaml here, else beside the binary or "
+                     "in its source tree, README.md)")
+          ->capture_default_str();
       sub.add_option("--amplitude", o->amplitude, "force amplitude F [N]")->capture_default_str();
       sub.add_option("--frequency", o->frequency, "force frequency [Hz]")->capture_default_str();
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();

@@ -8,7 +8,7 @@
 namespace {
 
 struct Options {
-  std::string config{"configs/iad4.yaml"};
+  std::string config{iadctl::kDefaultConfig};
   std::string out{"out"};
   bool quick{false};
   std::vector<std::string> only;
@@ -26,10 +26,7 @@ int run(const Options& o) {
     return iadctl::kExitOk;
   }
   const auto config = iad::io::load_config(o.config);
-  if (!config) {
-    std::fprintf(stderr, "%s\n", config.error().message.c_str());
-    return iadctl::kExitBadInput;
-  }
+  if (!config) return iadctl::bad_config(config.error());
   iad::experiments::ReproduceOptions r;
   r.out = o.out;
   r.quick = o.quick;
@@ -39,11 +36,7 @@ int run(const Options& o) {
   r.seed = o.seed;
   r.progress = [](const std::string& s) { std::fprintf(stderr, "  %s\n", s.c_str()); };
   const auto summary = iad::experiments::reproduce(*config, r);
-  if (!summary) {
-    std::fprintf(stderr, "iadctl reproduce: %s\n", summary.error().message.c_str());
-    return summary.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
-                                                                   : iadctl::kExitFailed;
-  }
+  if (!summary) return iadctl::fail("reproduce", summary.error());
   std::printf("%s\n", summary->table.c_str());
   std::printf("wrote %s/metrics.json, %s/report.md, %zu figures (%.1f s)\n", o.out.c_str(),
               o.out.c_str(), summary->figures.size(), summary->seconds);
@@ -54,7 +47,10 @@ const iadctl::Register reg{
     "reproduce", "run every experiment of the paper on the simulated IAD and write a report",
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
-      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--config", o->config,
+                     "the YAML config (left out: configs/iad4.yaml here, else beside the binary or "
+                     "in its source tree, README.md)")
+          ->capture_default_str();
       sub.add_option("--out", o->out, "output folder")->capture_default_str();
       sub.add_flag("--quick", o->quick, "shorter runs, fewer subjects");
       sub.add_option("--only", o->only, "run only these experiments (repeatable)");

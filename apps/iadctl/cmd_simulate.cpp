@@ -137,15 +137,10 @@ int run(const Options& o) {
   iad::sim::RunOptions r;
   r.scenario = o.scenario;
   if (!o.controller.empty()) {
-    if (o.controller == "pid") {
-      r.controller = iad::ControllerType::Pid;
-    } else if (o.controller == "ct") {
-      r.controller = iad::ControllerType::ComputedTorque;
-    } else if (o.controller == "openloop") {
-      r.controller = iad::ControllerType::OpenLoop;
-    } else {
-      std::fprintf(stderr, "iadctl simulate: --controller must be pid, ct or openloop (got '%s')\n",
-                   o.controller.c_str());
+    r.controller = iad::from_string<iad::ControllerType>(o.controller);
+    if (!r.controller) {
+      std::fprintf(stderr, "iadctl simulate: --controller must be %s (got '%s')\n",
+                   iad::enum_choices<iad::ControllerType>().c_str(), o.controller.c_str());
       return iadctl::kExitBadInput;
     }
     config->controller.type = *r.controller;
@@ -205,11 +200,7 @@ int run(const Options& o) {
   r.row_sink = [&writer](std::span<const double> row) { writer.row(row); };
   const auto rec = iad::sim::run_scenario(*config->simulation, config->controller, r);
   if (tty) std::fprintf(stderr, "\r%24s\r", "");
-  if (!rec) {
-    std::fprintf(stderr, "iadctl simulate: %s\n", rec.error().message.c_str());
-    return rec.error().code == iad::ErrorCode::InvalidArgument ? iadctl::kExitBadInput
-                                                               : iadctl::kExitFailed;
-  }
+  if (!rec) return iadctl::fail("simulate", rec.error());
   if (auto w = writer.close(); !w) {
     std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
     return iadctl::kExitFailed;

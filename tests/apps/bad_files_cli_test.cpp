@@ -1,4 +1,4 @@
-// Issue 6 item 6: every reader (config, CSV log, force log) answers a truncated, binary, empty or
+// Every reader (config, CSV log, force log) answers a truncated, binary, empty or
 // enormous file with a clear error and exit 2, never a crash.
 #include <gtest/gtest.h>
 
