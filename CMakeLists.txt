@@ -7,7 +7,7 @@ option(IAD_BUILD_APPS "Build the iadctl command-line tool" ON)
 option(IAD_STRICT "Treat warnings as errors" OFF)
 option(IAD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 set(IAD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
-set(IAD_PARTS "core;ident;sim;io;experiments;rt" CACHE STRING "Library parts to build (folders of src/)")
+set(IAD_PARTS "core;ident;sim;mujoco;io;experiments;rt" CACHE STRING "Library parts to build (folders of src/)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

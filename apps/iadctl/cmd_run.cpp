@@ -1,4 +1,5 @@
-/// iadctl run --config FILE [--device sim] [--realtime] [--seconds S] [--seed N] [--rotate S]
+/// iadctl run --config FILE [--device sim|mujoco] [--realtime] [--seconds S] [--seed N] [--rotate
+/// S]
 ///            --out LOG.csv
 /// The controller drives a device in the real-time loop at its period, with the safety
 /// functions; telemetry goes to the log through the lock-free ring; prints timing statistics.
@@ -14,6 +15,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "device_choice.hpp"
 #include "iad/core/device.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
@@ -165,10 +167,8 @@ class RunLog {
 };
 
 int run(const Options& o) {
-  if (o.device != "sim") {
-    std::fprintf(stderr, "iadctl run: --device must be sim (the only device this build has)\n");
-    return iadctl::kExitBadInput;
-  }
+  iad::sim::EngineFactory engine;
+  if (!iadctl::device_engine("run", o.device, engine)) return iadctl::kExitBadInput;
   if (o.out.empty()) {
     std::fprintf(stderr, "iadctl run: --out LOG.csv is required\n");
     return iadctl::kExitBadInput;
@@ -223,7 +223,7 @@ int run(const Options& o) {
     return iadctl::kExitBadInput;
   }
   auto controller = iad::Controller<4>::create(config->controller);
-  auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed);
+  auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed, engine);
   auto op = iad::sim::SineForce::create(config->simulation->operators.sine);
   iad::rt::LoopOptions lo;
   lo.duration = o.seconds;
@@ -328,7 +328,9 @@ const iadctl::Register reg{
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
       sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
-      sub.add_option("--device", o->device, "the device: sim")->capture_default_str();
+      sub.add_option("--device", o->device,
+                     "the simulated device: sim (the project's plant) or mujoco")
+          ->capture_default_str();
       sub.add_flag("--realtime", o->realtime,
                    "ask for SCHED_FIFO and mlockall (says if not granted)");
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "device_choice.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/files.hpp"
@@ -22,6 +23,7 @@ namespace {
 struct Options {
   std::string config{"configs/iad4.yaml"};
   std::string scenario{"sine"};
+  std::string device{"sim"};
   std::string controller;
   double payload{-1.0};
   double seconds{0.0};
@@ -136,6 +138,7 @@ int run(const Options& o) {
   }
   iad::sim::RunOptions r;
   r.scenario = o.scenario;
+  if (!iadctl::device_engine("simulate", o.device, r.engine)) return iadctl::kExitBadInput;
   if (!o.controller.empty()) {
     r.controller = iad::from_string<iad::ControllerType>(o.controller);
     if (!r.controller) {
@@ -220,6 +223,7 @@ int run(const Options& o) {
       faults += (faults.size() > 1 ? ", " : "") + iad::io::json_quote(f);
     meta.extra = {{"scenario", iad::io::json_quote(rec->scenario)},
                   {"controller", iad::io::json_quote(rec->controller)},
+                  {"device", iad::io::json_quote(o.device)},
                   {"seed", std::to_string(rec->seed)},
                   {"subject", std::to_string(rec->subject)},
                   {"payload", iad::io::json_number(rec->payload)},
@@ -251,6 +255,9 @@ const iadctl::Register reg{
       auto o = std::make_shared<Options>();
       sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
       sub.add_option("--scenario", o->scenario, "the operator and task (--list)")
+          ->capture_default_str();
+      sub.add_option("--device", o->device,
+                     "the simulated device: sim (the project's plant) or mujoco")
           ->capture_default_str();
       sub.add_option("--controller", o->controller, "pid, ct or openloop (default: the config's)");
       sub.add_option("--payload", o->payload, "payload [kg], 0 to 113 (default: the config's)");

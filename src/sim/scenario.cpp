@@ -168,7 +168,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
                                                       format_number(period) + " s");
   }
 
-  auto device = SimulatedDevice::create(s.device, options.seed);
+  auto device = SimulatedDevice::create(s.device, options.seed, options.engine);
   if (!device) return unexpected(device.error());
 
   // the operator (or the excitation loop) and the default duration

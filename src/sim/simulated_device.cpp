@@ -71,11 +71,18 @@ void SimulatedDeviceParams::validate(Validator& v) const {
   }
 }
 
-SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed)
-    : params_(p), axes_(axes), rng_(Rng::derive(seed, 1)), drift_rng_(Rng::derive(seed, 3)) {
+SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed,
+                                 std::unique_ptr<PlantEngine> engine)
+    : params_(p),
+      axes_(axes),
+      engine_(std::move(engine)),
+      rng_(Rng::derive(seed, 1)),
+      drift_rng_(Rng::derive(seed, 3)) {
   // the drives start holding the static current, so a gravity axis does not drop
-  for (int i = 0; i < 4; ++i)
-    written_[i] = axes_[static_cast<std::size_t>(i)].hold_current();
+  for (int i = 0; i < 4; ++i) {
+    written_[i] =
+        engine_ ? engine_->hold_current(i) : axes_[static_cast<std::size_t>(i)].hold_current();
+  }
   for (Vec<4>& u : delay_line_)
     u = written_;
   reference_ = written_;
@@ -84,7 +91,8 @@ SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes,
   draw_sensor_noise();
 }
 
-Expected<SimulatedDevice> SimulatedDevice::create(const Params& params, std::uint64_t seed) {
+Expected<SimulatedDevice> SimulatedDevice::create(const Params& params, std::uint64_t seed,
+                                                  const EngineFactory& engine) {
   Validator v;
   params.validate(v);
   if (!v.ok()) return unexpected(v.to_error("simulated device"));
@@ -101,7 +109,13 @@ Expected<SimulatedDevice> SimulatedDevice::create(const Params& params, std::uin
                                                         built[i].error().message);
     }
   }
-  return SimulatedDevice(params, {*built[0], *built[1], *built[2], *built[3]}, seed);
+  std::unique_ptr<PlantEngine> e;
+  if (engine) {
+    auto made = engine(params);
+    if (!made) return unexpected(made.error());
+    e = std::move(*made);
+  }
+  return SimulatedDevice(params, {*built[0], *built[1], *built[2], *built[3]}, seed, std::move(e));
 }
 
 SensorFrame<4> SimulatedDevice::read() noexcept {
@@ -112,7 +126,7 @@ SensorFrame<4> SimulatedDevice::read() noexcept {
     const auto a = static_cast<std::size_t>(i);
     const AxisSensorParams& s = params_.sensors.axes[a];
     // incremental encoder on the drive side: counts = floor(x_1 / q)
-    const double x1 = axes_[a].state().drive_position;
+    const double x1 = axis_state(i).drive_position;
     const double q = s.encoder_resolution;
     f.position[i] = q > 0.0 ? q * std::floor(x1 / q) : x1;
     // force sensor: true force + bias + drift + white noise, then resolution
@@ -127,7 +141,11 @@ void SimulatedDevice::write(const CommandFrame<4>& command) noexcept {
   for (int i = 0; i < 4; ++i) {
     const double u = command.current[i];
     written_[i] = std::isfinite(u) ? u : 0.0;
-    axes_[static_cast<std::size_t>(i)].command_brake(command.brake.test(i));
+    if (engine_) {
+      engine_->command_brake(i, command.brake.test(i));
+    } else {
+      axes_[static_cast<std::size_t>(i)].command_brake(command.brake.test(i));
+    }
   }
 }
 
@@ -154,7 +172,11 @@ void SimulatedDevice::advance() noexcept {
     reference[a] = reference_[i];
     force[a] = operator_force_[i];
   }
-  AxisPlant::advance_axes(axes_, reference, force, params_.substeps);
+  if (engine_) {
+    engine_->advance(reference, force, params_.substeps);
+  } else {
+    AxisPlant::advance_axes(axes_, reference, force, params_.substeps);
+  }
 
   // clock from the period count, so that it does not drift by rounding
   ++periods_;
@@ -182,14 +204,15 @@ void SimulatedDevice::set_payload(double payload) noexcept {
   params_.plant.payload = payload;
   for (AxisPlant& a : axes_)
     a.set_payload(payload);
+  if (engine_) engine_->set_payload(payload);
 }
 
 PlantState SimulatedDevice::state() const noexcept {
   PlantState s;
   s.time = time_;
   s.payload = params_.plant.payload;
-  for (std::size_t i = 0; i < 4; ++i)
-    s.axes[i] = axes_[i].state();
+  for (int i = 0; i < 4; ++i)
+    s.axes[static_cast<std::size_t>(i)] = axis_state(i);
   s.operator_force = operator_force_;
   s.current_reference = reference_;
   return s;

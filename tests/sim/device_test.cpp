@@ -13,7 +13,7 @@ namespace {
 SimulatedDevice make(const SimulatedDeviceParams& p, std::uint64_t seed = 7) {
   auto d = SimulatedDevice::create(p, seed);
   EXPECT_TRUE(d.has_value()) << (d ? "" : d.error().message);
-  return *d;
+  return std::move(*d);
 }
 
 CommandFrame<4> command(const Vec<4>& current) {

@@ -70,6 +70,8 @@ struct RunOptions {
   /// When set, each period's row (Recording::names' order) goes here and the Recording keeps
   /// no columns: a run of any length in constant memory.
   std::function<void(std::span<const double> row)> row_sink;
+  /// The mechanics: empty for the project's plant, else an engine (MuJoCo: iad/mujoco).
+  EngineFactory engine;
 };
 
 /// Per-period time series, as named columns of equal length: the log schema's sensor,

@@ -26,6 +26,7 @@
 #include "iad/core/types.hpp"
 #include "iad/core/validation.hpp"
 #include "iad/sim/plant.hpp"
+#include "iad/sim/plant_engine.hpp"
 #include "iad/sim/random.hpp"
 
 namespace iad::sim {
@@ -87,8 +88,10 @@ class SimulatedDevice final : public Device<4> {
   using Params = SimulatedDeviceParams;
   static constexpr int kMaxCommandDelay = 8;
 
-  /// Validates and builds the device at rest (every axis in static equilibrium).
-  static Expected<SimulatedDevice> create(const Params& params, std::uint64_t seed);
+  /// Validates and builds the device at rest (every axis in static equilibrium), on the
+  /// project's plant, or on the engine `engine` builds (plant_engine.hpp) when it is given.
+  static Expected<SimulatedDevice> create(const Params& params, std::uint64_t seed,
+                                          const EngineFactory& engine = {});
 
   SensorFrame<4> read() noexcept override;
   /// u[k] (non-finite entries count as 0 A) and the brake commands (no delay line: the brake
@@ -112,16 +115,24 @@ class SimulatedDevice final : public Device<4> {
   double time() const noexcept { return time_; }
   std::uint64_t periods() const noexcept { return periods_; }
 
+  /// The project's plant of axis i (its parameters; its state only without an engine).
   AxisPlant& axis(int i) noexcept { return axes_[static_cast<std::size_t>(i)]; }
   const AxisPlant& axis(int i) const noexcept { return axes_[static_cast<std::size_t>(i)]; }
+  /// The engine, or nullptr on the project's plant.
+  const PlantEngine* engine() const noexcept { return engine_.get(); }
   const Params& params() const noexcept { return params_; }
 
  private:
-  SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed);
+  SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed,
+                  std::unique_ptr<PlantEngine> engine);
+  AxisState axis_state(int i) const noexcept {
+    return engine_ ? engine_->state(i) : axes_[static_cast<std::size_t>(i)].state();
+  }
   void draw_sensor_noise() noexcept;
 
   Params params_;
   std::array<AxisPlant, 4> axes_;
+  std::unique_ptr<PlantEngine> engine_;
   Rng rng_;        // white force noise
   Rng drift_rng_;  // random-walk drift
   double time_{0.0};

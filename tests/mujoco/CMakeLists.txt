@@ -1,0 +1,5 @@
+iad_add_test(mujoco_tests SOURCES mujoco_plant_test.cpp LIBS iad::mujoco iad::sim iad::io)
+if(TARGET iadctl)
+  iad_add_test(mujoco_cli_tests SOURCES mujoco_cli_test.cpp LIBS iad::io)
+  add_dependencies(mujoco_cli_tests iadctl)
+endif()
