@@ -11,6 +11,7 @@
 #include "iad/mujoco/mujoco_plant.hpp"
 #include "iad/sim/scenario.hpp"
 #include "iad/sim/simulated_device.hpp"
+#include "no_alloc.hpp"
 
 namespace {
 
@@ -114,6 +115,30 @@ TEST(Mujoco, BothDevicesAgreeOnTheSameScenario) {
               range, worst, 100.0 * worst / range, differ, xa.size());
   EXPECT_LT(worst, 0.05 * range) << "range " << range;
   EXPECT_GT(differ, 0.5 * static_cast<double>(xa.size()));
+}
+
+// The device's period on MuJoCo allocates nothing: read, write, advance (mj_step's work lives
+// in mjData's arena, made once)
+TEST(Mujoco, APeriodAllocatesNothing) {
+  auto d = iad::sim::SimulatedDevice::create(shipped(), 3, iad::mujoco::engine_factory());
+  ASSERT_TRUE(d) << d.error().message;
+  iad::CommandFrame<4> c;
+  c.current = iad::Vec<4>(2.0, -1.0, d->axis(2).hold_current(), 0.5);
+  for (int k = 0; k < 10; ++k) {  // warm up
+    (void)d->read();
+    d->write(c);
+    d->advance(iad::Vec<4>(10.0, 0.0, 0.0, 0.0));
+  }
+  iad::test::AllocationCounter counter;
+  double x = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    x += d->read().position[0];
+    d->write(c);
+    d->advance(iad::Vec<4>(10.0, 0.0, 0.0, 0.0));
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_TRUE(std::isfinite(x));
+  EXPECT_GT(d->state().axes[0].drive_position, 0.0);  // it moved
 }
 
 }  // namespace
