@@ -23,40 +23,50 @@ std::string num(double v) {
   return buf;
 }
 
-/// The masses of the chain: per axis, its drive body, its flexible body, and what the flexible
-/// joint carries beyond its own body (the rest of the chain), at zero payload.
+/// The masses of the chain, per axis: its drive body, its flexible body, and what its flexible
+/// joint carries (its flexible body and the chain beyond it), at zero payload. The order is
+/// x drive, y drive, x flex, y flex, z drive, z flex, θ drive, θ flex (the head, the handle):
+/// the flexible modes of x and y are the sway of the column below both carriages, z's its
+/// axial mode, θ's the head's torsion.
 struct Chain {
   std::array<double, 4> drive{}, flex{}, carried{}, stiffness{}, damping{}, sref{};
   double head_mass{0.0};
   double payload_radius{0.0};
 };
 
+constexpr double kMinBody = 1.0;  // [kg] the lightest flexible body of x or y
+
 Expected<Chain> chain_of(const sim::PlantParams& p) {
   const auto& a = p.axes;
   Chain c;
   const double mx = a[0].mass, my = a[1].mass, mz = a[2].mass, jt = a[3].mass;
-  if (!(mx > my && my > mz && mz > 0.0)) {
+  const auto rho = [&a](int i) { return a[static_cast<std::size_t>(i)].drive_fraction; };
+  c.head_mass = kHeadMassFraction * mz;
+  // z: its flexible joint carries (1 - ρ) M_z (at least the head); the head rides on it
+  c.carried[2] = std::max((1.0 - rho(2)) * mz, c.head_mass + kMinBody);
+  c.flex[2] = c.carried[2] - c.head_mass;
+  c.drive[2] = mz - c.carried[2];
+  // y and x: the column sways; each flexible joint carries (1 - ρ) M, at least the column
+  c.flex[1] = std::max(kMinBody, (1.0 - rho(1)) * my - mz);
+  c.carried[1] = c.flex[1] + mz;
+  c.flex[0] = std::max(kMinBody, (1.0 - rho(0)) * mx - c.carried[1]);
+  c.carried[0] = c.flex[0] + c.carried[1];
+  c.drive[0] = mx - my;
+  c.drive[1] = my - mz - c.flex[0] - c.flex[1];
+  if (!(c.drive[0] > 0.0 && c.drive[1] > 0.0 && c.drive[2] > 0.0)) {
     return unexpected(ErrorCode::InvalidArgument,
-                      "mujoco: the serial chain needs M_x > M_y > M_z > 0 (the x bridge carries "
-                      "y, which carries z): got " +
+                      "mujoco: the serial chain needs M_x > M_y > M_z > 0 with room for the "
+                      "carriages (the x bridge carries y, which carries z): got " +
                           num(mx) + ", " + num(my) + ", " + num(mz) + " kg");
   }
-  c.head_mass = kHeadMassFraction * mz;
-  // each axis's own mass, split by the drive fraction; the flexible joint carries the rest
-  const std::array<double, 3> own{mx - my, my - mz, mz - c.head_mass};
-  const std::array<double, 3> moving{mx, my, mz};
-  for (int i = 0; i < 3; ++i) {
-    c.drive[i] = a[i].drive_fraction * own[i];
-    c.flex[i] = own[i] - c.drive[i];
-    c.carried[i] = moving[i] - c.drive[i];  // the flexible body and the chain beyond it
-  }
-  // the head: inertia J_θ about z, split the same way; its mass rides on z
-  c.drive[3] = a[3].drive_fraction * jt;  // [kg·m²]
+  // the head: inertia J_θ about z, split by ρ between its drive and its flexible body
+  c.drive[3] = rho(3) * jt;  // [kg·m²]
   c.flex[3] = jt - c.drive[3];
   c.carried[3] = c.flex[3];
+  const std::array<double, 4> moving{mx, my, mz, jt};
   for (int i = 0; i < 4; ++i) {
-    // the spring for the mode at zero payload, between the drive and what it carries
-    const double m1 = c.drive[i], m2 = c.carried[i];
+    // the spring for the mode at zero payload, between the drive side and what it carries
+    const double m2 = c.carried[i], m1 = moving[i] - m2;
     const double mu = m1 * m2 / (m1 + m2);
     const double w = 2.0 * std::numbers::pi * a[i].mode_frequency_hz;
     c.stiffness[i] = w * w * mu;
@@ -104,6 +114,10 @@ class MujocoEngine final : public sim::PlantEngine {
     mj_deleteVFS(vfs.get());
     if (m == nullptr) {
       return unexpected(ErrorCode::InvalidArgument, std::string("mujoco: the model: ") + error);
+    }
+    if (m->nq != 8 || m->nv != 8) {
+      mj_deleteModel(m);
+      return unexpected(ErrorCode::InvalidArgument, "mujoco: the model has not 8 joints");
     }
     std::unique_ptr<MujocoEngine> e(new MujocoEngine(p, substeps, m));
     return std::unique_ptr<sim::PlantEngine>(std::move(e));
@@ -154,7 +168,18 @@ class MujocoEngine final : public sim::PlantEngine {
     if (!(payload >= 0.0) || !std::isfinite(payload)) return;
     payload_ = payload;
     m_->body_mass[payload_body_] = std::max(payload, kMinMass);
+    // mj_setConst recomputes the model's constants from qpos0 and leaves mjData there: the
+    // state is kept and put back (the device does not jump when a payload is attached)
+    for (int j = 0; j < m_->nq; ++j)
+      saved_qpos_[static_cast<std::size_t>(j)] = d_->qpos[j];
+    for (int j = 0; j < m_->nv; ++j)
+      saved_qvel_[static_cast<std::size_t>(j)] = d_->qvel[j];
     mj_setConst(m_, d_);
+    for (int j = 0; j < m_->nq; ++j)
+      d_->qpos[j] = saved_qpos_[static_cast<std::size_t>(j)];
+    for (int j = 0; j < m_->nv; ++j)
+      d_->qvel[j] = saved_qvel_[static_cast<std::size_t>(j)];
+    mj_forward(m_, d_);
   }
 
   double hold_current(int i) const noexcept override {
@@ -232,6 +257,7 @@ class MujocoEngine final : public sim::PlantEngine {
   std::array<double, 4> origin_{}, force_constant_{}, decay_{}, coulomb_{}, brake_force_{},
       brake_delay_{}, gravity_{}, moving_mass_{}, current_{}, brake_timer_{};
   std::array<bool, 4> brake_engaged_{}, brake_commanded_{};
+  std::array<mjtNum, 8> saved_qpos_{}, saved_qvel_{};  // the chain's 8 joints
 };
 
 }  // namespace
@@ -252,32 +278,40 @@ Expected<std::string> mjcf_model(const sim::SimulatedDeviceParams& params, int s
     << "  <worldbody>\n";
   const char* axis_dir[4] = {"1 0 0", "0 1 0", "0 0 1", "0 0 1"};
   std::string indent = "    ";
-  for (int i = 0; i < 4; ++i) {
-    const bool hinge = i == 3;
-    const char* type = hinge ? "hinge" : "slide";
-    const double m_drive = hinge ? c->head_mass * a[3].drive_fraction : c->drive[i];
-    const double m_flex = hinge ? c->head_mass - m_drive : c->flex[i];
-    const double izz_drive = hinge ? c->drive[3] : 0.0;
-    const double izz_flex = hinge ? c->flex[3] : 0.0;
-    x << indent << "<body name='" << kAxes[i] << "_drive_body'>\n"
-      << indent << "  <joint name='" << kAxes[i] << "_drive' type='" << type << "' axis='"
-      << axis_dir[i] << "' damping='" << num(a[i].viscous) << "' frictionloss='"
-      << num(a[i].coulomb) << "'/>\n"
-      << indent << "  " << inertial(m_drive, izz_drive) << "\n"
-      << indent << "  <body name='" << (hinge ? "handle" : std::string(kAxes[i]) + "_structure")
-      << "'>\n"
-      << indent << "    <joint name='" << kAxes[i] << "_flex' type='" << type << "' axis='"
-      << axis_dir[i] << "' stiffness='" << num(c->stiffness[i]) << "' damping='"
-      << num(c->damping[i]) << "' springref='" << num(c->sref[i]) << "'/>\n"
-      << indent << "    " << inertial(m_flex, izz_flex) << "\n";
-    indent += "    ";
-  }
+  int open = 0;
+  // one body with one joint, nested in the one before
+  const auto body = [&](const std::string& name, const std::string& joint, int i, bool drive,
+                        double mass, double izz) {
+    const char* type = i == 3 ? "hinge" : "slide";
+    x << indent << "<body name='" << name << "'>\n"
+      << indent << "  <joint name='" << joint << "' type='" << type << "' axis='" << axis_dir[i]
+      << "'";
+    if (drive) {
+      x << " damping='" << num(a[i].viscous) << "' frictionloss='" << num(a[i].coulomb)
+        << "' solreffriction='" << num(2.0 * h) << " 1' solimpfriction='0.99 0.999 0.001'";
+    } else {
+      x << " stiffness='" << num(c->stiffness[i]) << "' damping='" << num(c->damping[i])
+        << "' springref='" << num(c->sref[i]) << "'";
+    }
+    x << "/>\n" << indent << "  " << inertial(mass, izz) << "\n";
+    indent += "  ";
+    ++open;
+  };
+  body("x_drive_body", "x_drive", 0, true, c->drive[0], 0.0);
+  body("y_drive_body", "y_drive", 1, true, c->drive[1], 0.0);
+  body("x_structure", "x_flex", 0, false, c->flex[0], 0.0);
+  body("y_structure", "y_flex", 1, false, c->flex[1], 0.0);
+  body("z_drive_body", "z_drive", 2, true, c->drive[2], 0.0);
+  body("z_structure", "z_flex", 2, false, c->flex[2], 0.0);
+  const double head_drive = c->head_mass * a[3].drive_fraction;
+  body("theta_drive_body", "theta_drive", 3, true, head_drive, c->drive[3]);
+  body("handle", "theta_flex", 3, false, c->head_mass - head_drive, c->flex[3]);
   x << indent << "<body name='payload' pos='" << num(c->payload_radius) << " 0 0'>\n"
     << indent << "  <inertial pos='0 0 0' mass='1e-6' diaginertia='1e-9 1e-9 1e-9'/>\n"
     << indent << "</body>\n";
-  for (int i = 3; i >= 0; --i) {
-    indent.resize(indent.size() - 4);
-    x << indent << "  </body>\n" << indent << "</body>\n";
+  for (; open > 0; --open) {
+    indent.resize(indent.size() - 2);
+    x << indent << "</body>\n";
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();

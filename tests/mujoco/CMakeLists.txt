@@ -3,3 +3,6 @@ if(TARGET iadctl)
   iad_add_test(mujoco_cli_tests SOURCES mujoco_cli_test.cpp LIBS iad::io)
   add_dependencies(mujoco_cli_tests iadctl)
 endif()
+# the fault campaign of the safety functions, every case, on MuJoCo
+iad_add_test(mujoco_fault_tests SOURCES ../sim/fault_test.cpp LIBS iad::mujoco iad::sim iad::io
+             PREFIX "mujoco." DEFINES IAD_CAMPAIGN_MUJOCO)

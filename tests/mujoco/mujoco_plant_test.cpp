@@ -141,4 +141,29 @@ TEST(Mujoco, APeriodAllocatesNothing) {
   EXPECT_GT(d->state().axes[0].drive_position, 0.0);  // it moved
 }
 
+// A payload attached while the device moves: its state does not jump (MuJoCo's mj_setConst
+// would leave it at qpos0), and z then carries the new weight
+TEST(Mujoco, APayloadChangesTheMassNotTheState) {
+  auto e = iad::mujoco::make_engine(shipped());
+  ASSERT_TRUE(e);
+  iad::sim::PlantEngine& eng = **e;
+  std::array<double, 4> current{3.0, -2.0, eng.hold_current(2), 0.5}, force{};
+  for (int i = 0; i < 4; ++i)
+    eng.command_brake(i, false);
+  for (int k = 0; k < 500; ++k)
+    eng.advance(current, force, 1);
+  std::array<iad::sim::AxisState, 4> before{};
+  for (int i = 0; i < 4; ++i)
+    before[static_cast<std::size_t>(i)] = eng.state(i);
+  eng.set_payload(113.0);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_EQ(eng.state(i).drive_position, before[static_cast<std::size_t>(i)].drive_position) << i;
+    EXPECT_EQ(eng.state(i).drive_velocity, before[static_cast<std::size_t>(i)].drive_velocity) << i;
+  }
+  EXPECT_GT(eng.hold_current(2), current[2]);  // the weight grew
+  for (int k = 0; k < 200; ++k)
+    eng.advance(current, force, 1);
+  EXPECT_LT(eng.state(2).drive_velocity, -0.01);  // the old current no longer holds it
+}
+
 }  // namespace
