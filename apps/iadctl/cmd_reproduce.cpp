@@ -1,8 +1,10 @@
-/// iadctl reproduce [--out DIR] [--quick] [--only NAME]: every experiment of the paper.
+/// iadctl reproduce [--out DIR] [--quick] [--only NAME] [--device sim|mujoco]: every experiment
+/// of the paper.
 #include <cstdio>
 #include <memory>
 
 #include "command.hpp"
+#include "device_choice.hpp"
 #include "iad/experiments/reproduce.hpp"
 
 namespace {
@@ -10,6 +12,7 @@ namespace {
 struct Options {
   std::string config{iadctl::kDefaultConfig};
   std::string out{"out"};
+  std::string device{"sim"};
   bool quick{false};
   std::vector<std::string> only;
   int jobs{2};
@@ -25,9 +28,11 @@ int run(const Options& o) {
     }
     return iadctl::kExitOk;
   }
+  iad::experiments::ReproduceOptions r;
+  if (!iadctl::device_engine("reproduce", o.device, r.engine)) return iadctl::kExitBadInput;
+  r.device = o.device;
   const auto config = iad::io::load_config(o.config);
   if (!config) return iadctl::bad_config(config.error());
-  iad::experiments::ReproduceOptions r;
   r.out = o.out;
   r.quick = o.quick;
   r.only = o.only;
@@ -53,6 +58,9 @@ const iadctl::Register reg{
           ->capture_default_str();
       sub.add_option("--out", o->out, "output folder")->capture_default_str();
       sub.add_flag("--quick", o->quick, "shorter runs, fewer subjects");
+      sub.add_option("--device", o->device,
+                     "the simulated device: sim (the project's plant) or mujoco")
+          ->capture_default_str();
       sub.add_option("--only", o->only, "run only these experiments (repeatable)");
       sub.add_option("--jobs", o->jobs, "experiments run in parallel")
           ->capture_default_str()

@@ -101,7 +101,7 @@ Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOp
   }
 
   // run, in parallel: the experiments are independent
-  Context ctx{config, options.quick, options.seed};
+  Context ctx{config, options.quick, options.seed, options.engine};
   std::vector<Expected<Result>> results(
       chosen.size(), Expected<Result>(unexpected(ErrorCode::RunFailed, "not run")));
   std::atomic<std::size_t> next{0};
@@ -198,9 +198,11 @@ Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOp
 
   std::ostringstream report;
   report << "# The paper beside this run\n\n"
-         << "`iadctl reproduce" << (options.quick ? " --quick" : "") << "` on `" << config.source
-         << "`, seed " << options.seed << ", " << chosen.size() << " experiments in "
-         << fmt(summary.seconds) << " s. Every figure below is computed by this run; the paper's "
+         << "`iadctl reproduce" << (options.quick ? " --quick" : "")
+         << (options.device != "sim" ? " --device " + options.device : std::string()) << "` on `"
+         << config.source << "`, seed " << options.seed << ", " << chosen.size()
+         << " experiments in " << fmt(summary.seconds)
+         << " s. Every figure below is computed by this run; the paper's "
          << "are from Lecours & Gosselin (ISER 2012). The metric keys are documented in "
          << "docs/reproduce.md.\n\n"
          << summary.table << "\n";

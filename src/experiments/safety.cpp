@@ -61,6 +61,7 @@ Expected<Result> run_safety(const Context& ctx) {
     o.scenario = "replay";
     o.controller = ControllerType::ComputedTorque;
     o.seed = ctx.seed;
+    o.engine = ctx.engine;
     o.replay_force.assign(n, Vec<4>::Zero());
     for (std::size_t k = 0; k < n; ++k) {
       if (static_cast<double>(k) * t >= 0.2) o.replay_force[k][0] = c.push;

@@ -26,6 +26,7 @@ Expected<sim::Recording> simulate(const Context& ctx, std::string_view experimen
   o.seconds = run.seconds;
   o.subject = run.subject;
   o.seed = run.seed;
+  o.engine = ctx.engine;
   sim::SimParams params = **s;
   if (run.excitation_duration) params.excitation.duration = *run.excitation_duration;
   if (run.back_and_forth) params.operators.back_and_forth = *run.back_and_forth;

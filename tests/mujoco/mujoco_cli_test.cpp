@@ -4,6 +4,10 @@
 #include "../apps/cli.hpp"
 #include "iad/io/csv_log.hpp"
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
+
 namespace {
 
 // --device mujoco through the real binary: the same columns as the project's device
@@ -24,6 +28,29 @@ TEST(MujocoCli, SimulateAndRunOnMujocoWriteTheSameColumns) {
   EXPECT_GT(tc->rows(), 100u);
   EXPECT_NE(cli::run("simulate --device bogus --out /dev/null").output.find("sim or mujoco"),
             std::string::npos);
+}
+
+// reproduce on MuJoCo: the identification of Table 1 recovers that plant's masses too
+TEST(MujocoCli, ReproduceOnMujocoIdentifiesItsPlant) {
+  const std::string out = cli::binary("mujoco_cli_reproduce");
+  const auto r =
+      cli::run("reproduce --device mujoco --quick --no-plots --only table1 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // metrics.json: "mass_error" of x and y, the identified mass against that plant's truth
+  std::ifstream m(out + "/metrics.json");
+  const std::string metrics{std::istreambuf_iterator<char>(m), std::istreambuf_iterator<char>()};
+  std::size_t at = 0;
+  int seen = 0;
+  while ((at = metrics.find("\"mass_error\": ", at)) != std::string::npos) {
+    at += 14;
+    EXPECT_LT(std::fabs(std::stod(metrics.substr(at, 24))), 0.02) << metrics.substr(at, 24);
+    ++seen;
+  }
+  EXPECT_GE(seen, 2);
+  std::ifstream in(out + "/report.md");
+  const std::string report{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_NE(report.find("--device mujoco"), std::string::npos);
+  EXPECT_EQ(cli::run("reproduce --device bogus --out '" + out + "'").exit_code, 2);
 }
 
 }  // namespace

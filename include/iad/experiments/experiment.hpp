@@ -12,6 +12,7 @@
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/json.hpp"
+#include "iad/sim/plant_engine.hpp"
 
 namespace iad::experiments {
 
@@ -39,6 +40,7 @@ struct Context {
   io::Config config;
   bool quick{false};  ///< shorter runs and fewer subjects, for tests
   unsigned seed{1};
+  sim::EngineFactory engine;  ///< the simulated device's mechanics: empty, the project's plant
 };
 
 struct Experiment {

@@ -15,6 +15,8 @@ struct ReproduceOptions {
   std::filesystem::path out{"out"};
   bool quick{false};
   std::vector<std::string> only;      ///< experiment names; empty: all
+  std::string device{"sim"};          ///< the device's name in the report
+  sim::EngineFactory engine;          ///< its mechanics (empty: the project's plant)
   int jobs{2};                        ///< experiments run in parallel (they are independent)
   bool plots{true};                   ///< run the plotting script
   std::filesystem::path plot_script;  ///< default: scripts/plot_figures.py of the source tree
