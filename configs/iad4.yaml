@@ -85,6 +85,7 @@ controller:
     force_constant: [50, 50, 200, 5]   # K_f 50 N/A (ALG §11.2); z holds 263 kg at 12.9 A; theta N·m/A (assumption)
     current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
     current_rate_max: 0         # no rate limit
+    current_time_constant: 0.0005  # τ_i 0.5 ms, the drive's datasheet (ALG §11.2); for identification
 
   safety:                       # the safety functions (docs/safety.md); thresholds are assumptions
     enabled: true               # on: the device is never run unwatched

@@ -9,6 +9,7 @@ void DriveParams<N>::validate(Validator& v) const {
   v.positive("force_constant", force_constant);
   v.positive("current_max", current_max);
   v.non_negative("current_rate_max", current_rate_max);
+  v.in_range("current_time_constant", current_time_constant, 0.0, 0.1);
 }
 
 template <int N>

@@ -72,6 +72,7 @@ ControllerParams<4> paper_controller_params() {
   p.drive.force_constant = V(50, 50, 200, 5);
   p.drive.current_max.setConstant(30.0);
   p.drive.current_rate_max.setZero();
+  p.drive.current_time_constant.setConstant(5e-4);
 
   SafetyParams<4>& s = p.safety;
   s.enabled = true;

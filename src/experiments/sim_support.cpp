@@ -107,9 +107,9 @@ Expected<SimulatedFit> identify_simulated(const Context& ctx, std::string_view e
   opt.force_constant = ctx.config.controller.drive.force_constant[axis];
   opt.current_max = ctx.config.controller.drive.current_max[axis];
   // the drive's current-loop time constant is a datasheet value, told to the identification
-  // as K_f is (docs/identification.md: without it f_v of y comes out about 12 % low)
-  opt.command_lag = ctx.config.simulation->device.plant.axes[static_cast<std::size_t>(axis)]
-                        .current_time_constant;
+  // as K_f is, from the controller's side of the config, never from the simulated truth
+  // (docs/identification.md: without it f_v of y comes out about 12 % low)
+  opt.command_lag = ctx.config.controller.drive.current_time_constant[axis];
   auto fit = ident::identify_axis(*t, *x, *u, opt);
   if (!fit) {
     return unexpected(fit.error().code,

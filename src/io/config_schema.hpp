@@ -148,6 +148,9 @@ void visit_controller(V& v, P& p) {
     v.field({"current_max", "A", "> 0", "I_max, current clamp"}, p.drive.current_max);
     v.field({"current_rate_max", "A/s", ">= 0; 0: off", "rate limit of the command"},
             p.drive.current_rate_max);
+    v.field({"current_time_constant", "s", "[0, 0.1]",
+             "τ_i, the current loop's time constant (datasheet): told to the identification"},
+            p.drive.current_time_constant);
   });
   v.section(
       "safety", "the safety functions: detectors and the stop each fault requests (docs/safety.md)",

@@ -230,3 +230,23 @@ TEST(Reproduce, AConfigWithoutASimulationIsBadInput) {
   EXPECT_EQ(s.error().code, iad::ErrorCode::InvalidArgument);  // iadctl: exit 2
   EXPECT_NE(s.error().message.find("simulation"), std::string::npos);
 }
+
+// The identification is told the drive's current-loop lag from the controller's side of the
+// config (controller.drive.current_time_constant, a datasheet value), never from the simulated
+// plant: the plant unchanged, a controller value of 0 gives y's f_v about 12 % low
+TEST(Reproduce, TheIdentificationIsToldTheControllersLagNotThePlants) {
+  auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
+  ASSERT_TRUE(config);
+  config->controller.drive.current_time_constant.setZero();
+  iad::experiments::ReproduceOptions o;
+  o.out = std::filesystem::path(IAD_BINARY_DIR) / "reproduce_lag";
+  o.quick = true;
+  o.plots = false;
+  o.only = {"table1"};
+  const auto s = iad::experiments::reproduce(*config, o);
+  ASSERT_TRUE(s) << s.error().message;
+  const double told_zero = metric(s->metrics, "table1.y.viscous_error");
+  const double told_datasheet = metric(quick_run().summary.metrics, "table1.y.viscous_error");
+  EXPECT_LT(told_zero, -0.08);
+  EXPECT_LT(std::fabs(told_datasheet), 0.05);
+}

@@ -20,6 +20,9 @@ struct DriveParams {
   Vec<N> force_constant{Vec<N>::Constant(50.0)};  ///< K_f [N/A or N·m/A], > 0 (ALGORITHMS §11.2)
   Vec<N> current_max{Vec<N>::Constant(30.0)};     ///< I_max [A], > 0 (assumed peak)
   Vec<N> current_rate_max{Vec<N>::Zero()};        ///< r [A/s], >= 0 (0: no rate limit)
+  /// τ_i [s], the drive's current-loop time constant as its datasheet gives it, in [0, 0.1]:
+  /// told to the identification (as K_f is), not used by the control law
+  Vec<N> current_time_constant{Vec<N>::Zero()};
 
   void validate(Validator& v) const;
 };
