@@ -33,7 +33,9 @@ struct Options {
   double validation{0.0};
   bool json{false};
   std::string out;
+  std::string write_config;  // a config with the identified model, from --config
   bool force_constant_given{false};
+  bool command_lag_given{false};
 };
 
 struct AxisResult {
@@ -179,10 +181,25 @@ int run(Options o) {
       return iadctl::kExitBadInput;
     }
   }
+  if (!o.write_config.empty()) {
+    if (o.config.empty()) {
+      std::fprintf(stderr,
+                   "iadctl identify: --write-config needs --config: the config the identified "
+                   "model goes into (its drives give K_f)\n");
+      return iadctl::kExitBadInput;
+    }
+    const std::vector<std::filesystem::path> inputs{o.log, o.config, o.out};
+    if (auto c = iad::io::check_output(o.write_config, inputs); !c) {
+      std::fprintf(stderr, "iadctl identify: --write-config %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
+  std::optional<iad::io::Config> base;
   if (!o.config.empty()) {
-    const auto config = iad::io::load_config(o.config);
+    auto config = iad::io::load_config(o.config);
     if (!config) return iadctl::bad_config(config.error());
     o.config_force_constant = config->controller.drive.force_constant;
+    base = std::move(*config);
   }
   const auto method = iad::ident::parse_method(o.method);
   if (!method) return iadctl::bad_input("identify", method.error());
@@ -263,6 +280,14 @@ int run(Options o) {
   std::vector<AxisResult> results;
   for (const auto& a : axes) {
     io.force_constant = force_constant_for(o, a).value_or(0.0);
+    // the drive's lag: --command-lag, else the config's datasheet value (its controller side)
+    if (base && !o.command_lag_given) {
+      for (std::size_t i = 0; i < iad::kIadAxisNames.size(); ++i) {
+        if (iad::kIadAxisNames[i] == a) {
+          io.command_lag = base->controller.drive.current_time_constant[static_cast<int>(i)];
+        }
+      }
+    }
     const auto fit = iad::ident::identify_axis(time, position(a), command(a), io);
     if (!fit) {
       std::fprintf(stderr, "iadctl identify: %s: axis %s: %s\n", o.log.c_str(), a.c_str(),
@@ -281,6 +306,29 @@ int run(Options o) {
   const bool warned = print_warnings(results);
   if (!o.out.empty()) {
     if (const int rc = write_fit(o.out, results); rc != iadctl::kExitOk) return rc;
+  }
+  if (!o.write_config.empty()) {
+    // an estimate with a warning is not one to control a device with
+    if (warned) {
+      std::fprintf(stderr, "iadctl identify: %s not written: the identification has warnings\n",
+                   o.write_config.c_str());
+      return iadctl::kExitFailed;
+    }
+    for (const auto& r : results) {
+      for (std::size_t i = 0; i < iad::kIadAxisNames.size(); ++i) {
+        if (iad::kIadAxisNames[i] != r.axis || !r.fit.mass) continue;
+        auto& model = base->controller.model;
+        model.mass[static_cast<int>(i)] = *r.fit.mass;
+        model.viscous[static_cast<int>(i)] = *r.fit.viscous;
+        model.coulomb[static_cast<int>(i)] = *r.fit.coulomb;
+      }
+    }
+    if (auto w = iad::io::write_config(o.write_config, *base); !w) {
+      std::fprintf(stderr, "iadctl identify: %s\n", w.error().message.c_str());
+      return iadctl::kExitFailed;
+    }
+    std::printf("model of %s written into %s (from %s)\n", o.log.c_str(), o.write_config.c_str(),
+                o.config.c_str());
   }
   return warned ? iadctl::kExitFailed : iadctl::kExitOk;
 }
@@ -310,16 +358,20 @@ const iadctl::Register reg{
           ->capture_default_str();
       sub.add_option("--cutoff", o->cutoff_hz, "cut-off of the FIR [Hz]")->capture_default_str();
       sub.add_option("--command-lag", o->command_lag,
-                     "the drive's current-loop lag [s] beyond the one-period delay (datasheet)")
+                     "the drive's current-loop lag [s] beyond the one-period delay (datasheet; "
+                     "default: --config's controller.drive.current_time_constant, else 0)")
           ->capture_default_str();
       sub.add_option("--config", o->config,
-                     "a config: its controller.drive.force_constant gives K_f per axis");
+                     "a config: its controller.drive gives K_f and the lag per axis");
+      sub.add_option("--write-config", o->write_config,
+                     "write --config with the identified mass, f_v and f_c in controller.model");
       sub.add_flag("--json", o->json, "print one JSON object keyed by axis name");
       sub.add_option("--out", o->out,
                      "write time, A_command_filtered and A_command_model (paper Fig. 2)");
       CLI::App* app = &sub;
       return [o, app] {
         o->force_constant_given = app->count("--force-constant") > 0;
+        o->command_lag_given = app->count("--command-lag") > 0;
         return run(*o);
       };
     }};

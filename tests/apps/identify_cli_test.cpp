@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "../ident/synthetic.hpp"
 #include "cli.hpp"
+#include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 
 namespace {
@@ -222,3 +224,33 @@ TEST(IdentifyCli, BadInputExitsTwoWithTheCause) {
 }
 
 }  // namespace
+
+// --write-config: the identified model goes into a copy of --config (the controller's side:
+// K_f and the drive's lag come from it too), and that config loads
+TEST(IdentifyCli, WriteConfigPutsTheIdentifiedModelIntoAConfig) {
+  const std::string log = cli::binary("identify_write_y.csv");
+  const std::string out = cli::binary("identify_write_y.yaml");
+  std::remove(out.c_str());
+  ASSERT_EQ(cli::run("simulate --scenario identify-y --quiet --out '" + log + "'").exit_code, 0);
+  auto r =
+      cli::run("identify '" + log + "' --config configs/iad4.yaml --write-config '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto c = iad::io::load_config(out);
+  ASSERT_TRUE(c) << c.error().message;
+  const auto shipped = iad::io::load_config(cli::source("configs/iad4.yaml"));
+  ASSERT_TRUE(shipped);
+  // y identified against the plant's truth (356 kg, 32 N s/m, 71 N); x kept from the config
+  EXPECT_NEAR(c->controller.model.mass[1], 356.0, 0.01 * 356.0);
+  EXPECT_NEAR(c->controller.model.viscous[1], 32.0, 0.05 * 32.0);  // with the config's lag
+  EXPECT_NEAR(c->controller.model.coulomb[1], 71.0, 0.03 * 71.0);
+  EXPECT_NE(c->controller.model.mass[1], shipped->controller.model.mass[1]);
+  EXPECT_EQ(c->controller.model.mass[0], shipped->controller.model.mass[0]);
+  // without a config to start from, or over an input: exit 2 before any work
+  r = cli::run("identify '" + log + "' --write-config '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("needs --config"), std::string::npos) << r.output;
+  r = cli::run("identify '" + log +
+               "' --config configs/iad4.yaml --write-config configs/iad4.yaml");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is also an input"), std::string::npos) << r.output;
+}
