@@ -189,6 +189,14 @@ int run(Options o) {
       return iadctl::kExitBadInput;
     }
     const std::vector<std::filesystem::path> inputs{o.log, o.config, o.out};
+    const auto canonical = [](const std::string& p) {
+      return std::filesystem::weakly_canonical(std::filesystem::absolute(p));
+    };
+    if (!o.out.empty() && canonical(o.out) == canonical(o.write_config)) {
+      std::fprintf(stderr, "iadctl identify: --write-config and --out are the same file (%s)\n",
+                   o.write_config.c_str());
+      return iadctl::kExitBadInput;
+    }
     if (auto c = iad::io::check_output(o.write_config, inputs); !c) {
       std::fprintf(stderr, "iadctl identify: --write-config %s\n", c.error().message.c_str());
       return iadctl::kExitBadInput;

@@ -249,6 +249,10 @@ TEST(IdentifyCli, WriteConfigPutsTheIdentifiedModelIntoAConfig) {
   r = cli::run("identify '" + log + "' --write-config '" + out + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("needs --config"), std::string::npos) << r.output;
+  r = cli::run("identify '" + log + "' --config configs/iad4.yaml --out '" + out +
+               "' --write-config '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("the same file"), std::string::npos) << r.output;
   r = cli::run("identify '" + log +
                "' --config configs/iad4.yaml --write-config configs/iad4.yaml");
   EXPECT_EQ(r.exit_code, 2) << r.output;
