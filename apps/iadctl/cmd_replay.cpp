@@ -26,13 +26,11 @@ int run(const Options& o) {
     return iadctl::kExitBadInput;
   }
   // the effective config and the log's record go beside a regular output only
-  const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
+  const bool beside = iad::io::writes_beside(o.out);
   if (beside) {
-    for (const auto& p : {iad::io::config_beside(o.out), iad::io::meta_beside(o.out)}) {
-      if (auto c = iad::io::check_output(p, inputs); !c) {
-        std::fprintf(stderr, "iadctl replay: beside the output: %s\n", c.error().message.c_str());
-        return iadctl::kExitBadInput;
-      }
+    if (auto c = iad::io::check_beside(o.out, inputs); !c) {
+      std::fprintf(stderr, "iadctl replay: %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
     }
   }
   const auto config = iad::io::load_config(o.config);
@@ -88,11 +86,7 @@ int run(const Options& o) {
     meta.period = config->controller.period;
     meta.rows = rows;
     meta.columns = replayer->names();
-    if (auto w = iad::io::write_text(meta.config, meta.config_yaml); !w) {
-      std::fprintf(stderr, "iadctl replay: %s\n", w.error().message.c_str());
-      return iadctl::kExitFailed;
-    }
-    if (auto w = iad::io::write_log_meta(o.out, meta); !w) {
+    if (auto w = iad::io::write_beside(o.out, meta); !w) {
       std::fprintf(stderr, "iadctl replay: %s\n", w.error().message.c_str());
       return iadctl::kExitFailed;
     }

@@ -198,13 +198,11 @@ int run(const Options& o) {
     }
   }
   // the effective config and the log's record go beside a regular log only
-  const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
+  const bool beside = iad::io::writes_beside(o.out);
   if (beside) {
-    for (const auto& p : {iad::io::config_beside(o.out), iad::io::meta_beside(o.out)}) {
-      if (auto c = iad::io::check_output(p, inputs); !c) {
-        std::fprintf(stderr, "iadctl run: beside the log: %s\n", c.error().message.c_str());
-        return iadctl::kExitBadInput;
-      }
+    if (auto c = iad::io::check_beside(o.out, inputs); !c) {
+      std::fprintf(stderr, "iadctl run: %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
     }
   }
   const auto config = iad::io::load_config(o.config);

@@ -46,7 +46,6 @@ constexpr double kMaxSeconds = 86400.0;
 constexpr double kMaxForceLogSeconds = 8.0 * 3600.0;
 
 using iad::io::config_beside;
-using iad::io::meta_beside;
 
 /// Reads the operator force of a `replay` run: columns time and A_force (absent axes: zero).
 iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, double period) {
@@ -116,14 +115,10 @@ int run(const Options& o) {
     std::fprintf(stderr, "iadctl simulate: --out %s\n", c.error().message.c_str());
     return iadctl::kExitBadInput;
   }
-  const bool beside = std::filesystem::is_regular_file(o.out) || !std::filesystem::exists(o.out);
+  const bool beside = iad::io::writes_beside(o.out);
   if (beside) {
-    if (auto c = iad::io::check_output(config_beside(o.out), inputs); !c) {
-      std::fprintf(stderr, "iadctl simulate: the effective config %s\n", c.error().message.c_str());
-      return iadctl::kExitBadInput;
-    }
-    if (auto c = iad::io::check_output(meta_beside(o.out), inputs); !c) {
-      std::fprintf(stderr, "iadctl simulate: the log's record %s\n", c.error().message.c_str());
+    if (auto c = iad::io::check_beside(o.out, inputs); !c) {
+      std::fprintf(stderr, "iadctl simulate: %s\n", c.error().message.c_str());
       return iadctl::kExitBadInput;
     }
   }
@@ -228,11 +223,7 @@ int run(const Options& o) {
                   {"subject", std::to_string(rec->subject)},
                   {"payload", iad::io::json_number(rec->payload)},
                   {"faults", faults + "]"}};
-    if (auto w = iad::io::write_text(cfg_path, meta.config_yaml); !w) {
-      std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
-      return iadctl::kExitFailed;
-    }
-    if (auto w = iad::io::write_log_meta(o.out, meta); !w) {
+    if (auto w = iad::io::write_beside(o.out, meta); !w) {
       std::fprintf(stderr, "iadctl simulate: %s\n", w.error().message.c_str());
       return iadctl::kExitFailed;
     }

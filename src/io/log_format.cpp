@@ -136,6 +136,25 @@ Expected<void> write_log_meta(const std::filesystem::path& log, const LogMeta& m
   return write_text(meta_beside(log), to_json(meta));
 }
 
+bool writes_beside(const std::filesystem::path& log) {
+  return std::filesystem::is_regular_file(log) || !std::filesystem::exists(log);
+}
+
+Expected<void> check_beside(const std::filesystem::path& log,
+                            std::span<const std::filesystem::path> inputs) {
+  for (const auto& p : {config_beside(log), meta_beside(log)}) {
+    if (auto c = check_output(p, inputs); !c) {
+      return unexpected(c.error().code, "beside the log: " + c.error().message);
+    }
+  }
+  return {};
+}
+
+Expected<void> write_beside(const std::filesystem::path& log, const LogMeta& meta) {
+  if (auto w = write_text(config_beside(log), meta.config_yaml); !w) return w;
+  return write_log_meta(log, meta);
+}
+
 std::string log_reference() {
   std::ostringstream os;
   os << "# Log format reference\n\n"

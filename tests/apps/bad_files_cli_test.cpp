@@ -278,16 +278,8 @@ TEST(Files, ASignalMidRunLeavesTheFolderAsItWas) {
     EXPECT_TRUE(started) << "no temporary file appeared";
     ASSERT_EQ(kill(pid, sig), 0);
     int status = 0;
-    pid_t done = 0;
-    for (int i = 0; i < 200 && done == 0; ++i) {
-      done = waitpid(pid, &status, WNOHANG);
-      if (done == 0) usleep(50 * 1000);
-    }
-    if (done == 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+    if (!cli::wait_bounded(pid, 10.0, status))
       FAIL() << "did not end within 10 s of signal " << sig;
-    }
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << sig;
     std::vector<std::string> left;
     for (const auto& e : fs::directory_iterator(dir))

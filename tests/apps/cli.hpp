@@ -1,6 +1,8 @@
 #pragma once
 /// Runs the real iadctl binary for CLI tests: exit code and combined output.
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -37,6 +39,17 @@ inline Result run(const std::string& args) {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
+}
+
+/// Waits at most `seconds` for child `pid` to end; false (and the child killed) if it did not.
+inline bool wait_bounded(pid_t pid, double seconds, int& status) {
+  for (int i = 0; i < static_cast<int>(seconds * 20.0); ++i) {  // every 50 ms
+    if (waitpid(pid, &status, WNOHANG) != 0) return true;
+    usleep(50 * 1000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &status, 0);
+  return false;
 }
 
 }  // namespace cli

@@ -74,16 +74,8 @@ TEST(RunCli, ASignalStopsTheDeviceThenTheLoopAndLeavesACompleteLog) {
     usleep(800 * 1000);
     ASSERT_EQ(kill(pid, sig), 0);
     int status = 0;
-    pid_t done = 0;
-    for (int i = 0; i < 200 && done == 0; ++i) {  // at most 10 s
-      done = waitpid(pid, &status, WNOHANG);
-      if (done == 0) usleep(50 * 1000);
-    }
-    if (done == 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
+    if (!cli::wait_bounded(pid, 10.0, status))
       FAIL() << "did not end within 10 s of signal " << sig;
-    }
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal " << sig;
     std::ifstream in(text);
     const std::string output{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

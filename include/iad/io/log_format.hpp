@@ -55,6 +55,15 @@ std::string to_json(const LogMeta& meta);
 /// Writes meta_beside(log).
 Expected<void> write_log_meta(const std::filesystem::path& log, const LogMeta& meta);
 
+/// Whether the config and the record go beside `log`: a regular file or a new one (a device such
+/// as /dev/null gets nothing beside it).
+bool writes_beside(const std::filesystem::path& log);
+/// Before the work: LOG.config.yaml and LOG.meta.json can be written and are none of the inputs.
+Expected<void> check_beside(const std::filesystem::path& log,
+                            std::span<const std::filesystem::path> inputs);
+/// After the log: the effective config (meta.config_yaml) as config_beside(log), then the record.
+Expected<void> write_beside(const std::filesystem::path& log, const LogMeta& meta);
+
 /// docs/log_format.md, generated from the schema.
 std::string log_reference();
 
