@@ -17,6 +17,7 @@ controller:
                                                #   with their tolerance inside (check-config)
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
+    force_age_max: 0.02                      # s: a force sample 10 periods old is no force (links)
 
   force:                        # force pre-processing (ALG §1.4, §10)
     tare_samples: 0             # no tare: the sensor bias below is used
@@ -133,6 +134,7 @@ controller:
       stop_ramp: warn                          # a ramp the device cannot meet: report, keep power
       estop: ss1                               # the emergency stop: stop, then remove power
       enabling: [ss2, ss2, ss1, ss2]           # the enabling input released: stop and hold
+      force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),

@@ -399,19 +399,26 @@ int run(const Options& o) {
     hw->shut_down();
     const auto& sh = hw->sensor().health();
     const auto& dh = hw->drives().health();
+    const auto ms = [](double s) { return 1e3 * s; };
+    const auto& fa = hw->force_age();
+    const auto& pa = hw->position_age();
     std::printf(
-        "sensor link: %llu records, %llu lost, %llu stale, %llu bad status, %llu "
-        "implausible; %llu frames without force\n",
+        "sensor link: %llu records, %llu lost, %llu stale, %llu malformed, %llu bad status, "
+        "%llu implausible; %llu frames without a new force; sample age p50 %.2f p99 %.2f max "
+        "%.2f ms\n",
         static_cast<unsigned long long>(sh.accepted), static_cast<unsigned long long>(sh.lost),
-        static_cast<unsigned long long>(sh.stale), static_cast<unsigned long long>(sh.bad_status),
+        static_cast<unsigned long long>(sh.stale), static_cast<unsigned long long>(sh.malformed),
+        static_cast<unsigned long long>(sh.bad_status),
         static_cast<unsigned long long>(sh.implausible),
-        static_cast<unsigned long long>(hw->frames_without_force()));
+        static_cast<unsigned long long>(hw->frames_without_new_force()), ms(fa.quantile(0.5)),
+        ms(fa.quantile(0.99)), ms(fa.max()));
     std::printf(
         "drive link: %llu datagrams, %llu lost, %llu stale, %llu malformed; %llu frames "
-        "without position\n",
+        "without new feedback; sample age p50 %.2f p99 %.2f max %.2f ms\n",
         static_cast<unsigned long long>(dh.accepted), static_cast<unsigned long long>(dh.lost),
         static_cast<unsigned long long>(dh.stale), static_cast<unsigned long long>(dh.malformed),
-        static_cast<unsigned long long>(hw->frames_without_position()));
+        static_cast<unsigned long long>(hw->frames_without_new_position()), ms(pa.quantile(0.5)),
+        ms(pa.quantile(0.99)), ms(pa.max()));
   }
 #endif
   if (!report) {

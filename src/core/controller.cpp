@@ -405,6 +405,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
   // the detectors: the input check's, the timed ones, SLS, SLP, the stop ramps
   SafetyObservation<N> obs;
   obs.force_invalid = m.force_invalid;
+  obs.force_silent = m.force_silent;
   obs.position_invalid = m.position_invalid;
   obs.encoder_jump = m.encoder_jump;
   obs.estop = m.estop;
@@ -522,7 +523,10 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
   }
   Vec<N> force = m.force;
   for (int i = 0; i < N; ++i) {
-    if (!m.accepted.test(i)) force[i] = std::numeric_limits<double>::quiet_NaN();
+    // a rejected sample's frame contributes nothing; a sample not yet renewed is no reason
+    if (!m.accepted.test(i) && !m.repeated.test(i)) {
+      force[i] = std::numeric_limits<double>::quiet_NaN();
+    }
   }
 
   // force conditioning (eqs 7-9), virtual limits (53)-(61), admittance under the acceleration
@@ -706,6 +710,7 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
     obs.fresh = true;
     obs.position_invalid = m.position_invalid;
     obs.force_invalid = m.force_invalid;
+    obs.force_silent = m.force_silent;
   }
   const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
   // the stops see no axis measured: STO acts at once, a ramp waits for the measurement

@@ -1,5 +1,6 @@
 #include "iad/core/input_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -13,6 +14,7 @@ void InputLimitsParams<N>::validate(Validator& v, double period) const {
   v.positive("force_max", force_max);
   v.positive("velocity_max", velocity_max);
   v.cutoff("velocity_filter_hz", velocity_filter_hz, period);
+  v.positive("force_age_max", force_age_max);
   for (int i = 0; i < N; ++i) {
     if (!(position_min[i] < position_max[i])) {
       v.fail(Validator::indexed("position_max", i), "must be > position_min " +
@@ -83,15 +85,18 @@ template <int N>
 void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
                                  Measurement<N>& m) noexcept {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  const double x = frame.position[i];
   const double vmax = params_.velocity_max[i];
   auto reject = [&](Cause c) {
     if (m.cause[i] == Cause::None) m.cause[i] = c;
   };
 
-  // the force: finite and plausible, else NaN (no force)
+  // the force: recent, finite and plausible, else NaN (no force)
   const double f = frame.force[i];
-  if (!std::isfinite(f) || std::fabs(f) > params_.force_max[i]) {
+  if (!(frame.force_age <= params_.force_age_max)) {  // NaN: no age, no force
+    m.force_silent.set(i);
+    reject(Cause::ForceStale);
+    m.force[i] = nan;
+  } else if (!std::isfinite(f) || std::fabs(f) > params_.force_max[i]) {
     m.force_invalid.set(i);
     reject(std::isfinite(f) ? Cause::ForceOutOfRange : Cause::ForceNotFinite);
     m.force[i] = nan;
@@ -99,25 +104,46 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     m.force[i] = f;
   }
 
+  // the sample's own time: a sample too old to be a measurement is none
+  const double age = frame.position_age[i];
+  const bool stale = !(age <= gap_max_);
+  const double ts = stale ? t : t - std::max(age, 0.0);
+  const double x = stale ? nan : frame.position[i];
+  if (stale) {
+    m.position_invalid.set(i);
+    reject(Cause::PositionStale);
+  }
+
   // the position sample: plausible, and consistent with the last accepted state. Beyond the
   // travel a sample is invalid (a fault), but one that continues the axis's measured motion
   // is where the device is: it is still taken, so that the stop can act on it
   const bool in_range =
       std::isfinite(x) && x >= params_.position_min[i] && x <= params_.position_max[i];
-  if (!in_range) {
+  if (!in_range && !stale) {
     m.position_invalid.set(i);
     reject(std::isfinite(x) ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
   }
-  const double since = elapsed(t - accepted_time_[i]);
-  if (acquired_.test(i) && since > gap_max_) acquired_.bits &= ~(1u << i);  // lost
+  if (acquired_.test(i) && elapsed(t - accepted_time_[i]) > gap_max_) {
+    acquired_.bits &= ~(1u << i);  // lost: the newest accepted sample is too old
+  }
+  const double since = elapsed(ts - accepted_time_[i]);
+  const bool predicted = have_velocity_.test(i);
+  if (std::isfinite(x) && acquired_.test(i) && since <= kSameSample && x == accepted_position_[i]) {
+    // the accepted sample again (the link brought nothing new this period): predicted
+    m.measured.set(i);
+    m.repeated.set(i);
+    m.position[i] =
+        accepted_position_[i] + (predicted ? velocity_[i] * (t - accepted_read_[i]) : 0.0);
+    m.velocity[i] = predicted ? velocity_[i] : nan;
+    return;
+  }
   bool accept = false;
   if (std::isfinite(x) && acquired_.test(i)) {
-    const bool predicted = have_velocity_.test(i);
     const double deviation =
         predicted ? x - (accepted_position_[i] + velocity_[i] * since) : x - accepted_position_[i];
     // near the prediction, and never implying a speed above v_max since the last accepted
     // sample (the window around x_a + v̂ (t - t_a) alone admits up to v̂ + v_max T / (t - t_a))
-    accept = std::fabs(deviation) <= vmax * (predicted ? period_ : since) &&
+    accept = since > kSameSample && std::fabs(deviation) <= vmax * (predicted ? period_ : since) &&
              std::fabs(x - accepted_position_[i]) <= vmax * since;
     if (!accept && in_range) {
       m.encoder_jump.set(i);
@@ -125,12 +151,12 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     }
   } else if (in_range) {
     // (re-)acquisition: the first sample ever, or kResyncFrames consistent samples after a loss
-    const double run = t - acquire_time_[i];
-    const bool consistent = acquire_count_[i] > 0 && run > 0.0 && run <= gap_max_ &&
+    const double run = ts - acquire_time_[i];
+    const bool consistent = acquire_count_[i] > 0 && run > kSameSample && run <= gap_max_ &&
                             std::fabs(x - acquire_position_[i]) <= vmax * run;
     acquire_count_[i] = consistent ? acquire_count_[i] + 1 : 1;
     acquire_position_[i] = x;
-    acquire_time_[i] = t;
+    acquire_time_[i] = ts;
     const int needed = ever_acquired_.test(i) ? kResyncFrames : 1;
     if (acquire_count_[i] >= needed) {
       acquired_.set(i);
@@ -138,7 +164,8 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
       ever_acquired_.set(i);
       have_velocity_.bits &= ~(1u << i);
       accepted_position_[i] = x;
-      accepted_time_[i] = t;
+      accepted_time_[i] = ts;
+      accepted_read_[i] = t;
       acquire_count_[i] = 0;
       m.accepted.set(i);
       m.measured.set(i);
@@ -176,7 +203,8 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     }
     have_velocity_.set(i);
     accepted_position_[i] = x;
-    accepted_time_[i] = t;
+    accepted_time_[i] = ts;
+    accepted_read_[i] = t;
     m.accepted.set(i);
     m.measured.set(i);
     m.position[i] = x;
@@ -186,7 +214,6 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
   if (acquired_.test(i)) {
     // a rejected sample within the allowance: predicted from the last accepted state
     m.measured.set(i);
-    const bool predicted = have_velocity_.test(i);
     m.position[i] = accepted_position_[i] + (predicted ? velocity_[i] * since : 0.0);
     m.velocity[i] = frame_velocity ? frame.velocity[i] : (predicted ? velocity_[i] : nan);
   } else {

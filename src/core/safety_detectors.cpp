@@ -29,7 +29,7 @@ void SafetyDetectors<N>::observe(const Measurement<N>& m, const CommandFrame<N>&
   bool hands_off = true;
   for (int i = 0; i < N; ++i) {
     const double f = m.force[i];
-    if (m.force_invalid.test(i)) continue;
+    if (m.force_invalid.test(i) || m.force_silent.test(i)) continue;
     if (std::fabs(f) >= p.force_saturation[i]) obs.force_saturated.set(i);
     if (std::fabs(f) >= p.hands_off_force[i]) hands_off = false;
   }

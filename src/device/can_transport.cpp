@@ -37,12 +37,14 @@ void UdpCanTransport::send(std::span<const cia402::CanFrame> frames) noexcept {
   if (n > 0) (void)::send(fd_, buf.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL);
 }
 
-std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out) noexcept {
+std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out,
+                                     std::span<double> ages) noexcept {
   std::array<std::uint8_t, cia402::kMaxDatagram> buf{};
   std::array<cia402::CanFrame, cia402::kMaxFrames> frames{};
   std::size_t count = 0;
   for (int k = 0; k < 256; ++k) {  // bounded: a flood cannot hold the loop
-    const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
+    double age = 0.0;
+    const ssize_t n = receive_aged(fd_, buf, age);
     if (n < 0) break;
     ++health_.received;
     const auto d =
@@ -58,8 +60,10 @@ std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out) noexcept {
     }
     health_.lost += seq.missing;
     ++health_.accepted;
-    for (std::size_t f = 0; f < d->frames && count < out.size(); ++f)
+    for (std::size_t f = 0; f < d->frames && count < out.size(); ++f) {
+      if (count < ages.size()) ages[count] = age;
       out[count++] = frames[f];
+    }
   }
   return count;
 }
@@ -101,6 +105,7 @@ Expected<std::unique_ptr<SocketCanTransport>> SocketCanTransport::create(
     return unexpected(ErrorCode::IoError,
                       "cia402+socketcan: bind " + interface + ": " + std::strerror(err));
   }
+  (void)enable_receive_stamps(fd);
   return std::unique_ptr<SocketCanTransport>(new SocketCanTransport(fd));
 }
 
@@ -118,11 +123,14 @@ void SocketCanTransport::send(std::span<const cia402::CanFrame> frames) noexcept
   }
 }
 
-std::size_t SocketCanTransport::receive(std::span<cia402::CanFrame> out) noexcept {
+std::size_t SocketCanTransport::receive(std::span<cia402::CanFrame> out,
+                                        std::span<double> ages) noexcept {
   std::size_t count = 0;
   while (count < out.size()) {
     can_frame c{};
-    const ssize_t n = ::read(fd_, &c, sizeof c);
+    double age = 0.0;
+    const ssize_t n = receive_aged(
+        fd_, std::span<std::uint8_t>(reinterpret_cast<std::uint8_t*>(&c), sizeof c), age);
     if (n < 0) break;
     ++health_.received;
     // extended, remote and error frames are no PDOs of this profile
@@ -136,6 +144,7 @@ std::size_t SocketCanTransport::receive(std::span<cia402::CanFrame> out) noexcep
     f.id = static_cast<std::uint16_t>(c.can_id & CAN_SFF_MASK);
     f.length = c.can_dlc;
     std::memcpy(f.data.data(), c.data, 8);
+    if (count < ages.size()) ages[count] = age;
     out[count++] = f;
   }
   return count;

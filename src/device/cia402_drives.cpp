@@ -28,15 +28,16 @@ Expected<Cia402Drives> Cia402Drives::create(const Cia402DriveParams& params,
 
 void Cia402Drives::poll(double now) noexcept {
   std::array<cia402::CanFrame, 64> frames{};
+  std::array<double, 64> ages{};
   for (int round = 0; round < 8; ++round) {
-    const std::size_t n = transport_->receive(frames);
+    const std::size_t n = transport_->receive(frames, ages);
     for (std::size_t f = 0; f < n; ++f) {
       const auto id = cia402::pdo_id(frames[f].id);
       if (!id) continue;
       for (std::size_t a = 0; a < 4; ++a) {
         if (params_.nodes[a] == id->node && cia402::apply_feedback_frame(frames[f], feedback_[a])) {
           seen_[a] = true;
-          arrived_[a] = now;
+          arrived_[a] = now - ages[f];  // when the kernel received it
         }
       }
     }

@@ -1,16 +1,33 @@
 #include "iad/device/hardware_device.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <thread>
 
 namespace iad::device {
 
-HardwareDevice::HardwareDevice(NetftClient sensor, Cia402Drives drives, double period,
-                               HardwareTimeouts timeouts)
-    : sensor_(std::move(sensor)),
-      drives_(std::move(drives)),
-      period_(period),
-      timeouts_(timeouts) {}
+void AgeHistogram::add(double age) noexcept {
+  ++count_;
+  if (!(age >= 0.0)) age = 0.0;
+  if (age > max_) max_ = age;
+  const double b = age / kBin;
+  bins_[b < kBins ? static_cast<std::size_t>(b) : std::size_t{kBins}] += 1;
+}
+
+double AgeHistogram::quantile(double q) const noexcept {
+  if (count_ == 0) return 0.0;
+  const auto want = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
+  std::uint64_t seen = 0;
+  for (std::size_t b = 0; b < kBins; ++b) {
+    seen += bins_[b];
+    if (seen >= want && seen > 0) return std::min((static_cast<double>(b) + 1.0) * kBin, max_);
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+HardwareDevice::HardwareDevice(NetftClient sensor, Cia402Drives drives, double period)
+    : sensor_(std::move(sensor)), drives_(std::move(drives)), period_(period) {}
 
 double HardwareDevice::now() const noexcept {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -44,25 +61,28 @@ SensorFrame<4> HardwareDevice::read() noexcept {
   drives_.poll(t);
   SensorFrame<4> f;
   f.time = t;
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  if (sensor_.has_sample() && sensor_.sample_age(t) <= timeouts_.sensor) {
+  // every sample with its age: the controller decides what is too old (no sample yet: never)
+  if (sensor_.has_sample()) {
     f.force = sensor_.force();
+    f.force_age = sensor_.sample_age(t);
+    force_age_.add(f.force_age);
   } else {
-    f.force.setConstant(nan);
-    ++no_force_;
+    f.force.setConstant(std::numeric_limits<double>::quiet_NaN());
+    f.force_age = std::numeric_limits<double>::infinity();
   }
-  const Vec<4> p = drives_.position(), v = drives_.velocity();
-  bool fresh = true;
-  for (int i = 0; i < 4; ++i)
-    fresh = fresh && drives_.has_feedback(i) && drives_.feedback_age(i, t) <= timeouts_.drives;
-  if (fresh) {
-    f.position = p;
-    f.velocity = v;
-    f.has_velocity = true;
-  } else {
-    f.position.setConstant(nan);
-    ++no_position_;
+  if (sensor_.health().accepted == last_force_) ++no_force_;
+  last_force_ = sensor_.health().accepted;
+  f.position = drives_.position();
+  f.velocity = drives_.velocity();
+  f.has_velocity = true;
+  double oldest = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    f.position_age[i] = drives_.feedback_age(i, t);  // infinite before the first
+    oldest = std::max(oldest, f.position_age[i]);
   }
+  if (std::isfinite(oldest)) position_age_.add(oldest);
+  if (drives_.health().accepted == last_feedback_) ++no_position_;
+  last_feedback_ = drives_.health().accepted;
   return f;
 }
 

@@ -74,7 +74,8 @@ double NetftClient::sample_age(double now) const noexcept {
 void NetftClient::poll(double now) noexcept {
   std::array<std::uint8_t, 64> buf{};
   for (int k = 0; k < 1024; ++k) {  // bounded: a flood cannot hold the loop
-    const ssize_t n = ::recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
+    double age = 0.0;
+    const ssize_t n = receive_aged(fd_, buf, age);
     if (n < 0) break;  // EAGAIN: drained (ECONNREFUSED: nobody there yet)
     ++health_.received;
     const auto r = rdt::decode_record(std::span<const std::uint8_t>(buf.data(), std::size_t(n)));
@@ -103,7 +104,7 @@ void NetftClient::poll(double now) noexcept {
     wrench_ = w;
     const Eigen::Map<const Eigen::Matrix<double, 6, 1>> wv(wrench_.data());
     force_ = params_.axes * wv;
-    newest_ = now;
+    newest_ = now - age;  // when the kernel received it
     has_sample_ = true;
     ++health_.accepted;
   }

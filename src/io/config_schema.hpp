@@ -34,6 +34,10 @@ void visit_controller(V& v, P& p) {
         v.field({"velocity_filter_hz", "Hz", "[0, 0.5/T); 0: off",
                  "first-order low-pass on the velocity estimate"},
                 p.input.velocity_filter_hz);
+        v.field({"force_age_max", "s", "> 0",
+                 "a force sample older than this is none (force-silent): a device behind a link "
+                 "stamps its samples' age"},
+                p.input.force_age_max);
       });
   v.section("force", "force conditioning (ALGORITHMS §1.4): each part off unless configured", [&] {
     v.field({"tare_samples", "samples", ">= 0; 0: off",

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -30,12 +31,20 @@ TEST(CheckConfigCli, BadConfigPrintsEveryErrorWithFileLineAndKeyAndExitsTwo) {
   text.replace(text.find("damping: [60, 60, 60, 6]"), 24, "damping: [60, -1, 60, 6]");
   const std::string path = cli::binary("bad_config_cli_test.yaml");
   write_file(path, text);
+  // the lines of the two edits, counted in the file (it gains keys over time)
+  const auto line_of = [&](const std::string& what) {
+    const auto at = text.find(what);
+    return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  };
+  const std::string shape_line = line_of("shape: round"),
+                    damping_line = line_of("damping: [60, -1");
   const auto r = cli::run("check-config '" + path + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(path + ":33:12: controller.saturation.shape: expected one of"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find(path + ":" + shape_line + ":12: controller.saturation.shape: expected one of"),
+      std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find(path + ":30:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path + ":" + damping_line + ":"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("controller.admittance.damping[1]: must be >= 0 (got -1)"),
             std::string::npos)
       << r.output;

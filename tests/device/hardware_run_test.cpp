@@ -10,6 +10,7 @@
 #include <fstream>
 
 #include "emulator_process.hpp"
+#include "iad/core/safety_monitor.hpp"
 #include "iad/io/csv_log.hpp"
 
 namespace {
@@ -54,12 +55,14 @@ TEST(HardwareRun, MovesLikeTheSimulationAndLogsTheSensorsForce) {
   const std::string out = out_path("move");
   Process run(rig.run_args(out, 3.0));
   ASSERT_EQ(run.wait_exit(20.0), 0) << run.output();
-  EXPECT_NE(run.output().find("0 frames without force"), std::string::npos) << run.output();
+  EXPECT_NE(run.output().find("safety: normal"), std::string::npos) << run.output();
   const auto log = iad::io::read_log(out);
   ASSERT_TRUE(log) << log.error().message;
   const auto& x = log->column("x_position");
   const auto& f = log->column("x_force");
   ASSERT_GT(log->rows(), 1000u);
+  for (double st : log->column("status"))
+    ASSERT_GE(st, 0.0) << "no period without a valid input (a stale sample is no invalid one)";
   const double travel = x.back() - x.front();
   double sum = 0.0, worst_quantum = 0.0;
   for (double v : f) {
@@ -90,8 +93,9 @@ TEST(HardwareRun, MovesLikeTheSimulationAndLogsTheSensorsForce) {
   EXPECT_NEAR(travel, sim_travel, 0.05 * sim_travel) << "hw " << travel << " sim " << sim_travel;
 }
 
-// the sensor dies 1 s into the run: no force, so the safety functions stop the device (SS2) on
-// the drives' measured state; the run ends with the fault, and its log is complete
+// the sensor dies 1 s into the run: its newest sample ages past input.force_age_max, so the
+// safety functions stop the device (force-silent: SS2) on the drives' measured state; the run ends
+// with the fault, and its log is complete
 TEST(HardwareRun, AKilledSensorEndsInADeviceAtRestAndACompleteLog) {
   Rig rig({"--force", "40,0,0,0,0,0"});
   ASSERT_GT(rig.sensor.port, 0);
@@ -102,10 +106,11 @@ TEST(HardwareRun, AKilledSensorEndsInADeviceAtRestAndACompleteLog) {
   EXPECT_EQ(run.wait_exit(20.0), 1) << run.output();  // a fault latched
   const auto log = iad::io::read_log(out);
   ASSERT_TRUE(log) << log.error().message;
-  // force-invalid among the latched faults (bit 0; on a loaded machine an overrun may latch
-  // first, which stops the device too)
+  // force-silent among the latched faults, its own fault: not force-invalid (the sensor said
+  // nothing wrong, it said nothing); on a loaded machine an overrun may latch too
   const auto latched = static_cast<std::uint32_t>(log->column("faults_latched").back());
-  EXPECT_TRUE(latched & 1u) << run.output();
+  EXPECT_TRUE(latched & (1u << static_cast<int>(iad::Fault::ForceSilent))) << run.output();
+  EXPECT_FALSE(latched & (1u << static_cast<int>(iad::Fault::ForceInvalid))) << run.output();
   EXPECT_GE(log->rows(), 1400u);  // every period of the 3 s
   const auto& v = log->column("x_velocity");
   double moving = 0.0;

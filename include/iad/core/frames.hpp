@@ -18,8 +18,12 @@ struct SensorFrame {
   Vec<N> position{Vec<N>::Zero()};  ///< encoder position per axis [m or rad]
   Vec<N> velocity{Vec<N>::Zero()};  ///< measured velocity [m/s or rad/s], if has_velocity
   bool has_velocity{false};         ///< false: the controller differentiates the position
-  bool estop{false};                ///< the emergency-stop input is pressed
-  bool enabling{true};              ///< the enabling (dead-man) input is held
+  /// How old each axis's position (and velocity) sample is at `time` [s]: a device whose
+  /// samples come over a link stamps their age (0: sampled at `time`, as in-process devices).
+  Vec<N> position_age{Vec<N>::Zero()};
+  double force_age{0.0};  ///< how old the force sample is at `time` [s] (0: sampled at `time`)
+  bool estop{false};      ///< the emergency-stop input is pressed
+  bool enabling{true};    ///< the enabling (dead-man) input is held
 };
 
 /// What the controller sends to the drives, with what it computed on the way.

@@ -10,8 +10,14 @@
 ///            else frozen (t = t_last), backward (t < t_last), ahead (a time jump), not finite:
 ///            t_last stays. kResyncFrames frames at period spacing that do not follow t_last
 ///            (a re-based clock) become the new time base; the velocity estimate restarts.
+///   ages     a sample's time is t_s = t - age (SensorFrame::position_age, force_age: a device
+///            behind a link stamps them). A force older than force_age_max is none (NaN,
+///            force-silent). A position older than (n_max + 3/2) T is none (position-invalid,
+///            stale). A position sample no newer than the last accepted one is the same sample
+///            again: no new information, neither accepted nor rejected; the position is
+///            predicted x_a + v̂ (t - r_a) (r_a: the frame time x_a was accepted at).
 ///   position accepted when finite, in [position_min, position_max] and
-///            |x - (x_a + v̂ (t - t_a))| <= v_max T           (x_a, t_a: the last accepted sample)
+///            |x - (x_a + v̂ (t_s - t_a))| <= v_max T       (x_a, t_a: the last accepted sample)
 ///            (|x - x_a| <= v_max (t - t_a) while there is no velocity estimate). A rejected
 ///            sample is replaced by the prediction x_a + v̂ (t - t_a). A finite sample beyond
 ///            the travel that continues the measured motion is taken (the device is there) and
@@ -42,6 +48,7 @@ struct InputLimitsParams {
   Vec<N> position_max{Vec<N>::Constant(1e3)};   ///< positions above are invalid [m]
   Vec<N> velocity_max{Vec<N>::Constant(10.0)};  ///< |v| above this is invalid [m/s], > 0
   Vec<N> velocity_filter_hz{Vec<N>::Zero()};    ///< 1st-order low-pass on v̂ [Hz], 0: off
+  double force_age_max{0.02};  ///< a force sample older than this is no force [s], > 0
 
   void validate(Validator& v, double period) const;
 };
@@ -84,8 +91,10 @@ struct Measurement {
   Vec<N> force{Vec<N>::Zero()};     ///< the frame's force; NaN where invalid
   AxisMask accepted;                ///< the position sample was accepted
   AxisMask measured;                ///< a position is known (accepted or predicted)
+  AxisMask repeated;                ///< the accepted sample again (no new one): predicted
   AxisMask reacquired;              ///< measured again after being unmeasured: re-sync references
   AxisMask force_invalid;           ///< not finite or beyond force_max
+  AxisMask force_silent;            ///< the force sample older than force_age_max
   AxisMask position_invalid;        ///< not finite or outside [position_min, position_max]
   AxisMask encoder_jump;            ///< finite and in range, but far from the prediction
   bool estop{false};                ///< the emergency-stop input is pressed
@@ -102,6 +111,9 @@ class InputCheck {
   using Params = InputLimitsParams<N>;
   /// Consecutive consistent frames that re-base the clock or re-acquire a lost axis.
   static constexpr int kResyncFrames = 3;
+  /// Samples whose times differ by no more than this [s] are one sample (its age, stamped
+  /// again a period later, differs only by rounding).
+  static constexpr double kSameSample = 1e-6;
 
   /// missed_periods_max: periods that may be missing between two fresh frames, >= 1.
   static Expected<InputCheck> create(const Params& params, int missed_periods_max, double period);
@@ -127,7 +139,8 @@ class InputCheck {
   double candidate_time_{0.0};  // the last rejected frame, for a re-based clock
   int candidate_count_{0};
   Vec<N> accepted_position_{Vec<N>::Zero()};  // x_a
-  Vec<N> accepted_time_{Vec<N>::Zero()};      // t_a
+  Vec<N> accepted_time_{Vec<N>::Zero()};      // t_a, the sample's time
+  Vec<N> accepted_read_{Vec<N>::Zero()};      // r_a, the frame time it was accepted at
   Vec<N> velocity_{Vec<N>::Zero()};           // v̂
   AxisMask have_velocity_;
   AxisMask acquired_;  // has an accepted sample within the allowance

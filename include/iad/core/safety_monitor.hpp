@@ -65,8 +65,9 @@ enum class Fault : std::uint8_t {
   StopRamp,          ///< a stop ramp not met: the measured speed above the ramp's
   EmergencyStop,     ///< the emergency-stop input
   Enabling,          ///< the enabling input released (does not latch)
+  ForceSilent,       ///< no force sample newer than input.force_age_max (the sensor link)
 };
-inline constexpr int kFaultCount = 19;
+inline constexpr int kFaultCount = 20;
 
 /// One row per fault: its name (logs, CLI), its config key and what it means.
 struct FaultInfo {
@@ -100,6 +101,8 @@ inline constexpr FaultInfo kFaultTable[kFaultCount] = {
     {Fault::StopRamp, "stop-ramp", "stop_ramp", "a stop ramp not met by the device"},
     {Fault::EmergencyStop, "estop", "estop", "the emergency-stop input (ss1 or sto)"},
     {Fault::Enabling, "enabling", "enabling", "the enabling input released (does not latch)"},
+    {Fault::ForceSilent, "force-silent", "force_silent",
+     "no force sample newer than input.force_age_max"},
 };
 
 constexpr const char* to_string(Fault f) noexcept {
@@ -224,6 +227,7 @@ struct SafetyObservation {
   bool time_jump{false};    ///< far ahead of the last valid frame
   bool time_reverse{false};
   AxisMask force_invalid;
+  AxisMask force_silent;  ///< the force sample too old (the sensor link is silent)
   AxisMask force_saturated;
   AxisMask position_invalid;
   AxisMask encoder_jump;

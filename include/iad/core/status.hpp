@@ -105,9 +105,11 @@ enum class Cause : std::uint8_t {
   TimeNotFinite,
   TimeNotAdvancing,
   CommandNotFinite,
-  TimeBackward,  ///< older than the last valid frame
-  TimeJump,      ///< more than missed_periods_max periods ahead of the last valid frame
-  PositionJump,  ///< far from the prediction of the last accepted sample (rejected)
+  TimeBackward,   ///< older than the last valid frame
+  TimeJump,       ///< more than missed_periods_max periods ahead of the last valid frame
+  PositionJump,   ///< far from the prediction of the last accepted sample (rejected)
+  ForceStale,     ///< the force sample older than input.force_age_max
+  PositionStale,  ///< the position sample older than (missed_periods_max + 3/2) periods
 };
 
 constexpr const char* to_string(Cause c) noexcept {
@@ -138,6 +140,10 @@ constexpr const char* to_string(Cause c) noexcept {
       return "time-jump";
     case Cause::PositionJump:
       return "position-jump";
+    case Cause::ForceStale:
+      return "force-stale";
+    case Cause::PositionStale:
+      return "position-stale";
   }
   return "unknown";
 }

@@ -26,8 +26,10 @@ class CanTransport {
   virtual ~CanTransport() = default;
   /// This cycle's frames. RT-safe.
   virtual void send(std::span<const cia402::CanFrame> frames) noexcept = 0;
-  /// The frames that arrived since the last call, at most out.size(): how many. RT-safe.
-  virtual std::size_t receive(std::span<cia402::CanFrame> out) noexcept = 0;
+  /// The frames that arrived since the last call, at most out.size(): how many; ages[k] (when
+  /// ages has room) is how long ago frame k was received [s], by the kernel's stamp. RT-safe.
+  virtual std::size_t receive(std::span<cia402::CanFrame> out, std::span<double> ages) noexcept = 0;
+  std::size_t receive(std::span<cia402::CanFrame> out) noexcept { return receive(out, {}); }
   /// Datagrams or frames received, lost, stale, malformed.
   virtual const LinkHealth& health() const noexcept = 0;
 };
@@ -37,7 +39,8 @@ class UdpCanTransport final : public CanTransport {
   static Expected<std::unique_ptr<UdpCanTransport>> create(const std::string& host, int port);
   ~UdpCanTransport() override;
   void send(std::span<const cia402::CanFrame> frames) noexcept override;
-  std::size_t receive(std::span<cia402::CanFrame> out) noexcept override;
+  using CanTransport::receive;
+  std::size_t receive(std::span<cia402::CanFrame> out, std::span<double> ages) noexcept override;
   const LinkHealth& health() const noexcept override { return health_; }
 
  private:
@@ -58,7 +61,8 @@ class SocketCanTransport final : public CanTransport {
   static Expected<std::unique_ptr<SocketCanTransport>> create(const std::string& interface);
   ~SocketCanTransport() override;
   void send(std::span<const cia402::CanFrame> frames) noexcept override;
-  std::size_t receive(std::span<cia402::CanFrame> out) noexcept override;
+  using CanTransport::receive;
+  std::size_t receive(std::span<cia402::CanFrame> out, std::span<double> ages) noexcept override;
   const LinkHealth& health() const noexcept override { return health_; }
 
  private:

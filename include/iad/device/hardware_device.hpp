@@ -1,17 +1,19 @@
 #pragma once
 /// A real device for the real-time loop: the Net F/T force sensor and four CiA 402 drives,
-/// composed into a Device<4>. read() drains both links (non-blocking) and stamps the frame with
-/// the loop's clock; a link whose newest sample is older than its timeout gives no measurement
-/// (NaN), which the safety functions answer: a silent sensor with fresh encoders is an invalid
-/// force (SS2 and SOS stay possible: the positions are still measured); silent drives are an
-/// invalid position, and the drives' own watchdog acts as their abort connection option says.
+/// composed into a Device<4>. read() drains both links (non-blocking), stamps the frame with
+/// the loop's clock and each sample with its age (since the kernel received it): the controller
+/// decides what is too old (input.force_age_max: force-silent, while the encoders still measure,
+/// so SS2 and SOS stay possible; (missed_periods_max + 3/2) periods for a position: invalid).
+/// Silent drives act by themselves, as their abort connection option (0x6007) says.
 /// write() sends the current to the drives (CST), asking them to stay enabled; an axis the
 /// controller has braked and taken the current from (SBC, then STO) is disabled, so that its
 /// drive's holding brake holds it.
 ///
 /// RT-safe: read() and write() are noexcept and allocation-free.
 
+#include <array>
 #include <chrono>
+#include <cstdint>
 
 #include "iad/core/device.hpp"
 #include "iad/device/cia402_drives.hpp"
@@ -19,15 +21,26 @@
 
 namespace iad::device {
 
-struct HardwareTimeouts {
-  double sensor{0.02};  ///< [s] newest force sample older than this: no force
-  double drives{0.02};  ///< [s] newest drive feedback older than this: no position
+/// The ages of one link's newest sample at each read(), in 0.1 ms bins up to 50 ms.
+class AgeHistogram {
+ public:
+  static constexpr int kBins = 500;
+  static constexpr double kBin = 1e-4;  ///< [s]
+  void add(double age) noexcept;
+  std::uint64_t count() const noexcept { return count_; }
+  /// The q-quantile [s] (the upper edge of its bin; infinite when it is beyond 50 ms).
+  double quantile(double q) const noexcept;
+  double max() const noexcept { return max_; }
+
+ private:
+  std::array<std::uint64_t, kBins + 1> bins_{};  // the last: beyond the range
+  std::uint64_t count_{0};
+  double max_{0.0};
 };
 
 class HardwareDevice final : public Device<4> {
  public:
-  HardwareDevice(NetftClient sensor, Cia402Drives drives, double period,
-                 HardwareTimeouts timeouts = {});
+  HardwareDevice(NetftClient sensor, Cia402Drives drives, double period);
 
   /// Before the loop: polls both links and walks the drives to Operation enabled, sending
   /// `hold` [A] (z's weight) meanwhile; false when they are not up within `limit` seconds.
@@ -41,18 +54,22 @@ class HardwareDevice final : public Device<4> {
 
   const NetftClient& sensor() const noexcept { return sensor_; }
   const Cia402Drives& drives() const noexcept { return drives_; }
-  /// Frames read without a fresh force, without fresh positions.
-  std::uint64_t frames_without_force() const noexcept { return no_force_; }
-  std::uint64_t frames_without_position() const noexcept { return no_position_; }
+  /// Frames read that brought no new force sample, no new feedback of some drive.
+  std::uint64_t frames_without_new_force() const noexcept { return no_force_; }
+  std::uint64_t frames_without_new_position() const noexcept { return no_position_; }
+  /// The age of the newest force sample, and of the oldest drive's newest feedback, per read.
+  const AgeHistogram& force_age() const noexcept { return force_age_; }
+  const AgeHistogram& position_age() const noexcept { return position_age_; }
 
  private:
   double now() const noexcept;
   NetftClient sensor_;
   Cia402Drives drives_;
   double period_;
-  HardwareTimeouts timeouts_;
   std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
   std::uint64_t no_force_{0}, no_position_{0};
+  std::uint64_t last_force_{0}, last_feedback_{0};  // the links' accepted counts at the last read
+  AgeHistogram force_age_, position_age_;
 };
 
 }  // namespace iad::device
