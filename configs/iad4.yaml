@@ -295,3 +295,17 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
     kv: [50, 50, 12.5, 30]      # A·s/m, x, y 50 (ALG §2.7); z, theta scaled to their drives
     kx: [250, 250, 62.5, 150]   # A/m, x, y 250 (ALG §2.7); z, theta alike
     phase_seed: 2012            # fixed pseudo-random phases (ALG §2.7)
+
+hardware:                       # a real device for `iadctl run --device hw` (docs/devices.md); here
+                                #   the emulators on loopback; --sensor and --drives override
+  sensor: "netft://127.0.0.1:49152"    # `iadctl emulate netft --port 49152`; a Net F/T: its IP
+  drives: "cia402+udp://127.0.0.1:5000"  # `iadctl emulate drives --port 5000`; or cia402+socketcan://can0
+  counts_per_force: 1000000     # the emulator's; a Net F/T's own are on its calibration page (cfgcpf)
+  counts_per_torque: 1000000    #   (cfgcpt)
+  sensor_axes: [fx, fy, fz, tz] # x, y, z, theta from the sensor's Fx, Fy, Fz, Tz
+  sensor_signs: 1               # the sensor's axes point along the device's
+  sensor_angle: 0               # rad: mounted square to the gantry
+  nodes: [1, 2, 3, 4]           # CANopen node ids of the x, y, z, theta drives
+  counts_per_unit: 100000       # encoder counts per m (rad): 10 µm
+  rated_torque: 0               # 0x6076: K_f I_max of controller.drive (1500 N on x)
+  bring_up_time: 2              # s for Operation enabled and the sensor's first record

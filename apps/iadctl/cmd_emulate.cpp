@@ -60,6 +60,7 @@ struct Options {
   std::string abort{"quick-stop"};
   std::vector<int> nodes{1, 2, 3, 4};
   double counts_per_unit{1e5};
+  bool nodes_given{false}, counts_given{false};  // else the config's hardware section's
   std::uint64_t seed{1};
 };
 
@@ -242,6 +243,23 @@ int run_drives(const Options& o) {
     std::fprintf(stderr, "iadctl emulate drives: --nodes needs 4 node ids (x, y, z, theta)\n");
     return iadctl::kExitBadInput;
   }
+  // the node ids and encoder scale: the flags, else the config's hardware section, as `run`
+  std::array<int, 4> nodes{o.nodes[0], o.nodes[1], o.nodes[2], o.nodes[3]};
+  iad::Vec<4> counts_per_unit = iad::Vec<4>::Constant(o.counts_per_unit);
+  // the rated torque 0x6076, as `run` takes it: hardware.rated_torque, 0 there K_f I_max
+  iad::Vec<4> rated_torque;
+  for (std::size_t a = 0; a < 4; ++a) {
+    const auto& ax = config->simulation->device.plant.axes[a];
+    rated_torque[static_cast<int>(a)] = ax.force_constant * ax.current_max;
+  }
+  if (config->hardware) {
+    if (!o.nodes_given) nodes = config->hardware->nodes;
+    if (!o.counts_given) counts_per_unit = config->hardware->counts_per_unit;
+    for (int i = 0; i < 4; ++i) {
+      if (config->hardware->rated_torque[i] > 0.0)
+        rated_torque[i] = config->hardware->rated_torque[i];
+    }
+  }
   c4::AbortConnection abort = c4::AbortConnection::QuickStop;
   if (o.abort == "none") {
     abort = c4::AbortConnection::NoAction;
@@ -266,6 +284,7 @@ int run_drives(const Options& o) {
   std::array<c4::State, 4> reported{};
   reported.fill(c4::State::Unknown);
   std::array<c4::DriveCommand, 4> commands{};
+  std::array<bool, 4> operational{};  // NMT: boot-up leaves a node pre-operational
   sockaddr_in master{};
   bool have_master = false;
   int silent = 0;
@@ -292,10 +311,26 @@ int run_drives(const Options& o) {
           c4::decode_datagram(std::span<const std::uint8_t>(buf.data(), std::size_t(n)), frames);
       if (!d) continue;
       for (std::size_t f = 0; f < d->frames; ++f) {
-        const auto id = c4::pdo_id(frames[f].id);
+        const c4::CanFrame& fr = frames[f];
+        if (fr.id == c4::kNmt && fr.length >= 2) {  // CiA 301 NMT: to one node, or 0 to all
+          for (std::size_t a = 0; a < 4; ++a) {
+            if (fr.data[1] != 0 && fr.data[1] != nodes[a]) continue;
+            const bool now = fr.data[0] == c4::kNmtStart;
+            if (now != operational[a]) {
+              std::printf("t %.3f node %d nmt %s\n",
+                          std::chrono::duration<double>(Clock::now() - start).count(), nodes[a],
+                          now ? "operational" : "pre-operational");
+              std::fflush(stdout);
+            }
+            operational[a] = now;
+          }
+          continue;
+        }
+        const auto id = c4::pdo_id(fr.id);
         if (!id) continue;
         for (std::size_t a = 0; a < 4; ++a) {
-          if (o.nodes[a] == id->node) (void)c4::apply_command_frame(frames[f], commands[a]);
+          if (nodes[a] == id->node && operational[a])
+            (void)c4::apply_command_frame(fr, commands[a]);
         }
       }
       master = from;
@@ -316,7 +351,7 @@ int run_drives(const Options& o) {
       const int i = static_cast<int>(a);
       if (!aborted) drives[a].on_controlword(commands[a].controlword);
       const auto& ax = plant.axes[a];
-      const double rated = ax.force_constant * ax.current_max;  // 1000 per mille
+      const double rated = rated_torque[i];  // 1000 per mille
       const double v = truth.axes[a].drive_velocity;
       double current = 0.0;
       if (drives[a].follows_target()) {
@@ -338,7 +373,7 @@ int run_drives(const Options& o) {
       if (drives[a].state() == reported[a]) continue;
       reported[a] = drives[a].state();
       std::printf("t %.3f node %d %s v %.4f%s\n",
-                  std::chrono::duration<double>(Clock::now() - start).count(), o.nodes[a],
+                  std::chrono::duration<double>(Clock::now() - start).count(), nodes[a],
                   c4::to_string(reported[a]), truth.axes[a].drive_velocity,
                   aborted ? " (abort connection)" : "");
       std::fflush(stdout);
@@ -346,28 +381,31 @@ int run_drives(const Options& o) {
     device->write(out);
     const iad::SensorFrame<4> frame = device->read();
     device->advance(iad::Vec<4>::Zero());
-    // the feedback of every node
+    // the feedback of every node that is Operational (NMT): PDOs flow only there
     if (have_master) {
       std::array<c4::CanFrame, 8> frames{};
+      std::size_t count = 0;
       for (std::size_t a = 0; a < 4; ++a) {
+        if (!operational[a]) continue;
         const int i = static_cast<int>(a);
         const auto& ax = plant.axes[a];
         c4::DriveFeedback f;
         f.statusword = drives[a].statusword();
         f.mode_display = static_cast<std::int8_t>(commands[a].mode);
-        f.torque_actual =
-            static_cast<std::int16_t>(std::lround(1000.0 * out.current[i] / ax.current_max));
+        f.torque_actual = static_cast<std::int16_t>(
+            std::lround(1000.0 * out.current[i] * ax.force_constant / rated_torque[i]));
         f.position_actual =
-            static_cast<std::int32_t>(std::lround(frame.position[i] * o.counts_per_unit));
+            static_cast<std::int32_t>(std::lround(frame.position[i] * counts_per_unit[i]));
         f.velocity_actual = static_cast<std::int32_t>(
-            std::lround(device->state().axes[a].drive_velocity * o.counts_per_unit));
-        const auto fr = c4::encode_feedback(o.nodes[a], f);
-        frames[2 * a] = fr[0];
-        frames[2 * a + 1] = fr[1];
+            std::lround(device->state().axes[a].drive_velocity * counts_per_unit[i]));
+        const auto fr = c4::encode_feedback(nodes[a], f);
+        frames[count++] = fr[0];
+        frames[count++] = fr[1];
       }
       std::array<std::uint8_t, c4::kMaxDatagram> buf{};
-      const std::size_t n = c4::encode_datagram(++sequence, frames, buf);
-      sendto(fd, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&master), sizeof master);
+      const std::size_t n =
+          c4::encode_datagram(++sequence, std::span<const c4::CanFrame>(frames.data(), count), buf);
+      if (n > 0) sendto(fd, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&master), sizeof master);
     }
     ++periods;
     next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period));
@@ -416,11 +454,20 @@ const iadctl::Register reg{
                      "drives: the abort connection option (0x6007): quick-stop, fault, "
                      "disable-voltage or none")
           ->capture_default_str();
-      sub.add_option("--nodes", o->nodes, "drives: node ids of x, y, z, theta")->delimiter(',');
-      sub.add_option("--counts-per-unit", o->counts_per_unit, "drives: encoder counts per m (rad)")
-          ->capture_default_str();
+      sub.add_option("--nodes", o->nodes,
+                     "drives: node ids of x, y, z, theta (default: the config's hardware.nodes, "
+                     "else 1,2,3,4)")
+          ->delimiter(',');
+      sub.add_option("--counts-per-unit", o->counts_per_unit,
+                     "drives: encoder counts per m (rad), every axis (default: the config's "
+                     "hardware.counts_per_unit, else 1e5)");
       sub.add_option("--seed", o->seed, "the noise's seed")->capture_default_str();
-      return [=] { return run(*o); };
+      CLI::App* app = &sub;
+      return [=] {
+        o->nodes_given = app->count("--nodes") > 0;
+        o->counts_given = app->count("--counts-per-unit") > 0;
+        return run(*o);
+      };
     }};
 
 }  // namespace

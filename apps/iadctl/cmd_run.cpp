@@ -173,29 +173,6 @@ class RunLog {
   std::string error_;
 };
 
-/// "SCHEME://HOST:PORT" into host and port; false (and a message) when it is not one.
-bool parse_endpoint(const char* flag, const std::string& url, const std::string& scheme,
-                    std::string& host, int& port) {
-  const std::string prefix = scheme + "://";
-  const auto colon = url.rfind(':');
-  if (url.rfind(prefix, 0) != 0 || colon == std::string::npos || colon < prefix.size()) {
-    std::fprintf(stderr, "iadctl run: %s must be %sHOST:PORT (got '%s')\n", flag, prefix.c_str(),
-                 url.c_str());
-    return false;
-  }
-  host = url.substr(prefix.size(), colon - prefix.size());
-  const std::string p = url.substr(colon + 1);
-  char* end = nullptr;
-  const long v = std::strtol(p.c_str(), &end, 10);
-  if (host.empty() || p.empty() || *end != '\0' || v < 1 || v > 65535) {
-    std::fprintf(stderr, "iadctl run: %s: '%s' has no host or a port outside 1..65535\n", flag,
-                 url.c_str());
-    return false;
-  }
-  port = static_cast<int>(v);
-  return true;
-}
-
 int run(const Options& o) {
   iad::sim::EngineFactory engine;
   const bool hardware = o.device == "hw";
@@ -206,11 +183,18 @@ int run(const Options& o) {
     return iadctl::kExitBadInput;
   }
 #endif
-  std::string sensor_host, drives_host;
-  int sensor_port = 0, drives_port = 0;
-  if (hardware && (!parse_endpoint("--sensor", o.sensor, "netft", sensor_host, sensor_port) ||
-                   !parse_endpoint("--drives", o.drives, "cia402+udp", drives_host, drives_port))) {
-    return iadctl::kExitBadInput;
+  // the links' addresses: the flags, else the config's hardware section (checked below)
+  if (!o.sensor.empty()) {
+    if (auto a = iad::io::parse_link_address(o.sensor, {"netft"}); !a) {
+      std::fprintf(stderr, "iadctl run: --sensor %s\n", a.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
+  if (!o.drives.empty()) {
+    if (auto a = iad::io::parse_link_address(o.drives, {"cia402+udp", "cia402+socketcan"}); !a) {
+      std::fprintf(stderr, "iadctl run: --drives %s\n", a.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
   }
   if (!hardware && (!o.sensor.empty() || !o.drives.empty())) {
     std::fprintf(stderr, "iadctl run: --sensor and --drives are for --device hw\n");
@@ -283,19 +267,57 @@ int run(const Options& o) {
   std::optional<iad::sim::SimulatedDevice> simulated;
   std::optional<iad::sim::SineForce> sine;
   iad::Device<4>* chosen = nullptr;
+  std::string hw_links;  // the links' addresses, for the log's record
 #ifdef IAD_HAVE_DEVICE
   std::optional<iad::device::HardwareDevice> hw;
   if (hardware) {
+    // the section's values, the flags over them
+    if (!config->hardware && (o.sensor.empty() || o.drives.empty())) {
+      std::fprintf(stderr,
+                   "iadctl run: --device hw needs --sensor and --drives, or a 'hardware' section "
+                   "in %s (docs/devices.md)\n",
+                   o.config.c_str());
+      return iadctl::kExitBadInput;
+    }
+    const iad::io::HardwareConfig hc = config->hardware.value_or(iad::io::HardwareConfig{});
+    const auto sensor_at =
+        iad::io::parse_link_address(o.sensor.empty() ? hc.sensor : o.sensor, {"netft"});
+    const auto drives_at = iad::io::parse_link_address(o.drives.empty() ? hc.drives : o.drives,
+                                                       {"cia402+udp", "cia402+socketcan"});
+    hw_links =
+        (o.sensor.empty() ? hc.sensor : o.sensor) + " " + (o.drives.empty() ? hc.drives : o.drives);
     iad::device::NetftParams sp;
-    sp.host = sensor_host;
-    sp.port = sensor_port;
+    sp.host = sensor_at->host;
+    sp.port = sensor_at->port;
+    sp.scale = {hc.counts_per_force, hc.counts_per_torque};
+    sp.axes = hc.axis_map();
     sp.force_max = config->controller.input.force_max.maxCoeff();
     auto sensor = iad::device::NetftClient::create(sp, 0.0);
+    const auto& drive = config->controller.drive;
     iad::device::Cia402DriveParams dp;
-    dp.force_constant = config->controller.drive.force_constant;
-    dp.rated_torque =
-        config->controller.drive.force_constant.cwiseProduct(config->controller.drive.current_max);
-    auto transport = iad::device::UdpCanTransport::create(drives_host, drives_port);
+    dp.nodes = hc.nodes;
+    dp.counts_per_unit = hc.counts_per_unit;
+    dp.force_constant = drive.force_constant;
+    for (int i = 0; i < 4; ++i) {
+      dp.rated_torque[i] = hc.rated_torque[i] > 0.0
+                               ? hc.rated_torque[i]
+                               : drive.force_constant[i] * drive.current_max[i];
+    }
+    iad::Expected<std::unique_ptr<iad::device::CanTransport>> transport =
+        iad::unexpected(iad::ErrorCode::InvalidArgument, "no transport");
+    if (drives_at->scheme == "cia402+socketcan") {
+      auto t = iad::device::SocketCanTransport::create(drives_at->host);
+      if (t)
+        transport = std::unique_ptr<iad::device::CanTransport>(std::move(*t));
+      else
+        transport = iad::unexpected(t.error());
+    } else {
+      auto t = iad::device::UdpCanTransport::create(drives_at->host, drives_at->port);
+      if (t)
+        transport = std::unique_ptr<iad::device::CanTransport>(std::move(*t));
+      else
+        transport = iad::unexpected(t.error());
+    }
     if (!transport) {
       std::fprintf(stderr, "iadctl run: %s\n", transport.error().message.c_str());
       return iadctl::exit_code(transport.error());
@@ -313,11 +335,11 @@ int run(const Options& o) {
     const auto& m = config->controller.model;
     iad::Vec<4> hold = iad::Vec<4>::Zero();
     for (int i = 0; i < 4; ++i)
-      hold[i] = m.mass[i] * m.gravity[i] / config->controller.drive.force_constant[i];
-    if (!hw->bring_up(hold, 2.0)) {
+      hold[i] = m.mass[i] * m.gravity[i] / drive.force_constant[i];
+    if (!hw->bring_up(hold, hc.bring_up_time)) {
       std::fprintf(stderr,
-                   "iadctl run: the device did not come up in 2 s: sensor %s, drives %s (x %s)\n",
-                   hw->sensor().has_sample() ? "streaming" : "silent",
+                   "iadctl run: the device did not come up in %g s: sensor %s, drives %s (x %s)\n",
+                   hc.bring_up_time, hw->sensor().has_sample() ? "streaming" : "silent",
                    hw->drives().enabled() ? "enabled" : "not enabled",
                    iad::device::cia402::to_string(hw->drives().state(0)));
       hw->shut_down();
@@ -346,8 +368,7 @@ int run(const Options& o) {
   meta.period = config->controller.period;
   meta.columns = iad::log_schema::log_columns(
       {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
-  meta.extra = {{"device", iad::io::json_quote(hardware ? o.device + " " + o.sensor + " " + o.drives
-                                                        : o.device)},
+  meta.extra = {{"device", iad::io::json_quote(hardware ? o.device + " " + hw_links : o.device)},
                 {"seed", std::to_string(o.seed)},
                 {"realtime", o.realtime ? "true" : "false"}};
   RunLog log(o.out, inputs, meta, o.rotate_given ? o.rotate : 0.0, beside);
@@ -464,8 +485,11 @@ const iadctl::Register reg{
                      "the device: sim (the project's plant), mujoco, or hw (a Net F/T sensor and "
                      "CiA 402 drives: --sensor, --drives)")
           ->capture_default_str();
-      sub.add_option("--sensor", o->sensor, "hw: the force sensor, netft://HOST:PORT");
-      sub.add_option("--drives", o->drives, "hw: the drives, cia402+udp://HOST:PORT");
+      sub.add_option("--sensor", o->sensor,
+                     "hw: the force sensor, netft://HOST:PORT (over the config's hardware.sensor)");
+      sub.add_option("--drives", o->drives,
+                     "hw: the drives, cia402+udp://HOST:PORT or cia402+socketcan://INTERFACE (over "
+                     "hardware.drives)");
       sub.add_flag("--realtime", o->realtime,
                    "ask for SCHED_FIFO and mlockall (says if not granted)");
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();

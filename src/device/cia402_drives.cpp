@@ -47,7 +47,8 @@ void Cia402Drives::poll(double now) noexcept {
 
 void Cia402Drives::send(const Vec<4>& current, const std::array<cia402::Request, 4>& request,
                         double /*now*/) noexcept {
-  std::array<cia402::CanFrame, 8> frames{};
+  std::array<cia402::CanFrame, 9> frames{};
+  frames[8] = cia402::sync_frame();  // after every node's RPDOs
   for (std::size_t a = 0; a < 4; ++a) {
     const int i = static_cast<int>(a);
     masters_[a].request(request[a]);
@@ -62,6 +63,13 @@ void Cia402Drives::send(const Vec<4>& current, const std::array<cia402::Request,
     frames[2 * a] = f[0];
     frames[2 * a + 1] = f[1];
   }
+  transport_->send(frames);
+}
+
+void Cia402Drives::start_nodes() noexcept {
+  std::array<cia402::CanFrame, 4> frames{};
+  for (std::size_t a = 0; a < 4; ++a)
+    frames[a] = cia402::nmt_frame(cia402::kNmtStart, params_.nodes[a]);
   transport_->send(frames);
 }
 

@@ -35,8 +35,13 @@ double HardwareDevice::now() const noexcept {
 
 bool HardwareDevice::bring_up(const Vec<4>& hold, double limit) {
   const double t0 = now();
+  double started = -1.0;
   while (now() - t0 < limit) {
     const double t = now();
+    if (t - started >= 0.25) {  // NMT start, again while they are not up (a frame may be lost)
+      drives_.start_nodes();
+      started = t;
+    }
     sensor_.poll(t);
     drives_.poll(t);
     if (drives_.enabled() && sensor_.has_sample()) return true;

@@ -2,6 +2,7 @@ add_library(iad_io
   config.cpp
   csv_log.cpp
   files.cpp
+  hardware_config.cpp
   json.cpp
   log_format.cpp
   replay.cpp

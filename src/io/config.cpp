@@ -168,6 +168,23 @@ class Reader {
     per_axis<static_cast<int>(N)>(k, "true, false", out.data(), &Reader::read_bool);
   }
 
+  template <std::size_t N>
+  void field(const Key& k, std::array<int, N>& out) {
+    per_axis<static_cast<int>(N)>(k, "one integer", out.data(), &Reader::read_int);
+  }
+
+  void field(const Key& k, std::string& out) {
+    YAML::Node n;
+    if (!lookup(k.name, n)) return;
+    const std::string path = join(frames_.back().path, k.name);
+    record(path, n);
+    if (!n.IsScalar()) {
+      error(mark_of(n), path, "expected a string" + got(n));
+      return;
+    }
+    out = n.Scalar();
+  }
+
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E& out) {
@@ -309,6 +326,17 @@ class Reader {
     return true;
   }
 
+  bool read_int(const YAML::Node& n, const std::string& path, int& out) {
+    record(path, n);
+    int v = 0;
+    if (!n.IsScalar() || !YAML::convert<int>::decode(n, v)) {
+      error(mark_of(n), path, "expected an integer" + got(n));
+      return false;
+    }
+    out = v;
+    return true;
+  }
+
   bool read_number(const YAML::Node& n, const std::string& path, double& out) {
     record(path, n);
     double v = 0.0;
@@ -371,6 +399,16 @@ class Writer {
       e_ << b;
     e_ << YAML::EndSeq;
   }
+  template <std::size_t N>
+  void field(const Key& k, const std::array<int, N>& v) {
+    e_ << YAML::Key << k.name << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int x : v)
+      e_ << x;
+    e_ << YAML::EndSeq;
+  }
+  void field(const Key& k, const std::string& v) {
+    e_ << YAML::Key << k.name << YAML::Value << YAML::DoubleQuoted << v;
+  }
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E v) { e_ << YAML::Key << k.name << YAML::Value << enum_name(v); }
@@ -431,6 +469,14 @@ class Reference {
       d += std::string(i ? ", " : "") + (v[i] ? "true" : "false");
     row(k, "per axis, boolean", d + "]");
   }
+  template <std::size_t N>
+  void field(const Key& k, const std::array<int, N>& v) {
+    std::string d = "[";
+    for (std::size_t i = 0; i < N; ++i)
+      d += (i ? ", " : "") + std::to_string(v[i]);
+    row(k, "per axis, integer", d + "]");
+  }
+  void field(const Key& k, const std::string& v) { row(k, "string", "`" + v + "`"); }
   template <class E>
   requires std::is_enum_v<E>
   void field(const Key& k, E v) { row(k, "one of " + enum_choices<E>(), enum_name(v)); }
@@ -472,6 +518,13 @@ void visit_config(V& v, C& c) {
                      "the simulated device and its operators; optional (a real device has none)",
                      present, [&] { schema::visit_simulation(v, *c.simulation); });
   if (!present) c.simulation.reset();
+  bool hw = c.hardware.has_value();
+  if (!hw) c.hardware.emplace();
+  v.optional_section("hardware",
+                     "a real device's sensor and drives, for `run --device hw` (docs/devices.md); "
+                     "optional, flags override it",
+                     hw, [&] { schema::visit_hardware(v, *c.hardware); });
+  if (!hw) c.hardware.reset();
 }
 
 std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view source,
@@ -511,6 +564,10 @@ std::vector<ConfigDiagnostic> read_text(std::string_view text, std::string_view 
                                   format_number(config.controller.period) + " (got " +
                                   format_number(config.simulation->device.period) + ")");
     }
+  }
+  if (config.hardware) {
+    Validator c = v.child("hardware");
+    config.hardware->validate(c);
   }
   for (const auto& violation : v.violations()) {
     const Mark m = r.find(violation.path);

@@ -4,6 +4,7 @@
 /// three cannot disagree. The bounds text documents what the Params' validate() enforces.
 
 #include "iad/core/controller.hpp"
+#include "iad/io/hardware_config.hpp"
 #include "iad/sim/scenario.hpp"
 
 namespace iad::io::schema {
@@ -375,6 +376,35 @@ void visit_simulation(V& v, sim::SimParams& p) {
         v.field({"kx", "A/m", ">= 0", "position gain of the tracking loop"}, e.kx);
         v.field({"phase_seed", "", "integer", "seed of the multisine phases"}, e.phase_seed);
       });
+}
+
+template <class V>
+void visit_hardware(V& v, HardwareConfig& h) {
+  v.field({"sensor", "", "netft://HOST:PORT", "the Net F/T sensor (RDT over UDP, port 49152)"},
+          h.sensor);
+  v.field({"drives", "", "cia402+udp://HOST:PORT or cia402+socketcan://INTERFACE",
+           "the CiA 402 drives: a UDP gateway (or `iadctl emulate drives`), or a CAN interface"},
+          h.drives);
+  v.field({"counts_per_force", "counts/N", "> 0", "the sensor's calibration (cfgcpf)"},
+          h.counts_per_force);
+  v.field({"counts_per_torque", "counts/N·m", "> 0", "the sensor's calibration (cfgcpt)"},
+          h.counts_per_torque);
+  v.field({"sensor_axes", "", "fx, fy, fz, tx, ty, tz",
+           "the wrench component each device axis reads (after sensor_angle)"},
+          h.sensor_axes);
+  v.field({"sensor_signs", "", "1 or -1", "its sign"}, h.sensor_signs);
+  v.field({"sensor_angle", "rad", "[-π, π]",
+           "the sensor's x axis from the device's x, about z (a sensor that turns with the "
+           "handle: controller.force.yaw_axis, eq. 7)"},
+          h.sensor_angle);
+  v.field({"nodes", "", "[1, 127], distinct", "the drives' CANopen node ids"}, h.nodes);
+  v.field({"counts_per_unit", "counts/m", "> 0", "encoder counts per m (rad)"}, h.counts_per_unit);
+  v.field({"rated_torque", "N", ">= 0; 0: K_f I_max",
+           "the drives' rated torque 0x6076 (N·m for theta): 1000 per mille"},
+          h.rated_torque);
+  v.field({"bring_up_time", "s", "[0.1, 60]",
+           "for the drives to reach Operation enabled and the sensor to stream"},
+          h.bring_up_time);
 }
 
 }  // namespace iad::io::schema

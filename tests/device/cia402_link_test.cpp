@@ -25,9 +25,22 @@ TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent
   ASSERT_TRUE(t) << t.error().message;
   auto d = iad::device::Cia402Drives::create(p, std::move(*t));
   ASSERT_TRUE(d) << d.error().message;
-  const auto t0 = Clock::now();
   // z holds its weight: 150 kg at 200 N/A
   const iad::Vec<4> hold(0.0, 0.0, 150.0 * 9.81 / 200.0, 0.0);
+  // out of boot-up the nodes are pre-operational (CiA 301): RPDOs are ignored, no TPDO comes
+  const auto t_pre = Clock::now();
+  while (seconds_since(t_pre) < 0.1) {
+    d->poll(seconds_since(t_pre));
+    d->send(hold, c4::Request::Enable, seconds_since(t_pre));
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  for (int i = 0; i < 4; ++i)
+    EXPECT_FALSE(d->has_feedback(i)) << "no PDO before NMT start";
+  ASSERT_TRUE(e.process.wait_for("listening", 0.1));
+  EXPECT_EQ(e.process.output().find("nmt operational"), std::string::npos);
+  d->start_nodes();
+  ASSERT_TRUE(e.process.wait_for("node 4 nmt operational", 1.0)) << e.process.output();
+  const auto t0 = Clock::now();
   double enabled_at = -1.0;
   iad::Vec<4> start = iad::Vec<4>::Zero();
   while (seconds_since(t0) < 3.0) {

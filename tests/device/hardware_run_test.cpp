@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "emulator_process.hpp"
 #include "iad/core/safety_monitor.hpp"
@@ -24,9 +25,9 @@ std::string out_path(const std::string& name) {
 struct Rig {
   Emulator sensor;
   Emulator drives;
-  Rig(std::vector<std::string> sensor_args)
+  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = kConfig)
       : sensor("netft", std::move(sensor_args)),
-        drives("drives", {"--config", kConfig, "--watchdog-periods", "25"}) {}
+        drives("drives", {"--config", drives_config, "--watchdog-periods", "25"}) {}
   std::vector<std::string> run_args(const std::string& out, double seconds) const {
     return {"run",
             "--config",
@@ -156,6 +157,65 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
   const auto v_at = o.find(" v ", sod);
   ASSERT_NE(v_at, std::string::npos) << o;
   EXPECT_LT(std::fabs(std::atof(o.c_str() + v_at + 3)), 0.002) << o.substr(sod, 60);
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string with_line(std::string text, const std::string& key, const std::string& line) {
+  const auto at = text.find("\n  " + key + ":");
+  if (at == std::string::npos) return text;
+  const auto end = text.find('\n', at + 1);
+  return text.replace(at + 1, end - at - 1, "  " + key + ": " + line);
+}
+
+// the config's hardware section names the links (no flags), the drive emulator and the run both
+// take its node ids (11 to 14) and encoder scale from it, and a flag overrides an address
+TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
+  const std::string base = read_text(kConfig);
+  std::string text = with_line(base, "nodes", "[11, 12, 13, 14]");
+  text = with_line(text, "counts_per_unit", "[200000, 200000, 100000, 100000]");
+  const std::string cfg = out_path("hw_config") + ".yaml";
+  std::ofstream(cfg) << text;
+  Rig rig({"--force", "40,0,0,0,0,0"}, cfg);
+  ASSERT_GT(rig.sensor.port, 0);
+  ASSERT_GT(rig.drives.port, 0);
+  const std::string sensor = "\"netft://127.0.0.1:" + std::to_string(rig.sensor.port) + "\"";
+  const std::string drives = "\"cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port) + "\"";
+  {
+    std::ofstream(cfg) << with_line(with_line(text, "sensor", sensor), "drives", drives);
+    const std::string out = out_path("from_section");
+    Process run({"run", "--config", cfg, "--device", "hw", "--seconds", "1", "--out", out});
+    ASSERT_EQ(run.wait_exit(20.0), 0) << run.output();
+    const auto log = iad::io::read_log(out);
+    ASSERT_TRUE(log) << log.error().message;
+    const auto& x = log->column("x_position");
+    EXPECT_GT(x.back() - x.front(), 0.2) << "it moved: the nodes and scale agree on both sides";
+    for (double v : log->column("z_position"))
+      ASSERT_NEAR(v, 0.26, 0.01) << "z's encoder at 1e5 counts/m on both sides";
+  }
+  {
+    // a wrong drives address in the file, the right one on the command line
+    std::ofstream(cfg) << with_line(with_line(text, "sensor", sensor), "drives",
+                                    "\"cia402+udp://127.0.0.1:9\"");
+    const std::string out = out_path("flag_over_section");
+    Process run({"run", "--config", cfg, "--device", "hw", "--drives",
+                 "cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port), "--seconds", "1",
+                 "--out", out});
+    EXPECT_EQ(run.wait_exit(20.0), 0) << run.output();
+  }
+  {
+    // no section, no flags: said, exit 2
+    std::ofstream(cfg) << base.substr(0, base.find("\nhardware:"));
+    Process run({"run", "--config", cfg, "--device", "hw", "--seconds", "1", "--out",
+                 out_path("no_links")});
+    EXPECT_EQ(run.wait_exit(20.0), 2) << run.output();
+    EXPECT_NE(run.output().find("needs --sensor and --drives, or a 'hardware' section"),
+              std::string::npos)
+        << run.output();
+  }
 }
 
 }  // namespace

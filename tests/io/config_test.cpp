@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
 
@@ -359,4 +361,73 @@ TEST(Config, AnEmptySectionIsAnError) {
   text = text.substr(0, at) + "\nsimulation:\n";
   const auto d = iad::io::check_config_text(text, "cut.yaml");
   EXPECT_TRUE(has_diagnostic(d, "simulation", "is empty")) << d.size();
+}
+
+// the hardware section: the links' addresses and the sensor's and encoders' numbers, checked
+// at load with their lines, written back as read
+TEST(Config, HardwareSectionLoadsChecksAndRoundTrips) {
+  const std::string text = read_file(kConfig);
+  const auto c = iad::io::parse_config(text, "iad4.yaml");
+  ASSERT_TRUE(c) << c.error().message;
+  ASSERT_TRUE(c->hardware.has_value());
+  EXPECT_EQ(c->hardware->sensor, "netft://127.0.0.1:49152");
+  EXPECT_EQ(c->hardware->nodes, (std::array<int, 4>{1, 2, 3, 4}));
+  EXPECT_EQ(c->hardware->counts_per_unit, iad::Vec<4>::Constant(1e5));
+  const auto back = iad::io::parse_config(iad::io::to_yaml(*c), "effective.yaml");
+  ASSERT_TRUE(back) << back.error().message;
+  ASSERT_TRUE(back->hardware.has_value());
+  EXPECT_EQ(back->hardware->drives, c->hardware->drives);
+  EXPECT_EQ(back->hardware->sensor_axes, c->hardware->sensor_axes);
+
+  const auto line_of = [&](const std::string& what) {
+    return 1 + static_cast<int>(std::count(
+                   text.begin(), text.begin() + static_cast<long>(text.find(what)), '\n'));
+  };
+  std::string bad = replace(text, "\"netft://127.0.0.1:49152\"", "\"netft://127.0.0.1\"");
+  bad = replace(bad, "nodes: [1, 2, 3, 4]", "nodes: [1, 2, 2, 400]");
+  bad = replace(bad, "sensor_axes: [fx, fy, fz, tz]", "sensor_axes: [fx, fy, fz, yaw]");
+  bad = replace(bad, "\"cia402+udp://127.0.0.1:5000\"", "\"canopen://can0\"");
+  const auto d = iad::io::check_config_text(bad, "bad.yaml");
+  EXPECT_TRUE(has_diagnostic(d, "hardware.sensor", "no host or no port", line_of("  sensor: ")))
+      << d.size();
+  EXPECT_TRUE(has_diagnostic(d, "hardware.drives", "unknown scheme 'canopen'"));
+  EXPECT_TRUE(has_diagnostic(d, "hardware.sensor_axes[3]", "expected one of fx, fy, fz"));
+  EXPECT_TRUE(has_diagnostic(d, "hardware.nodes[2]", "must differ"));
+  EXPECT_TRUE(has_diagnostic(d, "hardware.nodes[3]", "[1, 127]"));
+}
+
+TEST(Config, HardwareSensorAxesMapTheWrenchWithSignAndMountingAngle) {
+  iad::io::HardwareConfig h;
+  Eigen::Matrix<double, 6, 1> w;
+  w << 10, 20, 30, 1, 2, 3;  // Fx Fy Fz Tx Ty Tz
+  EXPECT_EQ(h.axis_map() * w, iad::Vec<4>(10, 20, 30, 3));
+  // mounted turned 90° about z: the sensor's x lies along the device's y
+  h.sensor_angle = std::numbers::pi / 2;
+  const iad::Vec<4> f = h.axis_map() * w;
+  EXPECT_NEAR(f[0], -20, 1e-12);
+  EXPECT_NEAR(f[1], 10, 1e-12);
+  EXPECT_NEAR(f[3], 3, 1e-12);
+  h.sensor_angle = 0;
+  h.sensor_axes = {iad::io::WrenchComponent::Fy, iad::io::WrenchComponent::Fx,
+                   iad::io::WrenchComponent::Fz, iad::io::WrenchComponent::Tz};
+  h.sensor_signs = iad::Vec<4>(1, -1, 1, -1);
+  EXPECT_EQ(h.axis_map() * w, iad::Vec<4>(20, -10, 30, -3));
+}
+
+TEST(Config, LinkAddressesParseOrSayWhatTheyExpect) {
+  const auto a = iad::io::parse_link_address("cia402+udp://gw.local:5000", {"cia402+udp"});
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->host, "gw.local");
+  EXPECT_EQ(a->port, 5000);
+  const auto s = iad::io::parse_link_address("cia402+socketcan://can0", {"cia402+socketcan"});
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->host, "can0");
+  EXPECT_EQ(s->port, 0);
+  for (const char* bad : {"netft://h:0", "netft://h:65536", "netft://:1", "netft://h:12x",
+                          "netft:/h:1", "udp://h:1", ""}) {
+    const auto r = iad::io::parse_link_address(bad, {"netft"});
+    ASSERT_FALSE(r) << bad;
+    EXPECT_NE(r.error().message.find("expected netft://HOST:PORT"), std::string::npos)
+        << r.error().message;
+  }
 }

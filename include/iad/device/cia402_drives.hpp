@@ -5,8 +5,10 @@
 /// Each period: poll(now) takes the frames that arrived (TPDO1/2 of each node: statusword,
 /// torque, position, velocity); send(current, request, now) runs each drive's DriveMaster on its
 /// newest statusword and sends every node's RPDO1/2: the controlword, CST, the target torque in
-/// per mille of the rated torque (torque = K_f i). Positions and velocities come back in counts;
-/// counts_per_unit converts them.
+/// per mille of the rated torque (torque = K_f i), then a SYNC. Positions and velocities come
+/// back in counts; counts_per_unit converts them. start_nodes() sends NMT "start remote node"
+/// to each (CiA 301: PDOs flow only in Operational); no SDO is sent: the drives' PDO mapping,
+/// CST mode support and 0x6007 are configured beforehand (docs/devices.md).
 ///
 /// RT-safe after create(): poll, send and the accessors are noexcept and allocation-free.
 
@@ -45,6 +47,8 @@ class Cia402Drives {
   }
   /// Ask every drive in Fault for one fault reset.
   void reset_faults() noexcept;
+  /// NMT start remote node for each drive's node. RT-safe.
+  void start_nodes() noexcept;
 
   bool has_feedback(int axis) const noexcept { return seen_[static_cast<std::size_t>(axis)]; }
   /// Seconds since axis's newest feedback (infinite before the first).

@@ -36,6 +36,26 @@ struct CanFrame {
 
 inline constexpr std::uint16_t kTpdo1 = 0x180, kTpdo2 = 0x280, kRpdo1 = 0x200, kRpdo2 = 0x300;
 inline constexpr int kMaxNode = 127;
+/// CiA 301's NMT (COB-ID 0: command specifier, node; 0 for every node) and SYNC (0x080, no data).
+inline constexpr std::uint16_t kNmt = 0x000, kSync = 0x080;
+inline constexpr std::uint8_t kNmtStart = 0x01, kNmtStop = 0x02, kNmtPreOperational = 0x80;
+
+/// NMT "start remote node" for `node` (0: all): a drive out of boot-up sends PDOs only once
+/// Operational.
+constexpr CanFrame nmt_frame(std::uint8_t command, int node) noexcept {
+  CanFrame f;
+  f.id = kNmt;
+  f.length = 2;
+  f.data[0] = command;
+  f.data[1] = static_cast<std::uint8_t>(node);
+  return f;
+}
+/// SYNC: drives in a cyclic synchronous mode take their RPDOs and send their TPDOs on it.
+constexpr CanFrame sync_frame() noexcept {
+  CanFrame f;
+  f.id = kSync;
+  return f;
+}
 
 /// Master to drive.
 struct DriveCommand {

@@ -19,6 +19,7 @@
 
 #include "iad/core/controller.hpp"
 #include "iad/core/expected.hpp"
+#include "iad/io/hardware_config.hpp"
 #include "iad/sim/scenario.hpp"
 
 namespace iad::io {
@@ -32,6 +33,8 @@ struct Config {
   /// The simulated device and its operators (section `simulation`, optional: a config for a
   /// real device has none; `iadctl simulate` and `reproduce` need it).
   std::optional<sim::SimParams> simulation;
+  /// A real device's links (section `hardware`, optional): `iadctl run --device hw`.
+  std::optional<HardwareConfig> hardware;
 };
 
 /// One problem in a config file.
