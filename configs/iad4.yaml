@@ -135,6 +135,7 @@ controller:
       estop: ss1                               # the emergency stop: stop, then remove power
       enabling: [ss2, ss2, ss1, ss2]           # the enabling input released: stop and hold
       force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
+      drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),

@@ -61,6 +61,8 @@ struct Options {
   std::vector<int> nodes{1, 2, 3, 4};
   double counts_per_unit{1e5};
   bool nodes_given{false}, counts_given{false};  // else the config's hardware section's
+  double fault_after{0.0};  // drives: a drive faults this long after it is first enabled
+  int fault_node{0};        // which (its node id; 0: x's)
   std::uint64_t seed{1};
 };
 
@@ -285,6 +287,8 @@ int run_drives(const Options& o) {
   reported.fill(c4::State::Unknown);
   std::array<c4::DriveCommand, 4> commands{};
   std::array<bool, 4> operational{};  // NMT: boot-up leaves a node pre-operational
+  std::array<double, 4> enabled_at{-1.0, -1.0, -1.0, -1.0};
+  std::array<bool, 4> faulted{};
   sockaddr_in master{};
   bool have_master = false;
   int silent = 0;
@@ -344,6 +348,16 @@ int run_drives(const Options& o) {
         d.on_abort_connection(abort);
       aborted = true;
     }
+    // an injected drive fault (--fault-after): the drive detects one, once
+    const double now_s = std::chrono::duration<double>(Clock::now() - start).count();
+    for (std::size_t a = 0; a < 4; ++a) {
+      if (o.fault_after <= 0.0 || nodes[a] != (o.fault_node ? o.fault_node : nodes[0])) continue;
+      if (enabled_at[a] < 0.0 && drives[a].follows_target()) enabled_at[a] = now_s;
+      if (enabled_at[a] >= 0.0 && !faulted[a] && now_s - enabled_at[a] >= o.fault_after) {
+        drives[a].on_fault();
+        faulted[a] = true;
+      }
+    }
     // the drives' state machines and their current
     const iad::sim::PlantState truth = device->state();
     iad::CommandFrame<4> out;
@@ -362,8 +376,11 @@ int run_drives(const Options& o) {
         const double mass = ax.mass + plant.payload;
         current = (-mass * v / 0.05 + device->axis(i).hold_current() * ax.force_constant) /
                   ax.force_constant;
-        if (std::fabs(v) < 0.002 && drives[a].state() == c4::State::QuickStopActive)
-          drives[a].on_quick_stop_done();
+        if (std::fabs(v) < 0.002) {
+          if (drives[a].state() == c4::State::QuickStopActive) drives[a].on_quick_stop_done();
+          if (drives[a].state() == c4::State::FaultReactionActive)
+            drives[a].on_fault_reaction_done();
+        }
       }
       if (!drives[a].torque_on()) out.brake.set(i);
       out.current[i] = std::clamp(current, -ax.current_max, ax.current_max);
@@ -381,8 +398,12 @@ int run_drives(const Options& o) {
     device->write(out);
     const iad::SensorFrame<4> frame = device->read();
     device->advance(iad::Vec<4>::Zero());
-    // the feedback of every node that is Operational (NMT): PDOs flow only there
-    if (have_master) {
+    // the feedback of every node that is Operational (NMT): PDOs flow only there. A period
+    // computed late to catch up (this process was held up) sends nothing: a real drive's
+    // sample is taken when it is sent, so only the period that is on time reports
+    const bool catching_up = Clock::now() > next + std::chrono::duration_cast<Clock::duration>(
+                                                       std::chrono::duration<double>(period));
+    if (have_master && !catching_up) {
       std::array<c4::CanFrame, 8> frames{};
       std::size_t count = 0;
       for (std::size_t a = 0; a < 4; ++a) {
@@ -461,6 +482,13 @@ const iadctl::Register reg{
       sub.add_option("--counts-per-unit", o->counts_per_unit,
                      "drives: encoder counts per m (rad), every axis (default: the config's "
                      "hardware.counts_per_unit, else 1e5)");
+      sub.add_option("--fault-after", o->fault_after,
+                     "drives: one drive detects a fault this many seconds after it is first "
+                     "enabled (its fault reaction ramps it to rest, then Fault); 0: never")
+          ->check(CLI::Range(0.0, 86400.0));
+      sub.add_option("--fault-node", o->fault_node,
+                     "drives: the node id of the drive that faults (default: x's)")
+          ->check(CLI::Range(0, 127));
       sub.add_option("--seed", o->seed, "the noise's seed")->capture_default_str();
       CLI::App* app = &sub;
       return [=] {

@@ -406,6 +406,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
   SafetyObservation<N> obs;
   obs.force_invalid = m.force_invalid;
   obs.force_silent = m.force_silent;
+  obs.drive_fault = m.drive_fault;
   obs.position_invalid = m.position_invalid;
   obs.encoder_jump = m.encoder_jump;
   obs.estop = m.estop;
@@ -706,7 +707,8 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
   obs.time_reverse = m.time == FrameTime::Backward;
   obs.estop = m.estop;
   obs.enabling_released = !m.enabling;
-  if (m.fresh()) {  // fresh but not every position valid yet: not enabled
+  obs.drive_fault = m.drive_fault;  // the device's word, whatever the frame's time
+  if (m.fresh()) {                  // fresh but not every position valid yet: not enabled
     obs.fresh = true;
     obs.position_invalid = m.position_invalid;
     obs.force_invalid = m.force_invalid;

@@ -142,9 +142,12 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     const double deviation =
         predicted ? x - (accepted_position_[i] + velocity_[i] * since) : x - accepted_position_[i];
     // near the prediction, and never implying a speed above v_max since the last accepted
-    // sample (the window around x_a + v̂ (t - t_a) alone admits up to v̂ + v_max T / (t - t_a))
+    // sample (the window around x_a + v̂ (t - t_a) alone admits up to v̂ + v_max T / (t - t_a)),
+    // over at least one period: samples stamped on arrival may come closer together than they
+    // were taken (a sender that was late sends two at once), and within a period the window
+    // v_max T bounds the step anyway
     accept = since > kSameSample && std::fabs(deviation) <= vmax * (predicted ? period_ : since) &&
-             std::fabs(x - accepted_position_[i]) <= vmax * since;
+             std::fabs(x - accepted_position_[i]) <= vmax * std::max(since, period_);
     if (!accept && in_range) {
       m.encoder_jump.set(i);
       reject(Cause::PositionJump);
@@ -227,6 +230,7 @@ Measurement<N> InputCheck<N>::step(const SensorFrame<N>& frame) noexcept {
   Measurement<N> m;
   m.estop = frame.estop;
   m.enabling = frame.enabling;
+  m.drive_fault = frame.drive_fault;
   const bool was_started = started_;
   m.time = classify(frame.time);
   if (!m.fresh()) {

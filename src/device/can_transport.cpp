@@ -40,15 +40,22 @@ void UdpCanTransport::send(std::span<const cia402::CanFrame> frames) noexcept {
 std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out,
                                      std::span<double> ages) noexcept {
   std::array<std::uint8_t, cia402::kMaxDatagram> buf{};
-  std::array<cia402::CanFrame, cia402::kMaxFrames> frames{};
   std::size_t count = 0;
-  for (int k = 0; k < 256; ++k) {  // bounded: a flood cannot hold the loop
+  // the frames a full span left over, then every datagram waiting, until the span is full
+  const auto take = [&]() {
+    for (; pending_begin_ < pending_end_ && count < out.size(); ++pending_begin_) {
+      if (count < ages.size()) ages[count] = pending_age_;
+      out[count++] = pending_[pending_begin_];
+    }
+  };
+  take();
+  for (int k = 0; k < 256 && count < out.size(); ++k) {  // bounded: a flood cannot hold the loop
     double age = 0.0;
     const ssize_t n = receive_aged(fd_, buf, age);
     if (n < 0) break;
     ++health_.received;
-    const auto d =
-        cia402::decode_datagram(std::span<const std::uint8_t>(buf.data(), std::size_t(n)), frames);
+    const auto d = cia402::decode_datagram(
+        std::span<const std::uint8_t>(buf.data(), std::size_t(n)), pending_);
     if (!d) {
       ++health_.malformed;
       continue;
@@ -60,10 +67,10 @@ std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out,
     }
     health_.lost += seq.missing;
     ++health_.accepted;
-    for (std::size_t f = 0; f < d->frames && count < out.size(); ++f) {
-      if (count < ages.size()) ages[count] = age;
-      out[count++] = frames[f];
-    }
+    pending_begin_ = 0;
+    pending_end_ = d->frames;
+    pending_age_ = age;
+    take();
   }
   return count;
 }

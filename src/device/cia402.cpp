@@ -134,8 +134,7 @@ void DriveStateMachine::on_controlword(std::uint16_t cw) noexcept {
       if (disable_voltage) state_ = State::SwitchOnDisabled;  // 12 (option code 2: no 16)
       break;
     case State::FaultReactionActive:
-      state_ = State::Fault;  // 14: the reaction is over
-      break;
+      break;  // 14 comes when the reaction is over (on_fault_reaction_done)
     case State::Fault:
       if (reset_edge) state_ = State::SwitchOnDisabled;  // 15
       break;
@@ -147,6 +146,10 @@ void DriveStateMachine::on_controlword(std::uint16_t cw) noexcept {
 
 void DriveStateMachine::on_fault() noexcept {
   if (state_ != State::Fault) state_ = State::FaultReactionActive;  // 13
+}
+
+void DriveStateMachine::on_fault_reaction_done() noexcept {
+  if (state_ == State::FaultReactionActive) state_ = State::Fault;  // 14
 }
 
 void DriveStateMachine::on_quick_stop_done() noexcept {

@@ -29,7 +29,7 @@ Expected<Cia402Drives> Cia402Drives::create(const Cia402DriveParams& params,
 void Cia402Drives::poll(double now) noexcept {
   std::array<cia402::CanFrame, 64> frames{};
   std::array<double, 64> ages{};
-  for (int round = 0; round < 8; ++round) {
+  for (int round = 0; round < 64; ++round) {  // 4096 frames at most: a backlog of 0.5 s
     const std::size_t n = transport_->receive(frames, ages);
     for (std::size_t f = 0; f < n; ++f) {
       const auto id = cia402::pdo_id(frames[f].id);

@@ -86,6 +86,22 @@ SensorFrame<4> HardwareDevice::read() noexcept {
     oldest = std::max(oldest, f.position_age[i]);
   }
   if (std::isfinite(oldest)) position_age_.add(oldest);
+  // a drive that faulted, or left Operation enabled unasked, until it is enabled again
+  for (int i = 0; i < 4; ++i) {
+    const auto st = drives_.state(i);
+    const std::uint32_t bit = 1u << i;
+    if (st == cia402::State::Fault || st == cia402::State::FaultReactionActive) {
+      dropped_.bits |= bit;
+    } else if (st == cia402::State::OperationEnabled) {
+      dropped_.bits &= ~bit;
+    } else if (was_enabled_.test(i) &&
+               request_[static_cast<std::size_t>(i)] == cia402::Request::Enable) {
+      dropped_.bits |= bit;
+    }
+    was_enabled_.bits =
+        st == cia402::State::OperationEnabled ? was_enabled_.bits | bit : was_enabled_.bits & ~bit;
+  }
+  f.drive_fault = dropped_;
   if (drives_.health().accepted == last_feedback_) ++no_position_;
   last_feedback_ = drives_.health().accepted;
   return f;
@@ -100,6 +116,7 @@ void HardwareDevice::write(const CommandFrame<4>& command) noexcept {
                                                ? cia402::Request::Disable
                                                : cia402::Request::Enable;
   }
+  request_ = request;
   drives_.send(command.current, request, now());
 }
 

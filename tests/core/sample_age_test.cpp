@@ -72,6 +72,32 @@ TEST(SampleAge, ALoopThatReadsLateSeesNoJumpWhenTheSamplesCarryTheirAge) {
   EXPECT_GT(unaged.velocity_error, 1.0);
 }
 
+// a sender that is late sends two samples at once: stamped on arrival, they come closer
+// together than they were taken (here up to 3 ms of sender delay at 0.7 m/s); no jump
+TEST(SampleAge, SamplesThatArriveInBurstsAreNoJump) {
+  auto c = check();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> late(0.0, 0.003);
+  double last_arrival = 0.0;
+  int jumps = 0, accepted = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double taken = k * kT;
+    const double arrival = std::max(taken + late(rng), last_arrival + 2e-5);
+    last_arrival = arrival;
+    iad::SensorFrame<1> f;
+    f.time = arrival + 1e-4;  // the loop reads it just after it arrives
+    f.position[0] = 0.7 * taken;
+    f.velocity[0] = 0.7;
+    f.has_velocity = true;
+    f.position_age[0] = f.time - arrival;
+    const auto m = c.step(f);
+    jumps += m.encoder_jump.test(0);
+    accepted += m.accepted.test(0);
+  }
+  EXPECT_EQ(jumps, 0);
+  EXPECT_EQ(accepted, 3000);
+}
+
 TEST(SampleAge, ASampleNotRenewedIsPredictedAndNeitherAcceptedNorRejected) {
   auto c = check();
   iad::SensorFrame<1> f;

@@ -2,10 +2,16 @@
 // drives`) with the simulated device behind it: the master enables them by the profile's
 // sequence, a torque command moves the device, and a silent master makes the drives' watchdog
 // quick-stop them to rest and remove torque (abort connection option 3), measured on the
-// emulator's feedback. Bounded loops only.
+// emulator's feedback; a backlog larger than the caller's span comes whole. Bounded loops only.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "emulator_process.hpp"
 #include "iad/device/cia402_drives.hpp"
@@ -123,6 +129,61 @@ TEST(SocketCan, CarriesFramesWhereTheKernelHasCan) {
   ASSERT_EQ(n, 2u);
   EXPECT_EQ(in[0].id, frames[0].id);
   EXPECT_EQ(in[1].data, frames[1].data);
+}
+
+// a backlog (a loop that was late) larger than the caller's span: every frame comes, in order,
+// over several calls, each with its age; none of a datagram that did not fit is lost
+TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
+  const int peer = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(peer, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(peer, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ASSERT_EQ(getsockname(peer, reinterpret_cast<sockaddr*>(&a), &len), 0);
+  auto t = iad::device::UdpCanTransport::create("127.0.0.1", ntohs(a.sin_port));
+  ASSERT_TRUE(t) << t.error().message;
+  // the transport's address, from its first datagram
+  (*t)->send(std::array{c4::sync_frame()});
+  std::array<std::uint8_t, c4::kMaxDatagram> buf{};
+  sockaddr_in from{};
+  socklen_t flen = sizeof from;
+  ASSERT_GT(recvfrom(peer, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &flen),
+            0);
+  // 20 datagrams of 7 frames (140 frames) before the transport reads any
+  for (std::uint32_t d = 0; d < 20; ++d) {
+    std::array<c4::CanFrame, 7> frames{};
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+      frames[f].id = static_cast<std::uint16_t>(0x181);
+      frames[f].length = 2;
+      frames[f].data[0] = static_cast<std::uint8_t>(d);
+      frames[f].data[1] = static_cast<std::uint8_t>(f);
+    }
+    const std::size_t n = c4::encode_datagram(d + 1, frames, buf);
+    ASSERT_EQ(sendto(peer, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&from), flen),
+              static_cast<ssize_t>(n));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::vector<c4::CanFrame> got;
+  std::array<c4::CanFrame, 16> span{};
+  std::array<double, 16> ages{};
+  for (int call = 0; call < 100; ++call) {
+    const std::size_t n = (*t)->receive(span, ages);
+    for (std::size_t k = 0; k < n; ++k) {
+      got.push_back(span[k]);
+      EXPECT_GE(ages[k], 0.015) << "received 20 ms ago";
+      EXPECT_LT(ages[k], 1.0);
+    }
+    if (n < span.size()) break;
+  }
+  ASSERT_EQ(got.size(), 140u);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].data[0], k / 7) << k;
+    EXPECT_EQ(got[k].data[1], k % 7) << k;
+  }
+  EXPECT_EQ((*t)->health().lost, 0u);
+  close(peer);
 }
 
 TEST(SocketCan, ABadInterfaceNameIsRefused) {

@@ -116,6 +116,11 @@ TEST(Cia402, AFaultIsResetOnlyWhenAskedByOneRisingEdge) {
   ASSERT_TRUE(drive.follows_target());
   drive.on_fault();  // 13
   EXPECT_EQ(drive.state(), State::FaultReactionActive);
+  for (int k = 0; k < 10; ++k)  // the reaction runs (its ramp) whatever the master sends
+    drive.on_controlword(master.controlword(drive.statusword()));
+  EXPECT_EQ(drive.state(), State::FaultReactionActive);
+  EXPECT_TRUE(drive.torque_on()) << "the reaction's ramp has torque";
+  drive.on_fault_reaction_done();  // 14
   // the master keeps asking for Enable; the drive stays in Fault: no automatic reset
   for (int k = 0; k < 100; ++k) {
     const std::uint16_t w = master.controlword(drive.statusword());
@@ -138,6 +143,7 @@ TEST(Cia402, AFaultIsResetOnlyWhenAskedByOneRisingEdge) {
   EXPECT_TRUE(drive.follows_target());
   // a cause that persists: the drive faults again; a second request makes a second edge
   drive.on_fault();
+  drive.on_fault_reaction_done();
   drive.on_controlword(master.controlword(drive.statusword()));
   ASSERT_EQ(drive.state(), State::Fault);
   master.reset_fault();

@@ -22,12 +22,19 @@ std::string out_path(const std::string& name) {
   return std::string(IAD_BINARY_DIR) + "/hw_" + name + "_" + std::to_string(getpid()) + ".csv";
 }
 
+std::vector<std::string> drive_args(const std::string& config, std::vector<std::string> more) {
+  std::vector<std::string> a{"--config", config, "--watchdog-periods", "25"};
+  a.insert(a.end(), more.begin(), more.end());
+  return a;
+}
+
 struct Rig {
   Emulator sensor;
   Emulator drives;
-  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = kConfig)
+  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = kConfig,
+      std::vector<std::string> more_drive_args = {})
       : sensor("netft", std::move(sensor_args)),
-        drives("drives", {"--config", drives_config, "--watchdog-periods", "25"}) {}
+        drives("drives", drive_args(drives_config, std::move(more_drive_args))) {}
   std::vector<std::string> run_args(const std::string& out, double seconds) const {
     return {"run",
             "--config",
@@ -157,6 +164,47 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
   const auto v_at = o.find(" v ", sod);
   ASSERT_NE(v_at, std::string::npos) << o;
   EXPECT_LT(std::fabs(std::atof(o.c_str() + v_at + 3)), 0.002) << o.substr(sod, 60);
+}
+
+// x's drive faults 1 s after it is enabled, while the operator pushes: its fault reaction
+// brings x to rest, the controller latches drive-fault and stops and holds the other axes on
+// their measured state; the drive stays in Fault (nobody asked for a reset), and the log has
+// every period
+TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
+  Rig rig({"--force", "40,0,0,0,0,0"}, kConfig, {"--fault-after", "1.0"});
+  ASSERT_GT(rig.drives.port, 0);
+  const std::string out = out_path("drive_fault");
+  Process run(rig.run_args(out, 3.0));
+  EXPECT_EQ(run.wait_exit(20.0), 1) << run.output();  // a fault latched
+  SCOPED_TRACE(run.output());
+  EXPECT_NE(run.output().find("first fault drive-fault"), std::string::npos);
+  const auto log = iad::io::read_log(out);
+  ASSERT_TRUE(log) << log.error().message;
+  EXPECT_GE(log->rows(), 1400u) << "every period of the 3 s";
+  const auto latched = static_cast<std::uint32_t>(log->column("faults_latched").back());
+  EXPECT_TRUE(latched & (1u << static_cast<int>(iad::Fault::DriveFault))) << run.output();
+  const auto& v = log->column("x_velocity");
+  double moving = 0.0;
+  for (std::size_t k = 0; k < v.size() / 3; ++k)
+    moving = std::max(moving, std::fabs(v[k]));
+  EXPECT_GT(moving, 0.1) << "it moved before the drive faulted";
+  for (const char* axis : {"x", "y", "theta"}) {
+    const auto& va = log->column(std::string(axis) + "_velocity");
+    for (std::size_t k = va.size() - 100; k < va.size(); ++k)
+      ASSERT_LT(std::fabs(va[k]), 0.01) << axis << " at rest at the end, measured by the drives";
+  }
+  for (double z : log->column("z_position"))
+    ASSERT_NEAR(z, 0.26, 0.01) << "z held";
+  // the drive's own view: the fault reaction, then Fault, and nothing after (no reset)
+  ASSERT_TRUE(rig.drives.process.wait_for("node 1 fault v", 1.0)) << rig.drives.process.output();
+  const std::string& o = rig.drives.process.output();
+  const auto reaction = o.find("node 1 fault-reaction-active");
+  const auto fault = o.find("node 1 fault v");
+  ASSERT_NE(reaction, std::string::npos) << o;
+  ASSERT_NE(fault, std::string::npos) << o;
+  EXPECT_LT(reaction, fault);
+  EXPECT_EQ(o.find("node 1 ", fault + 10), std::string::npos)
+      << "x's drive left Fault by itself: " << o.substr(fault);
 }
 
 std::string read_text(const std::string& path) {

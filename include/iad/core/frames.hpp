@@ -22,6 +22,7 @@ struct SensorFrame {
   /// samples come over a link stamps their age (0: sampled at `time`, as in-process devices).
   Vec<N> position_age{Vec<N>::Zero()};
   double force_age{0.0};  ///< how old the force sample is at `time` [s] (0: sampled at `time`)
+  AxisMask drive_fault;   ///< the axis's drive has left Operation enabled by itself (its Fault)
   bool estop{false};      ///< the emergency-stop input is pressed
   bool enabling{true};    ///< the enabling (dead-man) input is held
 };

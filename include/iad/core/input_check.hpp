@@ -18,6 +18,7 @@
 ///            predicted x_a + v̂ (t - r_a) (r_a: the frame time x_a was accepted at).
 ///   position accepted when finite, in [position_min, position_max] and
 ///            |x - (x_a + v̂ (t_s - t_a))| <= v_max T       (x_a, t_a: the last accepted sample)
+///            and |x - x_a| <= v_max max(t_s - t_a, T)
 ///            (|x - x_a| <= v_max (t - t_a) while there is no velocity estimate). A rejected
 ///            sample is replaced by the prediction x_a + v̂ (t - t_a). A finite sample beyond
 ///            the travel that continues the measured motion is taken (the device is there) and
@@ -95,6 +96,7 @@ struct Measurement {
   AxisMask reacquired;              ///< measured again after being unmeasured: re-sync references
   AxisMask force_invalid;           ///< not finite or beyond force_max
   AxisMask force_silent;            ///< the force sample older than force_age_max
+  AxisMask drive_fault;             ///< the frame's: the drive has faulted
   AxisMask position_invalid;        ///< not finite or outside [position_min, position_max]
   AxisMask encoder_jump;            ///< finite and in range, but far from the prediction
   bool estop{false};                ///< the emergency-stop input is pressed

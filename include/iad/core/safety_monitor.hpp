@@ -66,8 +66,9 @@ enum class Fault : std::uint8_t {
   EmergencyStop,     ///< the emergency-stop input
   Enabling,          ///< the enabling input released (does not latch)
   ForceSilent,       ///< no force sample newer than input.force_age_max (the sensor link)
+  DriveFault,        ///< a drive reports a fault, or left Operation enabled by itself
 };
-inline constexpr int kFaultCount = 20;
+inline constexpr int kFaultCount = 21;
 
 /// One row per fault: its name (logs, CLI), its config key and what it means.
 struct FaultInfo {
@@ -103,6 +104,8 @@ inline constexpr FaultInfo kFaultTable[kFaultCount] = {
     {Fault::Enabling, "enabling", "enabling", "the enabling input released (does not latch)"},
     {Fault::ForceSilent, "force-silent", "force_silent",
      "no force sample newer than input.force_age_max"},
+    {Fault::DriveFault, "drive-fault", "drive_fault",
+     "a drive in Fault, or out of Operation enabled by itself (its torque is off)"},
 };
 
 constexpr const char* to_string(Fault f) noexcept {
@@ -228,6 +231,7 @@ struct SafetyObservation {
   bool time_reverse{false};
   AxisMask force_invalid;
   AxisMask force_silent;  ///< the force sample too old (the sensor link is silent)
+  AxisMask drive_fault;   ///< the device says the axis's drive has faulted
   AxisMask force_saturated;
   AxisMask position_invalid;
   AxisMask encoder_jump;

@@ -26,8 +26,10 @@ class CanTransport {
   virtual ~CanTransport() = default;
   /// This cycle's frames. RT-safe.
   virtual void send(std::span<const cia402::CanFrame> frames) noexcept = 0;
-  /// The frames that arrived since the last call, at most out.size(): how many; ages[k] (when
-  /// ages has room) is how long ago frame k was received [s], by the kernel's stamp. RT-safe.
+  /// The frames that arrived since the last call, at most out.size(), in order: how many (fewer
+  /// than out.size() when no more are waiting; the rest come at the next call, none is lost);
+  /// ages[k] (when ages has room) is how long ago frame k was received [s], by the kernel's
+  /// stamp. RT-safe.
   virtual std::size_t receive(std::span<cia402::CanFrame> out, std::span<double> ages) noexcept = 0;
   std::size_t receive(std::span<cia402::CanFrame> out) noexcept { return receive(out, {}); }
   /// Datagrams or frames received, lost, stale, malformed.
@@ -47,6 +49,10 @@ class UdpCanTransport final : public CanTransport {
   explicit UdpCanTransport(int fd) : fd_(fd) {}
   int fd_{-1};
   std::uint32_t sequence_{0};
+  // the frames of a datagram that did not fit the caller's span: the next receive's first
+  std::array<cia402::CanFrame, cia402::kMaxFrames> pending_{};
+  std::size_t pending_begin_{0}, pending_end_{0};
+  double pending_age_{0.0};
   rdt::SequenceTracker incoming_;
   LinkHealth health_;
 };

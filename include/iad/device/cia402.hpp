@@ -76,8 +76,11 @@ class DriveStateMachine {
 
   /// One cycle with the master's controlword.
   void on_controlword(std::uint16_t cw) noexcept;
-  /// The drive detected a fault (transition 13); it reacts, then is in Fault at the next cycle.
+  /// The drive detected a fault (transition 13): Fault reaction active (its fault reaction,
+  /// 0x605E, runs: the emulator ramps to rest) until on_fault_reaction_done().
   void on_fault() noexcept;
+  /// The fault reaction is over (transition 14): Fault, torque off.
+  void on_fault_reaction_done() noexcept;
   /// The quick-stop ramp has brought the motor to rest (transition 12).
   void on_quick_stop_done() noexcept;
   /// The master went silent: the reaction of `code` (0x6007).

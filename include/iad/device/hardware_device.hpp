@@ -4,7 +4,10 @@
 /// the loop's clock and each sample with its age (since the kernel received it): the controller
 /// decides what is too old (input.force_age_max: force-silent, while the encoders still measure,
 /// so SS2 and SOS stay possible; (missed_periods_max + 3/2) periods for a position: invalid).
-/// Silent drives act by themselves, as their abort connection option (0x6007) says.
+/// Silent drives act by themselves, as their abort connection option (0x6007) says. A drive
+/// in Fault (or Fault reaction active), or one that left Operation enabled while asked to stay
+/// there, is the frame's drive_fault (the controller's drive-fault) until it is enabled again;
+/// a drive in Fault is reset only by reset_drive_faults(), never by itself.
 /// write() sends the current to the drives (CST), asking them to stay enabled; an axis the
 /// controller has braked and taken the current from (SBC, then STO) is disabled, so that its
 /// drive's holding brake holds it.
@@ -47,6 +50,8 @@ class HardwareDevice final : public Device<4> {
   bool bring_up(const Vec<4>& hold, double limit);
   /// After the loop: the drives disabled (their brakes engage).
   void shut_down();
+  /// Asks every drive in Fault for one fault reset (the operator's request; never automatic).
+  void reset_drive_faults() noexcept { drives_.reset_faults(); }
 
   SensorFrame<4> read() noexcept override;
   void write(const CommandFrame<4>& command) noexcept override;
@@ -70,6 +75,8 @@ class HardwareDevice final : public Device<4> {
   std::uint64_t no_force_{0}, no_position_{0};
   std::uint64_t last_force_{0}, last_feedback_{0};  // the links' accepted counts at the last read
   AgeHistogram force_age_, position_age_;
+  std::array<cia402::Request, 4> request_{};  // the last write's
+  AxisMask was_enabled_, dropped_;
 };
 
 }  // namespace iad::device
