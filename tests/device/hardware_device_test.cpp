@@ -1,0 +1,143 @@
+// HardwareDevice over real loopback sockets, the two peers played by this test: read() and
+// write() allocate nothing with traffic on both links; the frame carries the sensor's force
+// and the drives' positions with their ages (since the kernel received them); a drive that
+// reports Fault is the frame's drive_fault.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "iad/device/hardware_device.hpp"
+#include "no_alloc.hpp"
+
+namespace {
+
+namespace c4 = iad::device::cia402;
+namespace rdt = iad::device::rdt;
+
+/// A UDP socket on loopback at an ephemeral port, and the address of whoever last wrote to it.
+struct Peer {
+  Peer() {
+    fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    port = ntohs(a.sin_port);
+  }
+  ~Peer() { close(fd); }
+  /// Waits (bounded) for a datagram, to learn the other side's address.
+  bool learn() {
+    timeval tv{1, 0};
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    std::array<std::uint8_t, 512> buf{};
+    socklen_t len = sizeof other;
+    return recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&other), &len) > 0;
+  }
+  void drain() {
+    std::array<std::uint8_t, 512> buf{};
+    while (recv(fd, buf.data(), buf.size(), MSG_DONTWAIT) > 0) {
+    }
+  }
+  void send(std::span<const std::uint8_t> bytes) {
+    sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&other), sizeof other);
+  }
+  int fd{-1};
+  int port{0};
+  sockaddr_in other{};
+};
+
+struct Rig {
+  Rig() {
+    iad::device::NetftParams sp;
+    sp.port = sensor.port;
+    auto client = iad::device::NetftClient::create(sp, 0.0);
+    auto transport = iad::device::UdpCanTransport::create("127.0.0.1", drives.port);
+    auto set = iad::device::Cia402Drives::create({}, std::move(*transport));
+    device.emplace(std::move(*client), std::move(*set), 0.002);
+    device->write({});  // the drives' peer learns the master's address from its first datagram
+  }
+  /// One record of force (fx N) from the sensor, feedback from the drives (x at `x` m).
+  void send(std::uint32_t k, double fx, double x, std::uint16_t y_statusword = 0x0027) {
+    rdt::Record r;
+    r.rdt_sequence = r.ft_sequence = k;
+    r.counts[0] = static_cast<std::int32_t>(std::lround(fx * 1e6));
+    sensor.send(rdt::encode_record(r));
+    std::array<c4::CanFrame, 8> frames{};
+    for (int node = 1; node <= 4; ++node) {
+      c4::DriveFeedback f;
+      f.statusword = node == 2 ? y_statusword : 0x0027;  // Operation enabled
+      f.mode_display = 10;
+      f.position_actual = node == 1 ? static_cast<std::int32_t>(std::lround(x * 1e5)) : 0;
+      const auto fr = c4::encode_feedback(node, f);
+      frames[static_cast<std::size_t>(2 * node - 2)] = fr[0];
+      frames[static_cast<std::size_t>(2 * node - 1)] = fr[1];
+    }
+    std::array<std::uint8_t, c4::kMaxDatagram> buf{};
+    const std::size_t n = c4::encode_datagram(k, frames, buf);
+    drives.send(std::span<const std::uint8_t>(buf.data(), n));
+  }
+  Peer sensor, drives;
+  std::optional<iad::device::HardwareDevice> device;
+};
+
+TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSamplesAges) {
+  Rig rig;
+  ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
+  ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
+  rig.send(1, 10.0, 1.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  iad::SensorFrame<4> f = rig.device->read();  // warm up
+  ASSERT_EQ(f.force[0], 10.0);
+  iad::CommandFrame<4> cmd;
+  cmd.current[0] = 1.0;
+  std::size_t allocations = 0;
+  for (std::uint32_t k = 2; k < 300; ++k) {
+    rig.send(k, 10.0 + k * 1e-3, 1.0 + k * 1e-4);
+    rig.drives.drain();  // the commands
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    const std::size_t before = iad::test::allocations_so_far();
+    f = rig.device->read();
+    rig.device->write(cmd);
+    allocations += iad::test::allocations_so_far() - before;
+    ASSERT_NEAR(f.force[0], 10.0 + k * 1e-3, 1e-9) << k;
+    ASSERT_NEAR(f.position[0], 1.0 + k * 1e-4, 1e-9) << k;
+    ASSERT_GE(f.force_age, 0.0);
+    ASSERT_LT(f.force_age, 0.1);
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(rig.device->sensor().health().accepted, 299u);
+  // a sample read 20 ms after it came is 20 ms old, whatever the loop's clock says
+  rig.send(300, 5.0, 1.5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  f = rig.device->read();
+  EXPECT_GE(f.force_age, 0.019);
+  EXPECT_GE(f.position_age[0], 0.019);
+  EXPECT_LT(f.position_age[0], 0.2);
+  EXPECT_FALSE(f.drive_fault.any());
+  // nothing new: the same sample, older
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const auto g = rig.device->read();
+  EXPECT_EQ(g.position[0], f.position[0]);
+  EXPECT_GE(g.position_age[0], f.position_age[0] + 0.004);
+  // y's drive goes to Fault (statusword 0x0008): its axis is the frame's drive_fault, and it
+  // stays so while the drive stays in Fault
+  for (std::uint32_t k = 301; k < 305; ++k) {
+    rig.send(k, 5.0, 1.5, 0x0008);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+    rig.device->write(cmd);
+  }
+  EXPECT_EQ(f.drive_fault.bits, 0b0010u);
+  EXPECT_EQ(rig.device->drives().state(1), c4::State::Fault);
+}
+
+}  // namespace
