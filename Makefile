@@ -32,6 +32,7 @@ demo: build
 bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done
 	@/usr/bin/python3 benchmarks/ident/peers.py $(BUILD)/benchmarks/ident/ident_benchmark
+	@if [ -x $(BUILD)/apps/iadctl/iadctl ]; then /usr/bin/python3 benchmarks/device/loop_latency.py $(BUILD) --seconds 10; fi
 
 # The sanitizer build: clang 14 with AddressSanitizer and UndefinedBehaviorSanitizer at -O1
 # with line tables; the libFuzzer targets live in the same build, so `make fuzz` reuses it.
