@@ -307,6 +307,7 @@ hardware:                       # a real device for `iadctl run --device hw` (do
   sensor_signs: 1               # the sensor's axes point along the device's
   sensor_angle: 0               # rad: mounted square to the gantry
   nodes: [1, 2, 3, 4]           # CANopen node ids of the x, y, z, theta drives
+  drive_mode: cst               # the current as target torque (csv: v_d as target velocity)
   counts_per_unit: 100000       # encoder counts per m (rad): 10 µm
   rated_torque: 0               # 0x6076: K_f I_max of controller.drive (1500 N on x)
   bring_up_time: 2              # s for Operation enabled and the sensor's first record

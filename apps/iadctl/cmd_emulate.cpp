@@ -368,7 +368,14 @@ int run_drives(const Options& o) {
       const double rated = rated_torque[i];  // 1000 per mille
       const double v = truth.axes[a].drive_velocity;
       double current = 0.0;
-      if (drives[a].follows_target()) {
+      if (drives[a].follows_target() && commands[a].mode == c4::Mode::CyclicSynchronousVelocity) {
+        // CSV: the drive's own velocity loop (a P loop of 50 1/s on the axis's mass) on the
+        // target velocity, the torque offset as feed-forward
+        const double mass = ax.mass + plant.payload;
+        const double target = commands[a].target_velocity / counts_per_unit[i];
+        current = (commands[a].torque_offset * rated / 1000.0 + mass * (target - v) / 0.02) /
+                  ax.force_constant;
+      } else if (drives[a].follows_target()) {
         current = commands[a].target_torque * rated / 1000.0 / ax.force_constant;
       } else if (drives[a].state() == c4::State::QuickStopActive ||
                  drives[a].state() == c4::State::FaultReactionActive) {

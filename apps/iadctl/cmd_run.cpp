@@ -297,6 +297,9 @@ int run(const Options& o) {
     iad::device::Cia402DriveParams dp;
     dp.nodes = hc.nodes;
     dp.counts_per_unit = hc.counts_per_unit;
+    dp.mode = hc.drive_mode == iad::io::DriveMode::Csv
+                  ? iad::device::cia402::Mode::CyclicSynchronousVelocity
+                  : iad::device::cia402::Mode::CyclicSynchronousTorque;
     dp.force_constant = drive.force_constant;
     for (int i = 0; i < 4; ++i) {
       dp.rated_torque[i] = hc.rated_torque[i] > 0.0

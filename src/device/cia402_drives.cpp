@@ -15,6 +15,9 @@ void Cia402DriveParams::validate(Validator& v) const {
   v.positive("force_constant", force_constant);
   v.positive("rated_torque", rated_torque);
   v.positive("counts_per_unit", counts_per_unit);
+  v.check(mode == cia402::Mode::CyclicSynchronousTorque ||
+              mode == cia402::Mode::CyclicSynchronousVelocity,
+          "mode", "must be CST (10) or CSV (9)");
 }
 
 Expected<Cia402Drives> Cia402Drives::create(const Cia402DriveParams& params,
@@ -45,8 +48,8 @@ void Cia402Drives::poll(double now) noexcept {
   }
 }
 
-void Cia402Drives::send(const Vec<4>& current, const std::array<cia402::Request, 4>& request,
-                        double /*now*/) noexcept {
+void Cia402Drives::send(const Vec<4>& current, const Vec<4>& velocity,
+                        const std::array<cia402::Request, 4>& request, double /*now*/) noexcept {
   std::array<cia402::CanFrame, 9> frames{};
   frames[8] = cia402::sync_frame();  // after every node's RPDOs
   for (std::size_t a = 0; a < 4; ++a) {
@@ -54,11 +57,19 @@ void Cia402Drives::send(const Vec<4>& current, const std::array<cia402::Request,
     masters_[a].request(request[a]);
     cia402::DriveCommand c;
     c.controlword = masters_[a].controlword(feedback_[a].statusword);
-    c.mode = cia402::Mode::CyclicSynchronousTorque;
+    c.mode = params_.mode;
     const double u = std::isfinite(current[i]) ? current[i] : 0.0;
     const double permille = 1000.0 * params_.force_constant[i] * u / params_.rated_torque[i];
-    c.target_torque =
+    const auto torque =
         static_cast<std::int16_t>(std::lround(std::clamp(permille, -32767.0, 32767.0)));
+    if (params_.mode == cia402::Mode::CyclicSynchronousVelocity) {
+      const double v = std::isfinite(velocity[i]) ? velocity[i] : 0.0;
+      const double counts = std::clamp(v * params_.counts_per_unit[i], -2.0e9, 2.0e9);
+      c.target_velocity = static_cast<std::int32_t>(std::lround(counts));
+      c.torque_offset = torque;  // the controller's current: the drive's feed-forward
+    } else {
+      c.target_torque = torque;
+    }
     const auto f = cia402::encode_command(params_.nodes[a], c);
     frames[2 * a] = f[0];
     frames[2 * a + 1] = f[1];

@@ -117,7 +117,7 @@ void HardwareDevice::write(const CommandFrame<4>& command) noexcept {
                                                : cia402::Request::Enable;
   }
   request_ = request;
-  drives_.send(command.current, request, now());
+  drives_.send(command.current, command.velocity_desired, request, now());
 }
 
 }  // namespace iad::device

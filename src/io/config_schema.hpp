@@ -398,6 +398,10 @@ void visit_hardware(V& v, HardwareConfig& h) {
            "handle: controller.force.yaw_axis, eq. 7)"},
           h.sensor_angle);
   v.field({"nodes", "", "[1, 127], distinct", "the drives' CANopen node ids"}, h.nodes);
+  v.field({"drive_mode", "", "cst, csv",
+           "cst: the current as target torque; csv (a drive without CST): v_d as target "
+           "velocity and the current as torque offset, the drive's velocity loop closing"},
+          h.drive_mode);
   v.field({"counts_per_unit", "counts/m", "> 0", "encoder counts per m (rad)"}, h.counts_per_unit);
   v.field({"rated_torque", "N", ">= 0; 0: K_f I_max",
            "the drives' rated torque 0x6076 (N·m for theta): 1000 per mille"},

@@ -207,6 +207,37 @@ TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
       << "x's drive left Fault by itself: " << o.substr(fault);
 }
 
+std::string read_text(const std::string& path);
+std::string with_line(std::string text, const std::string& key, const std::string& line);
+
+// the CSV fallback (hardware.drive_mode: csv): the drives' velocity loop follows v_d, the
+// current is their torque offset; the device moves as with CST (within 10 % in 2 s; CSV
+// sends no target torque, so a master that sent CST's fields would not move it at all)
+TEST(HardwareRun, TheCsvFallbackMovesTheDeviceAsCstDoes) {
+  const auto travel = [&](const std::string& mode) {
+    Rig rig({"--force", "40,0,0,0,0,0"});  // each mode from the same start: fresh emulators
+    EXPECT_GT(rig.drives.port, 0);
+    const std::string cfg = out_path("csv_" + mode) + ".yaml";
+    std::ofstream(cfg) << with_line(read_text(kConfig), "drive_mode", mode);
+    const std::string out = out_path("mode_" + mode);
+    std::vector<std::string> args = rig.run_args(out, 2.0);
+    args[2] = cfg;  // --config
+    Process run(args);
+    EXPECT_EQ(run.wait_exit(20.0), 0) << run.output();
+    const auto log = iad::io::read_log(out);
+    EXPECT_TRUE(log) << log.error().message;
+    if (!log) return 0.0;
+    for (double z : log->column("z_position"))
+      EXPECT_NEAR(z, 0.26, 0.01) << mode << ": z holds";
+    return log->column("x_position").back() - log->column("x_position").front();
+  };
+  const double cst = travel("cst");
+  const double csv = travel("csv");
+  std::printf("travel in 2 s: cst %.3f m, csv %.3f m\n", cst, csv);
+  EXPECT_GT(cst, 0.5);
+  EXPECT_NEAR(csv, cst, 0.1 * cst);
+}
+
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
   return std::string(std::istreambuf_iterator<char>(in), {});

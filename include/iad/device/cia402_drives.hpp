@@ -28,6 +28,9 @@ struct Cia402DriveParams {
   Vec<4> force_constant{Vec<4>::Constant(50.0)};  ///< K_f [N/A, N·m/A]
   Vec<4> rated_torque{Vec<4>::Constant(1500.0)};  ///< 0x6076 [N, N·m]: 1000 per mille
   Vec<4> counts_per_unit{Vec<4>::Constant(1e5)};  ///< encoder counts per m (rad)
+  /// CST (the current as target torque) or CSV (v_d as target velocity, the current as
+  /// torque offset: the fallback for a drive without CST).
+  cia402::Mode mode{cia402::Mode::CyclicSynchronousTorque};
   void validate(Validator& v) const;
 };
 
@@ -38,9 +41,14 @@ class Cia402Drives {
 
   /// Takes every frame that arrived. RT-safe.
   void poll(double now) noexcept;
-  /// One period's commands: the motor current per axis [A] and what each drive should be.
+  /// One period's commands: the motor current per axis [A], the desired velocity [m/s, rad/s]
+  /// (CSV's target), and what each drive should be.
+  void send(const Vec<4>& current, const Vec<4>& velocity,
+            const std::array<cia402::Request, 4>& request, double now) noexcept;
   void send(const Vec<4>& current, const std::array<cia402::Request, 4>& request,
-            double now) noexcept;
+            double now) noexcept {
+    send(current, Vec<4>::Zero(), request, now);
+  }
   /// The same request for every drive.
   void send(const Vec<4>& current, cia402::Request request, double now) noexcept {
     send(current, {request, request, request, request}, now);

@@ -28,6 +28,16 @@ constexpr std::span<const EnumName<WrenchComponent>> enum_names(WrenchComponent)
   return kWrenchComponentNames;
 }
 
+/// The drives' mode of operation: cyclic synchronous torque (the current as target torque), or
+/// cyclic synchronous velocity (v_d as target velocity, the current as torque offset) where a
+/// drive has no CST.
+enum class DriveMode : std::uint8_t { Cst, Csv };
+inline constexpr EnumName<DriveMode> kDriveModeNames[] = {{DriveMode::Cst, "cst"},
+                                                          {DriveMode::Csv, "csv"}};
+constexpr std::span<const EnumName<DriveMode>> enum_names(DriveMode) noexcept {
+  return kDriveModeNames;
+}
+
 /// A link's address: "SCHEME://HOST:PORT" (UDP) or "SCHEME://INTERFACE" (SocketCAN).
 struct LinkAddress {
   std::string scheme;  ///< netft, cia402+udp, cia402+socketcan
@@ -52,6 +62,7 @@ struct HardwareConfig {
   Vec<4> sensor_signs{Vec<4>::Ones()};
   double sensor_angle{0.0};                       ///< [rad]
   std::array<int, 4> nodes{1, 2, 3, 4};           ///< the drives' CANopen node ids
+  DriveMode drive_mode{DriveMode::Cst};           ///< CST, or CSV as the fallback
   Vec<4> counts_per_unit{Vec<4>::Constant(1e5)};  ///< encoder counts per m (rad)
   Vec<4> rated_torque{Vec<4>::Zero()};  ///< 0x6076 [N, N·m]; 0: K_f I_max of controller.drive
   double bring_up_time{2.0};            ///< [s] for the drives to come up and the sensor to stream
