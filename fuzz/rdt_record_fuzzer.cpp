@@ -19,13 +19,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto again = rdt::encode_request(*q);
     if (std::memcmp(again.data(), data, rdt::kRequestSize) != 0) std::abort();
   }
-  // the sequence tracker on every 4-byte word: counts only grow
-  rdt::SequenceTracker t;
+  // the sequence trackers (without and with the hold of far jumps) on every 4-byte word: every
+  // record is accounted for once, as accepted, stale, refuted or (the last) held
+  rdt::SequenceTracker t, held(8);
   for (std::size_t i = 0; i + 4 <= size; i += 4) {
     const std::uint32_t s = (std::uint32_t{data[i]} << 24) | (std::uint32_t{data[i + 1]} << 16) |
                             (std::uint32_t{data[i + 2]} << 8) | data[i + 3];
     (void)t.observe(s);
+    (void)held.observe(s);
   }
-  if (t.received() != size / 4) std::abort();
+  for (const auto* k : {&t, &held}) {
+    if (k->received() != size / 4) std::abort();
+    if (k->accepted() + k->stale() + k->refuted() + (k->holding() ? 1 : 0) != k->received())
+      std::abort();
+  }
+  if (t.holding() || t.refuted() != 0) std::abort();  // kNoHold never holds
   return 0;
 }

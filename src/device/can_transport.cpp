@@ -63,6 +63,7 @@ std::size_t UdpCanTransport::receive(std::span<cia402::CanFrame> out,
     const auto seq = incoming_.observe(d->sequence);
     if (!seq.accept) {
       ++health_.stale;
+      if (seq.late && health_.lost > 0) --health_.lost;  // it filled a gap: not lost
       continue;
     }
     health_.lost += seq.missing;

@@ -83,23 +83,69 @@ std::array<double, 6> wrench(const Record& r, const Scale& s) noexcept {
   return w;
 }
 
+void SequenceTracker::advance(std::uint32_t ahead) noexcept {
+  seen_ = (ahead >= 64 ? 0 : seen_ << ahead) | 1u;
+  last_ += ahead;
+}
+
 SequenceCheck SequenceTracker::observe(std::uint32_t sequence) noexcept {
   ++received_;
+  SequenceCheck c;
   if (!started_) {
     started_ = true;
     last_ = sequence;
-    return {true, 0};
+    seen_ = ~std::uint64_t{0};  // what came before the stream is no gap
+    ++accepted_;
+    c.accept = true;
+    return c;
   }
-  // the distance modulo 2^32: ahead by less than half the range is newer
+  // the distances modulo 2^32: ahead by less than half the range is newer
+  constexpr std::uint32_t kHalf = 0x80000000u;
   const std::uint32_t ahead = sequence - last_;
-  if (ahead == 0 || ahead >= 0x80000000u) {
-    ++stale_;
-    return {false, 0};
+  if (held_) {
+    const std::uint32_t after = sequence - held_sequence_;
+    if (after != 0 && after < kHalf && after - 1 <= jump_max_) {
+      // it continues the held record: the stream did jump; the held one is superseded
+      const std::uint32_t jump = held_sequence_ - last_;
+      c.missing = (jump - 1) + (after - 1);
+      advance(jump);
+      advance(after);
+      held_ = false;
+      lost_ += c.missing;
+      ++stale_;
+      ++accepted_;
+      c.accept = true;
+      c.superseded = true;
+      return c;
+    }
   }
-  const std::uint32_t missing = ahead - 1;
-  lost_ += missing;
-  last_ = sequence;
-  return {true, missing};
+  if (ahead == 0 || ahead >= kHalf) {  // not newer: a duplicate, or late (a held one stays)
+    ++stale_;
+    const std::uint32_t back = last_ - sequence;
+    if (back < 64 && ((seen_ >> back) & 1u) == 0) {
+      seen_ |= std::uint64_t{1} << back;
+      if (lost_ > 0) --lost_;
+      c.late = true;
+    }
+    return c;
+  }
+  if (held_) {  // this one is newer than the last accepted, and does not continue the held one
+    held_ = false;
+    ++refuted_;
+    c.refuted = true;
+  }
+  if (ahead - 1 > jump_max_) {  // too far to believe alone: wait for the next record
+    held_ = true;
+    held_sequence_ = sequence;
+    c.held = true;
+    return c;
+  }
+  c.missing = ahead - 1;
+  advance(ahead);
+  lost_ += c.missing;
+  ++accepted_;
+  c.accept = true;
+  return c;
 }
 
 }  // namespace iad::device::rdt

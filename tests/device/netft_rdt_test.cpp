@@ -89,17 +89,95 @@ TEST(Rdt, TheSequenceCountsLostStaleAndWrapsAround) {
   c = t.observe(15);  // 12, 13, 14 lost
   EXPECT_TRUE(c.accept);
   EXPECT_EQ(c.missing, 3u);
-  EXPECT_FALSE(t.observe(15).accept);  // duplicate
-  EXPECT_FALSE(t.observe(13).accept);  // late: reordered
-  EXPECT_EQ(t.lost(), 3u);
-  EXPECT_EQ(t.stale(), 2u);
-  EXPECT_EQ(t.received(), 5u);
+  c = t.observe(15);  // duplicate
+  EXPECT_FALSE(c.accept);
+  EXPECT_FALSE(c.late);
+  c = t.observe(13);  // late: reordered, it takes its gap back
+  EXPECT_FALSE(c.accept);
+  EXPECT_TRUE(c.late);
+  EXPECT_FALSE(t.observe(13).late);  // and again: a duplicate now
+  EXPECT_EQ(t.lost(), 2u);           // 12 and 14
+  EXPECT_EQ(t.stale(), 3u);
+  EXPECT_EQ(t.received(), 6u);
   t.reset();
   EXPECT_TRUE(t.observe(0xFFFFFFFEu).accept);
   c = t.observe(1);  // 0xFFFFFFFF and 0 lost across the wrap
   EXPECT_TRUE(c.accept);
   EXPECT_EQ(c.missing, 2u);
   EXPECT_FALSE(t.observe(0xFFFFFFFFu).accept);  // from before the wrap: late
+}
+
+TEST(Rdt, OnlyGapsThatNoLateRecordFilledAreLost) {
+  rdt::SequenceTracker t;
+  EXPECT_TRUE(t.observe(10).accept);
+  auto c = t.observe(9);  // before the first: stale, and no gap of this stream
+  EXPECT_FALSE(c.accept);
+  EXPECT_FALSE(c.late);
+  EXPECT_EQ(t.lost(), 0u);
+  // adjacent swaps: 12 before 11, 14 before 13: nothing is lost in the end
+  for (std::uint32_t s : {12u, 11u, 14u, 13u})
+    (void)t.observe(s);
+  EXPECT_EQ(t.lost(), 0u);
+  EXPECT_EQ(t.stale(), 3u);
+  // a gap of 80: 20 is within 64 of the newest and takes its gap back, 15 is beyond
+  EXPECT_EQ(t.observe(95).missing, 80u);
+  EXPECT_TRUE(t.observe(40).late);
+  EXPECT_FALSE(t.observe(15).late);
+  EXPECT_EQ(t.lost(), 79u);
+  // across the wrap
+  t.reset();
+  (void)t.observe(0xFFFFFFFEu);
+  EXPECT_EQ(t.observe(1).missing, 2u);
+  EXPECT_TRUE(t.observe(0xFFFFFFFFu).late);
+  EXPECT_TRUE(t.observe(0).late);
+  EXPECT_EQ(t.lost(), 0u);
+}
+
+// a flipped bit of rdt_sequence: 6 arrives as 6 + 2^20; without the hold every true record
+// after it would be late until the client restarts the stream
+TEST(Rdt, AFarJumpIsHeldUntilTheNextRecordConfirmsOrRefutesIt) {
+  rdt::SequenceTracker t(8);
+  for (std::uint32_t s = 1; s <= 5; ++s)
+    ASSERT_TRUE(t.observe(s).accept);
+  auto c = t.observe(6u | (1u << 20));
+  EXPECT_FALSE(c.accept);
+  EXPECT_TRUE(c.held);
+  EXPECT_TRUE(t.holding());
+  c = t.observe(7);  // the true stream goes on (6 itself was the corrupt one: lost)
+  EXPECT_TRUE(c.accept);
+  EXPECT_TRUE(c.refuted);
+  EXPECT_EQ(c.missing, 1u);
+  EXPECT_FALSE(t.holding());
+  EXPECT_TRUE(t.observe(8).accept);
+  EXPECT_EQ(t.lost(), 1u);
+  EXPECT_EQ(t.refuted(), 1u);
+  // 8 records skipped are accepted at once, 9 wait
+  c = t.observe(17);
+  EXPECT_TRUE(c.accept);
+  EXPECT_EQ(c.missing, 8u);
+  EXPECT_TRUE(t.observe(27).held);
+  // a true gap (an outage): the next record continues the held one, and confirms it
+  c = t.observe(29);
+  EXPECT_TRUE(c.accept);
+  EXPECT_TRUE(c.superseded);
+  EXPECT_EQ(c.missing, 9u + 1u);    // 18..26 and 28
+  EXPECT_TRUE(t.observe(28).late);  // and 28 takes its gap back
+  EXPECT_EQ(t.lost(), 1u + 8u + 9u);
+  EXPECT_EQ(t.stale(), 2u);  // 27 superseded, 28 late
+  // a late record while one is held leaves it held
+  EXPECT_TRUE(t.observe(100).held);
+  EXPECT_FALSE(t.observe(20).accept);
+  EXPECT_TRUE(t.holding());
+  EXPECT_TRUE(t.observe(101).superseded);
+  // across the wrap
+  t.reset();
+  (void)t.observe(0xFFFFFFF0u);
+  EXPECT_TRUE(t.observe(0x10u).held);
+  c = t.observe(0x11u);
+  EXPECT_TRUE(c.accept);
+  EXPECT_EQ(c.missing, 0x1Fu);
+  // every record once: accepted, stale, refuted or held
+  EXPECT_EQ(t.accepted() + t.stale() + t.refuted() + (t.holding() ? 1u : 0u), t.received());
 }
 
 TEST(Rdt, DecodingAndTrackingAllocateNothing) {

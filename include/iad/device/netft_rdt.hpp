@@ -66,25 +66,49 @@ std::array<double, 6> wrench(const Record& r, const Scale& s) noexcept;
 /// What a received rdt_sequence says about the link: modulo 2^32, so it wraps.
 struct SequenceCheck {
   bool accept{false};        ///< newer than every record before: use it
+  bool held{false};          ///< too far ahead to believe alone: kept until the next record
+  bool late{false};          ///< older, and it fills a gap counted lost before (not a duplicate)
+  bool superseded{false};    ///< a held record this one continued: the jump was real (stale)
+  bool refuted{false};       ///< a held record the stream did not continue: a corrupt sequence
   std::uint32_t missing{0};  ///< records lost between the last accepted one and this
 };
 
 /// Counts lost, duplicated and reordered records of one stream from their rdt_sequence.
+///
+/// A record ahead by less than 2^31 is newer: it is accepted, and the records skipped are lost.
+/// One that is not newer is stale: a duplicate, or late; a late one within 64 of the newest
+/// that fills a gap takes it back from `lost` (reordering loses nothing). RDT has no checksum,
+/// so a flipped sequence bit looks like a jump ahead: with a `jump_max`, a record that skips
+/// more than jump_max records is held, not accepted, until the next record says which it was:
+/// one that continues it (skipping at most jump_max after it) confirms the jump (the held record
+/// is then stale, superseded), one that continues the last accepted record refutes it. Without
+/// the hold a single corrupt sequence would make every true record after it look late.
 class SequenceTracker {
  public:
-  /// A record arrived: newer ones are accepted (and the gap before them counted as lost), a
-  /// duplicate or an older one is refused and counted.
+  static constexpr std::uint32_t kNoHold = 0xFFFFFFFFu;
+  /// jump_max: the records a jump may skip and still be accepted at once (kNoHold: any).
+  explicit SequenceTracker(std::uint32_t jump_max = kNoHold) noexcept : jump_max_(jump_max) {}
+  /// A record arrived: see the class comment.
   SequenceCheck observe(std::uint32_t sequence) noexcept;
   std::uint64_t received() const noexcept { return received_; }
-  std::uint64_t lost() const noexcept { return lost_; }
-  std::uint64_t stale() const noexcept { return stale_; }  ///< duplicates and late ones
-  /// Forget the stream (a restart of streaming may start from any sequence).
-  void reset() noexcept { *this = SequenceTracker{}; }
+  std::uint64_t accepted() const noexcept { return accepted_; }
+  std::uint64_t lost() const noexcept { return lost_; }        ///< gaps no late record filled
+  std::uint64_t stale() const noexcept { return stale_; }      ///< duplicates, late, superseded
+  std::uint64_t refuted() const noexcept { return refuted_; }  ///< held jumps not continued
+  /// A record is held (waiting for the next to confirm or refute its jump).
+  bool holding() const noexcept { return held_; }
+  /// Forget the stream (a restart of streaming may start from any sequence); keeps jump_max.
+  void reset() noexcept { *this = SequenceTracker{jump_max_}; }
 
  private:
+  void advance(std::uint32_t ahead) noexcept;  // last_ += ahead, the gap marked unseen
+  std::uint32_t jump_max_;
   bool started_{false};
   std::uint32_t last_{0};
-  std::uint64_t received_{0}, lost_{0}, stale_{0};
+  std::uint64_t seen_{0};  // bit i: record last_ - i was received (before the stream: set)
+  bool held_{false};
+  std::uint32_t held_sequence_{0};
+  std::uint64_t received_{0}, accepted_{0}, lost_{0}, stale_{0}, refuted_{0};
 };
 
 }  // namespace iad::device::rdt
