@@ -22,6 +22,10 @@ void NetftParams::validate(Validator& v) const {
   v.check(scale.valid(), "counts_per_force", "counts per force and torque must be > 0 and finite");
   v.check(axes.allFinite(), "axes", "must be finite");
   v.check(std::isfinite(force_max) && force_max > 0.0, "force_max", "must be > 0");
+  v.in_range("record_rate", record_rate, 1.0, 1e5);
+  v.check(std::isfinite(rate_max) && rate_max > 0.0, "rate_max", "must be > 0");
+  v.check(std::isfinite(step_noise) && step_noise >= 0.0, "step_noise", "must be >= 0");
+  v.check(jump_max >= 0 && jump_max <= 1000000, "jump_max", "must be in [0, 1e6]");
   v.in_range("restart_after", restart_after, 0.001, 10.0);
 }
 
@@ -32,6 +36,7 @@ Expected<NetftClient> NetftClient::create(const NetftParams& params, double now)
   auto fd = connected_udp_socket("netft", params.host, params.port);
   if (!fd) return unexpected(fd.error());
   NetftClient c(params, *fd);
+  c.sequence_ = rdt::SequenceTracker(static_cast<std::uint32_t>(params.jump_max));
   c.send(rdt::Command::StartRealTime);
   c.last_start_ = now;
   return c;
@@ -43,6 +48,8 @@ NetftClient::NetftClient(NetftClient&& o) noexcept
       sequence_(o.sequence_),
       health_(o.health_),
       has_sample_(o.has_sample_),
+      has_reference_(o.has_reference_),
+      reference_sequence_(o.reference_sequence_),
       newest_(o.newest_),
       last_start_(o.last_start_),
       wrench_(o.wrench_),
@@ -84,8 +91,11 @@ void NetftClient::poll(double now) noexcept {
       continue;
     }
     const auto seq = sequence_.observe(r->rdt_sequence);
+    if (seq.superseded) ++health_.stale;     // a held record the stream confirmed, never used
+    if (seq.refuted) ++health_.implausible;  // a held jump the stream did not continue
     if (!seq.accept) {
-      ++health_.stale;
+      if (!seq.held) ++health_.stale;
+      if (seq.late && health_.lost > 0) --health_.lost;  // it filled a gap: not lost
       continue;
     }
     health_.lost += seq.missing;
@@ -97,11 +107,21 @@ void NetftClient::poll(double now) noexcept {
     bool plausible = true;
     for (double c : w)
       plausible = plausible && std::isfinite(c) && std::fabs(c) <= params_.force_max;
+    if (plausible && has_reference_) {
+      // the sample time since the last accepted record, from the sequence (modulo 2^32)
+      const double dt =
+          static_cast<double>(r->rdt_sequence - reference_sequence_) / params_.record_rate;
+      const double bound = params_.rate_max * dt + params_.step_noise;
+      for (std::size_t i = 0; i < 6; ++i)
+        plausible = plausible && std::fabs(w[i] - wrench_[i]) <= bound;
+    }
     if (!plausible) {
       ++health_.implausible;
       continue;
     }
     wrench_ = w;
+    has_reference_ = true;
+    reference_sequence_ = r->rdt_sequence;
     const Eigen::Map<const Eigen::Matrix<double, 6, 1>> wv(wrench_.data());
     force_ = params_.axes * wv;
     newest_ = now - age;  // when the kernel received it
@@ -113,7 +133,8 @@ void NetftClient::poll(double now) noexcept {
   if (quiet > params_.restart_after && now - last_start_ > params_.restart_after) {
     send(rdt::Command::StartRealTime);
     last_start_ = now;
-    sequence_.reset();  // a restarted stream may begin anywhere
+    sequence_.reset();       // a restarted stream may begin anywhere
+    has_reference_ = false;  // and its first record has no previous one
   }
 }
 

@@ -1,4 +1,5 @@
-iad_add_test(device_tests SOURCES netft_rdt_test.cpp cia402_test.cpp LIBS iad::device)
+iad_add_test(device_tests SOURCES netft_rdt_test.cpp netft_screen_test.cpp cia402_test.cpp
+             LIBS iad::device)
 # through the emulator process (the iadctl binary)
 if(TARGET iadctl)
   # the whole loop through three real-time processes keeps its 2 ms periods only in an
