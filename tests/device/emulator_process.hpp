@@ -113,12 +113,17 @@ struct Emulator {
           args.insert(args.begin(), {"emulate", kind, "--port", "0"});
           return args;
         }()) {
-    if (!process.wait_for("\n", 5.0)) return;
+    // that line, not the first: a note may come before it on the same pipe (stderr), such as
+    // the default config's "no --config ... here" where the working directory has none
+    if (!process.wait_for("listening on ", 5.0)) return;
+    const auto line = process.output().find("listening on ");
+    const auto t0 = Clock::now();
+    while (process.output().find('\n', line) == std::string::npos && seconds_since(t0) < 5.0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const std::string& out = process.output();
-    const auto line = out.find("listening on ");
-    if (line == std::string::npos) return;
     const auto colon = out.find(':', line + 13);
-    if (colon != std::string::npos) port = std::atoi(out.c_str() + colon + 1);
+    if (colon != std::string::npos && colon < out.find('\n', line))
+      port = std::atoi(out.c_str() + colon + 1);
   }
   void kill_now() { process.kill_now(); }
 };
