@@ -10,47 +10,11 @@
 #include <fstream>
 #include <iterator>
 
-#include "emulator_process.hpp"
+#include "hardware_rig.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/io/csv_log.hpp"
 
 namespace {
-
-const std::string kConfig = IAD_SOURCE_DIR "/configs/iad4.yaml";
-
-std::string out_path(const std::string& name) {
-  return std::string(IAD_BINARY_DIR) + "/hw_" + name + "_" + std::to_string(getpid()) + ".csv";
-}
-
-std::vector<std::string> drive_args(const std::string& config, std::vector<std::string> more) {
-  std::vector<std::string> a{"--config", config, "--watchdog-periods", "25"};
-  a.insert(a.end(), more.begin(), more.end());
-  return a;
-}
-
-struct Rig {
-  Emulator sensor;
-  Emulator drives;
-  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = kConfig,
-      std::vector<std::string> more_drive_args = {})
-      : sensor("netft", std::move(sensor_args)),
-        drives("drives", drive_args(drives_config, std::move(more_drive_args))) {}
-  std::vector<std::string> run_args(const std::string& out, double seconds) const {
-    return {"run",
-            "--config",
-            kConfig,
-            "--device",
-            "hw",
-            "--sensor",
-            "netft://127.0.0.1:" + std::to_string(sensor.port),
-            "--drives",
-            "cia402+udp://127.0.0.1:" + std::to_string(drives.port),
-            "--seconds",
-            std::to_string(seconds),
-            "--out",
-            out};
-  }
-};
 
 // 40 N on x for 3 s: as the in-process simulation of the same push, within 5 % of the travel
 // (the drive emulator's plant does not feel the push, the simulated one does: the computed
@@ -82,20 +46,8 @@ TEST(HardwareRun, MovesLikeTheSimulationAndLogsTheSensorsForce) {
   for (double v : log->column("z_position"))
     ASSERT_NEAR(v, 0.26, 0.01) << "z holds";
   // the in-process simulation of the same push
-  const std::string force_log = out_path("push_force");
-  {
-    std::ofstream fl(force_log);
-    fl << "time,x_force,y_force,z_force,theta_force\n";
-    for (int k = 0; k < 1500; ++k)
-      fl << k * 0.002 << ",40,0,0,0\n";
-  }
-  const std::string sim = out_path("sim");
-  Process s({"simulate", "--config", kConfig, "--scenario", "replay", "--force-log", force_log,
-             "--seconds", "3", "--quiet", "--out", sim});
-  ASSERT_EQ(s.wait_exit(30.0), 0) << s.output();
-  const auto sl = iad::io::read_log(sim);
-  ASSERT_TRUE(sl) << sl.error().message;
-  const double sim_travel = sl->column("x_position").back() - sl->column("x_position").front();
+  const double sim_travel = simulated_travel(std::vector<double>(1500, 40.0), "sim");
+  ASSERT_TRUE(std::isfinite(sim_travel)) << "the simulation failed";
   std::printf("travel in 3 s: hw %.3f m, in-process simulation %.3f m\n", travel, sim_travel);
   EXPECT_GT(travel, 1.0);
   EXPECT_NEAR(travel, sim_travel, 0.05 * sim_travel) << "hw " << travel << " sim " << sim_travel;
