@@ -8,7 +8,7 @@ if(TARGET iadctl)
   set(link_sources netft_link_test.cpp cia402_link_test.cpp hardware_device_test.cpp
                    rdt_faults_test.cpp)
   if(NOT IAD_SANITIZE)
-    list(APPEND link_sources hardware_run_test.cpp)
+    list(APPEND link_sources hardware_run_test.cpp rdt_faults_run_test.cpp)
   endif()
   iad_add_test(device_link_tests SOURCES ${link_sources} LIBS iad::device iad::io SERIAL)
   add_dependencies(device_link_tests iadctl)
