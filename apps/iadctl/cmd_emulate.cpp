@@ -156,11 +156,16 @@ int run_netft(const Options& o) {
     const auto now = Clock::now();
     const double elapsed = std::chrono::duration<double>(now - start).count();
     if (o.seconds > 0.0 && elapsed >= o.seconds) break;
-    // requests, until the next record is due
+    // requests, until the next record is due (to the nanosecond: a wait in whole ms would be 0
+    // below 1 ms, and the loop would spin a core between records)
     const auto wait =
-        streaming ? std::chrono::duration_cast<std::chrono::milliseconds>(next - now).count() : 50;
+        streaming ? std::max(std::chrono::nanoseconds(0),
+                             std::chrono::duration_cast<std::chrono::nanoseconds>(next - now))
+                  : std::chrono::nanoseconds(std::chrono::milliseconds(50));
+    const timespec ts{static_cast<time_t>(wait.count() / 1000000000),
+                      static_cast<long>(wait.count() % 1000000000)};
     pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, static_cast<int>(std::max<long long>(0, wait))) > 0) {
+    if (ppoll(&p, 1, &ts, nullptr) > 0) {
       std::array<std::uint8_t, 64> buf{};
       sockaddr_in from{};
       socklen_t flen = sizeof from;
