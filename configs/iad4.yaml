@@ -303,6 +303,7 @@ hardware:                       # a real device for `iadctl run --device hw` (do
   drives: "cia402+udp://127.0.0.1:5000"  # `iadctl emulate drives --port 5000`; or cia402+socketcan://can0
   counts_per_force: 1000000     # the emulator's; a Net F/T's own are on its calibration page (cfgcpf)
   counts_per_torque: 1000000    #   (cfgcpt)
+  sensor_rate: 1000             # Hz: the RDT output rate (comrdtrate; the emulator's --rate)
   sensor_axes: [fx, fy, fz, tz] # x, y, z, theta from the sensor's Fx, Fy, Fz, Tz
   sensor_signs: 1               # the sensor's axes point along the device's
   sensor_angle: 0               # rad: mounted square to the gantry

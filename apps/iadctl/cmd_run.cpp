@@ -291,6 +291,7 @@ int run(const Options& o) {
     sp.port = sensor_at->port;
     sp.scale = {hc.counts_per_force, hc.counts_per_torque};
     sp.axes = hc.axis_map();
+    sp.record_rate = hc.sensor_rate;
     sp.force_max = config->controller.input.force_max.maxCoeff();
     auto sensor = iad::device::NetftClient::create(sp, 0.0);
     const auto& drive = config->controller.drive;

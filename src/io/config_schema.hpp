@@ -389,6 +389,10 @@ void visit_hardware(V& v, HardwareConfig& h) {
           h.counts_per_force);
   v.field({"counts_per_torque", "counts/N·m", "> 0", "the sensor's calibration (cfgcpt)"},
           h.counts_per_torque);
+  v.field({"sensor_rate", "Hz", "[1, 1e5]",
+           "the sensor's RDT output rate (comrdtrate): the time between records for the rate "
+           "check"},
+          h.sensor_rate);
   v.field({"sensor_axes", "", "fx, fy, fz, tx, ty, tz",
            "the wrench component each device axis reads (after sensor_angle)"},
           h.sensor_axes);

@@ -50,6 +50,7 @@ void HardwareConfig::validate(Validator& v) const {
     v.fail("drives", a.error().message);
   v.positive("counts_per_force", counts_per_force);
   v.positive("counts_per_torque", counts_per_torque);
+  v.in_range("sensor_rate", sensor_rate, 1.0, 100000.0);
   for (int i = 0; i < 4; ++i) {
     if (sensor_signs[i] != 1.0 && sensor_signs[i] != -1.0)
       v.fail(Validator::indexed("sensor_signs", i), "must be 1 or -1");

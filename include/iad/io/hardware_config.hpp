@@ -55,6 +55,7 @@ struct HardwareConfig {
   std::string drives{"cia402+udp://127.0.0.1:5000"};  ///< cia402+udp://H:P, cia402+socketcan://IF
   double counts_per_force{1e6};   ///< the sensor's calibration (its web page: cfgcpf)
   double counts_per_torque{1e6};  ///< (cfgcpt)
+  double sensor_rate{1000.0};     ///< [Hz] the sensor's RDT output rate (comrdtrate)
   /// Which wrench component each device axis (x, y, z, theta) reads, its sign, and the angle
   /// of the sensor's x axis from the device's x about z: f = sign * (R(angle) w)[component].
   std::array<WrenchComponent, 4> sensor_axes{WrenchComponent::Fx, WrenchComponent::Fy,
