@@ -17,6 +17,7 @@ controller:
                                                #   with their tolerance inside (check-config)
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
+    force_age_max: 0.02                      # s: a force sample 10 periods old is no force (links)
 
   force:                        # force pre-processing (ALG §1.4, §10)
     tare_samples: 0             # no tare: the sensor bias below is used
@@ -85,6 +86,7 @@ controller:
     force_constant: [50, 50, 200, 5]   # K_f 50 N/A (ALG §11.2); z holds 263 kg at 12.9 A; theta N·m/A (assumption)
     current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
     current_rate_max: 0         # no rate limit
+    current_time_constant: 0.0005  # τ_i 0.5 ms, the drive's datasheet (ALG §11.2); for identification
 
   safety:                       # the safety functions (docs/safety.md); thresholds are assumptions
     enabled: true               # on: the device is never run unwatched
@@ -132,8 +134,13 @@ controller:
       stop_ramp: warn                          # a ramp the device cannot meet: report, keep power
       estop: ss1                               # the emergency stop: stop, then remove power
       enabling: [ss2, ss2, ss1, ss2]           # the enabling input released: stop and hold
+      force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
+      drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
+  # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),
+  # the model above its identified row, as on the real device; reproduce identifies the model
+  # on this plant before its experiments (docs/simulator.md "The plant is not the model").
   device:
     period: 0.002               # the controller period (paper §6)
     substeps: 20                # 0.1 ms integration step (ALG §11.3)
@@ -141,10 +148,10 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
       payload: 0                # m_p, 0 to 113 kg (paper §6)
       command_delay: 1          # one period of computation delay (ALG §11.3, eq. 66)
       x:
-        mass: 507                       # M (paper Table 1, identified; ALG §11.1)
+        mass: 507                       # M (paper Table 1, measured: 507 kg)
         drive_fraction: 0.7             # m_1 = 0.7 M (ALG §11.3)
-        viscous: 369                    # f_v (Table 1)
-        coulomb: 92                     # f_c (Table 1)
+        viscous: 369                    # f_v (Table 1 identified: the paper measured none)
+        coulomb: 88                     # f_c (Table 1, measured: 88 N; identified 92)
         stiction_ratio: 1.3             # f_s = 1.3 f_c (ALG §11.3)
         stribeck_velocity: 0.01         # v_str (ALG §11.3)
         stick_velocity: 0.0001          # Karnopp band (ALG §11.3)
@@ -159,10 +166,10 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
       y:
-        mass: 356                       # M (Table 1 identified; measured 328)
+        mass: 328                       # M (Table 1, measured: 328 kg; identified 356)
         drive_fraction: 0.7             # ALG §11.3
-        viscous: 32                     # f_v (Table 1)
-        coulomb: 71                     # f_c (Table 1; measured 51)
+        viscous: 32                     # f_v (Table 1 identified: the paper measured none)
+        coulomb: 51                     # f_c (Table 1, measured: 51 N; identified 71)
         stiction_ratio: 1.3             # ALG §11.3
         stribeck_velocity: 0.01         # ALG §11.3
         stick_velocity: 0.0001          # ALG §11.3
@@ -254,13 +261,21 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
       period: 3                 # s, 2-4 s (ALG §12.5)
       ramp_time: 0              # full force from the start
       clockwise: false          # counter-clockwise seen from above
-    human:                      # subjects are drawn from these ranges (ALG §12.4)
-      stiffness_min: 300        # N/m; ALG §12.4 gives 300-800, above 500 the delayed hand loop
-      stiffness_max: 500        #   with m = 36 kg, c = 60 N·s/m is unstable (docs/simulator.md)
-      damping_min: 50           # N·s/m (ALG §12.4: 40-80)
-      damping_max: 80           # N·s/m (ALG §12.4)
-      delay_min: 0.12           # s (ALG §12.4: about 0.15 s)
-      delay_max: 0.16           # s (ALG §12.4)
+    human:                      # subjects are drawn from these ranges (docs/simulator.md §5)
+      stiffness_min: 300        # N/m, intrinsic arm stiffness, acting without delay: ALG §12.4;
+      stiffness_max: 800        #   postural hand stiffness, Mussa-Ivaldi, Hogan & Bizzi 1985
+      damping_min: 15           # N·s/m, intrinsic damping B ≈ 0.05 s × K (Selen, Franklin &
+      damping_max: 40           #   Wolpert 2009, limb model) over 300-800 N/m
+      mass_min: 1.0             # kg, hand and arm at the handle: of the order of the forearm and
+      mass_max: 2.0             #   hand's 1.5 kg (Selen et al. 2009); Tsuji et al. 1995
+      delay_min: 0.12           # s, visuomotor delay of the voluntary correction (ALG §12.4:
+      delay_max: 0.16           #   about 0.15 s)
+      correction_min: 0.2       # K_v/K_a, the delayed correction's stiffness (assumption): far
+      correction_max: 0.5       #   weaker than the intrinsic one (docs/simulator.md §5)
+      correction_damping_min: 40  # N·s/m, B_v: the hand damping range of ALG §12.4, on the
+      correction_damping_max: 80  #   delayed, seen velocity error
+      feedforward_min: 0.6      # fraction of the admittance learned in practice (assumption;
+      feedforward_max: 0.9      #   Shadmehr & Mussa-Ivaldi 1994: practice builds an internal model)
       noise_min: 0.3            # N, neuromotor noise (assumption)
       noise_max: 1.0            # N (assumption)
       speed_min: 0.02           # m/s along the maze (assumption)
@@ -281,3 +296,19 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
     kv: [50, 50, 12.5, 30]      # A·s/m, x, y 50 (ALG §2.7); z, theta scaled to their drives
     kx: [250, 250, 62.5, 150]   # A/m, x, y 250 (ALG §2.7); z, theta alike
     phase_seed: 2012            # fixed pseudo-random phases (ALG §2.7)
+
+hardware:                       # a real device for `iadctl run --device hw` (docs/devices.md); here
+                                #   the emulators on loopback; --sensor and --drives override
+  sensor: "netft://127.0.0.1:49152"    # `iadctl emulate netft --port 49152`; a Net F/T: its IP
+  drives: "cia402+udp://127.0.0.1:5000"  # `iadctl emulate drives --port 5000`; or cia402+socketcan://can0
+  counts_per_force: 1000000     # the emulator's; a Net F/T's own are on its calibration page (cfgcpf)
+  counts_per_torque: 1000000    #   (cfgcpt)
+  sensor_rate: 1000             # Hz: the RDT output rate (comrdtrate; the emulator's --rate)
+  sensor_axes: [fx, fy, fz, tz] # x, y, z, theta from the sensor's Fx, Fy, Fz, Tz
+  sensor_signs: 1               # the sensor's axes point along the device's
+  sensor_angle: 0               # rad: mounted square to the gantry
+  nodes: [1, 2, 3, 4]           # CANopen node ids of the x, y, z, theta drives
+  drive_mode: cst               # the current as target torque (csv: v_d as target velocity)
+  counts_per_unit: 100000       # encoder counts per m (rad): 10 µm
+  rated_torque: 0               # 0x6076: K_f I_max of controller.drive (1500 N on x)
+  bring_up_time: 2              # s for Operation enabled and the sensor's first record
