@@ -146,8 +146,9 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     // over at least one period: samples stamped on arrival may come closer together than they
     // were taken (a sender that was late sends two at once), and within a period the window
     // v_max T bounds the step anyway
-    accept = since > kSameSample && std::fabs(deviation) <= vmax * (predicted ? period_ : since) &&
-             std::fabs(x - accepted_position_[i]) <= vmax * std::max(since, period_);
+    const double span = std::max(since, period_);
+    accept = since > kSameSample && std::fabs(deviation) <= vmax * (predicted ? period_ : span) &&
+             std::fabs(x - accepted_position_[i]) <= vmax * span;
     if (!accept && in_range) {
       m.encoder_jump.set(i);
       reject(Cause::PositionJump);
@@ -155,13 +156,17 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
   } else if (in_range) {
     // (re-)acquisition: the first sample ever, or kResyncFrames consistent samples after a loss
     const double run = ts - acquire_time_[i];
+    // the last candidate again (not renewed this period): it neither adds nor restarts
+    const bool repeat = acquire_count_[i] > 0 && run <= kSameSample && x == acquire_position_[i];
     const bool consistent = acquire_count_[i] > 0 && run > kSameSample && run <= gap_max_ &&
-                            std::fabs(x - acquire_position_[i]) <= vmax * run;
-    acquire_count_[i] = consistent ? acquire_count_[i] + 1 : 1;
-    acquire_position_[i] = x;
-    acquire_time_[i] = ts;
+                            std::fabs(x - acquire_position_[i]) <= vmax * std::max(run, period_);
+    if (!repeat) {
+      acquire_count_[i] = consistent ? acquire_count_[i] + 1 : 1;
+      acquire_position_[i] = x;
+      acquire_time_[i] = ts;
+    }
     const int needed = ever_acquired_.test(i) ? kResyncFrames : 1;
-    if (acquire_count_[i] >= needed) {
+    if (!repeat && acquire_count_[i] >= needed) {
       acquired_.set(i);
       if (ever_acquired_.test(i)) m.reacquired.set(i);
       ever_acquired_.set(i);
@@ -197,7 +202,8 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     if (frame_velocity) {
       velocity_[i] = frame.velocity[i];
     } else {
-      const double raw = (x - accepted_position_[i]) / since;
+      // over at least a period: samples stamped on arrival may come closer than taken
+      const double raw = (x - accepted_position_[i]) / std::max(since, period_);
       const double fc = params_.velocity_filter_hz[i];
       const double g = fc > 0.0 && have_velocity_.test(i)
                            ? one_minus_exp_neg(2.0 * std::numbers::pi * fc * since)

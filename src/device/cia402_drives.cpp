@@ -38,7 +38,10 @@ void Cia402Drives::poll(double now) noexcept {
       const auto id = cia402::pdo_id(frames[f].id);
       if (!id) continue;
       for (std::size_t a = 0; a < 4; ++a) {
-        if (params_.nodes[a] == id->node && cia402::apply_feedback_frame(frames[f], feedback_[a])) {
+        // the position's age from TPDO2, which carries it (TPDO1 is the statusword and
+        // torque: a drive whose TPDO2 stopped must not look freshly measured)
+        if (params_.nodes[a] == id->node && cia402::apply_feedback_frame(frames[f], feedback_[a]) &&
+            id->function == cia402::kTpdo2) {
           seen_[a] = true;
           arrived_[a] = now - ages[f];  // when the kernel received it
         }

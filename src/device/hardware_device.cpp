@@ -92,8 +92,9 @@ SensorFrame<4> HardwareDevice::read() noexcept {
     const std::uint32_t bit = 1u << i;
     if (st == cia402::State::Fault || st == cia402::State::FaultReactionActive) {
       dropped_.bits |= bit;
-    } else if (st == cia402::State::OperationEnabled) {
-      dropped_.bits &= ~bit;
+    } else if (st == cia402::State::OperationEnabled ||
+               request_[static_cast<std::size_t>(i)] != cia402::Request::Enable) {
+      dropped_.bits &= ~bit;  // enabled again, or out of Fault while the master keeps it out
     } else if (was_enabled_.test(i) &&
                request_[static_cast<std::size_t>(i)] == cia402::Request::Enable) {
       dropped_.bits |= bit;
@@ -108,16 +109,20 @@ SensorFrame<4> HardwareDevice::read() noexcept {
 }
 
 void HardwareDevice::write(const CommandFrame<4>& command) noexcept {
-  // an axis whose brake the controller engaged and whose current it has removed (SBC, then
-  // STO) is disabled: its drive's holding brake takes the load, and no torque is left on
+  // an axis in STO, or whose brake the controller engaged and whose current it has removed
+  // (SBC, then STO), is disabled: no torque is left on (in CSV the drive's own velocity loop
+  // would make some), and a holding brake takes the load. CSV's target velocity is 0 where the
+  // controller does not measure the axis (its v_d is the last one, not a command)
   std::array<cia402::Request, 4> request{};
+  Vec<4> velocity = command.velocity_desired;
   for (int i = 0; i < 4; ++i) {
-    request[static_cast<std::size_t>(i)] = command.brake.test(i) && command.current[i] == 0.0
-                                               ? cia402::Request::Disable
-                                               : cia402::Request::Enable;
+    const bool off =
+        command.safety.torque_off.test(i) || (command.brake.test(i) && command.current[i] == 0.0);
+    request[static_cast<std::size_t>(i)] = off ? cia402::Request::Disable : cia402::Request::Enable;
+    if (off || command.safety.unmeasured.test(i)) velocity[i] = 0.0;
   }
   request_ = request;
-  drives_.send(command.current, command.velocity_desired, request, now());
+  drives_.send(command.current, velocity, request, now());
 }
 
 }  // namespace iad::device

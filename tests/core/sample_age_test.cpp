@@ -98,6 +98,59 @@ TEST(SampleAge, SamplesThatArriveInBurstsAreNoJump) {
   EXPECT_EQ(accepted, 3000);
 }
 
+// the same without a frame velocity: the difference is taken over at least a period, so a
+// pair stamped 20 µs apart gives no absurd velocity (it gave 70 m/s, then every sample after
+// it was a jump)
+TEST(SampleAge, SamplesThatArriveInBurstsGiveNoAbsurdVelocityWithoutAFrameVelocity) {
+  auto c = check();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> late(0.0, 0.003);
+  double last_arrival = 0.0, worst = 0.0;
+  int jumps = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const double taken = k * kT;
+    const double arrival = std::max(taken + late(rng), last_arrival + 2e-5);
+    last_arrival = arrival;
+    iad::SensorFrame<1> f;
+    f.time = arrival + 1e-4;
+    f.position[0] = 0.7 * taken;
+    f.position_age[0] = f.time - arrival;
+    const auto m = c.step(f);
+    jumps += m.encoder_jump.test(0);
+    if (k > 0 && std::isfinite(m.velocity[0])) worst = std::max(worst, std::fabs(m.velocity[0]));
+  }
+  EXPECT_EQ(jumps, 0);
+  EXPECT_LT(worst, 2 * 0.7) << "never far above the true 0.7 m/s";
+}
+
+// lost, then renewed only every other period: the repeats neither count nor restart the
+// re-acquisition, which completes
+TEST(SampleAge, AnAxisRenewedEveryOtherPeriodIsReacquired) {
+  iad::InputLimitsParams<1> p;
+  p.velocity_max.setConstant(5.0);
+  auto c = *iad::InputCheck<1>::create(p, 1, kT);  // lost after 2.5 periods
+  iad::SensorFrame<1> f;
+  for (int k = 0; k < 5; ++k) {
+    f.time = k * kT;
+    (void)c.step(f);
+  }
+  // 4 periods without a new sample: lost
+  for (int k = 5; k < 9; ++k) {
+    f.time = k * kT;
+    f.position_age[0] = (k - 4) * kT;
+    (void)c.step(f);
+  }
+  bool reacquired = false;
+  double sampled = 8 * kT;
+  for (int k = 9; k < 30 && !reacquired; ++k) {
+    f.time = k * kT;
+    if (k % 2 == 1) sampled = k * kT;  // a new sample every other period
+    f.position_age[0] = f.time - sampled;
+    reacquired = c.step(f).reacquired.test(0);
+  }
+  EXPECT_TRUE(reacquired);
+}
+
 TEST(SampleAge, ASampleNotRenewedIsPredictedAndNeitherAcceptedNorRejected) {
   auto c = check();
   iad::SensorFrame<1> f;

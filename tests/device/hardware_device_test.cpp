@@ -138,6 +138,31 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   }
   EXPECT_EQ(f.drive_fault.bits, 0b0010u);
   EXPECT_EQ(rig.device->drives().state(1), c4::State::Fault);
+  // reset by the operator, the drive is in Switch on disabled (0x0040); the controller keeps y
+  // disabled (STO): no longer a drive fault, so the controller's reset can be granted
+  rig.device->reset_drive_faults();
+  iad::CommandFrame<4> sto = cmd;
+  sto.current[1] = 0.0;
+  sto.safety.torque_off.set(1);
+  for (std::uint32_t k = 305; k < 309; ++k) {
+    rig.device->write(sto);
+    rig.send(k, 5.0, 1.5, 0x0040);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+  }
+  EXPECT_FALSE(f.drive_fault.any());
+  // TPDO1 only (statusword, no position) for 25 ms: the position's age grows, it is not
+  // refreshed by frames that do not carry it
+  for (int k = 0; k < 25; ++k) {
+    const auto fr = c4::encode_feedback(1, {0x0027, 10, 0, 0, 0});
+    std::array<std::uint8_t, c4::kMaxDatagram> buf{};
+    const std::size_t n = c4::encode_datagram(static_cast<std::uint32_t>(400 + k),
+                                              std::span<const c4::CanFrame>(fr.data(), 1), buf);
+    rig.drives.send(std::span<const std::uint8_t>(buf.data(), n));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  f = rig.device->read();
+  EXPECT_GE(f.position_age[0], 0.024);
 }
 
 }  // namespace

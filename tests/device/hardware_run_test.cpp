@@ -197,7 +197,10 @@ std::string read_text(const std::string& path) {
 
 std::string with_line(std::string text, const std::string& key, const std::string& line) {
   const auto at = text.find("\n  " + key + ":");
-  if (at == std::string::npos) return text;
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the config has no line '  " << key << ":': the edit would do nothing";
+    return text;
+  }
   const auto end = text.find('\n', at + 1);
   return text.replace(at + 1, end - at - 1, "  " + key + ": " + line);
 }

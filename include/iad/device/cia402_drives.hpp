@@ -59,7 +59,7 @@ class Cia402Drives {
   void start_nodes() noexcept;
 
   bool has_feedback(int axis) const noexcept { return seen_[static_cast<std::size_t>(axis)]; }
-  /// Seconds since axis's newest feedback (infinite before the first).
+  /// Seconds since axis's newest position feedback, TPDO2 (infinite before the first).
   double feedback_age(int axis, double now) const noexcept;
   Vec<4> position() const noexcept;  ///< [m, rad]
   Vec<4> velocity() const noexcept;  ///< [m/s, rad/s]
