@@ -35,6 +35,9 @@ void Cia402Drives::poll(double now) noexcept {
   for (int round = 0; round < 64; ++round) {  // 4096 frames at most: a backlog of 0.5 s
     const std::size_t n = transport_->receive(frames, ages);
     for (std::size_t f = 0; f < n; ++f) {
+      // it came after the last poll that took everything: a wall-clock step (the stamps'
+      // clock) cannot make it older than that
+      if (drained_at_ >= 0.0) ages[f] = std::min(ages[f], now - drained_at_ + 1e-3);
       const auto id = cia402::pdo_id(frames[f].id);
       if (!id) continue;
       for (std::size_t a = 0; a < 4; ++a) {
@@ -47,7 +50,10 @@ void Cia402Drives::poll(double now) noexcept {
         }
       }
     }
-    if (n < frames.size()) break;
+    if (n < frames.size()) {
+      drained_at_ = now;
+      break;
+    }
   }
 }
 

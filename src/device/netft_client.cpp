@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -52,6 +53,7 @@ NetftClient::NetftClient(NetftClient&& o) noexcept
       reference_sequence_(o.reference_sequence_),
       newest_(o.newest_),
       last_start_(o.last_start_),
+      drained_at_(o.drained_at_),
       wrench_(o.wrench_),
       force_(o.force_) {
   o.fd_ = -1;
@@ -83,7 +85,13 @@ void NetftClient::poll(double now) noexcept {
   for (int k = 0; k < 1024; ++k) {  // bounded: a flood cannot hold the loop
     double age = 0.0;
     const ssize_t n = receive_aged(fd_, buf, age);
-    if (n < 0) break;  // EAGAIN: drained (ECONNREFUSED: nobody there yet)
+    if (n < 0) {  // EAGAIN: drained (ECONNREFUSED: nobody there yet)
+      drained_at_ = now;
+      break;
+    }
+    // it came after the last poll that found the socket empty: a wall-clock step (the
+    // stamps' clock) cannot make it older than that
+    if (drained_at_ >= 0.0) age = std::min(age, now - drained_at_ + 1e-3);
     ++health_.received;
     const auto r = rdt::decode_record(std::span<const std::uint8_t>(buf.data(), std::size_t(n)));
     if (!r) {

@@ -77,6 +77,7 @@ class Cia402Drives {
   std::array<cia402::DriveFeedback, 4> feedback_{};
   std::array<bool, 4> seen_{};
   std::array<double, 4> arrived_{};
+  double drained_at_{-1.0};  // when a poll last took every frame waiting (-1: never)
 };
 
 }  // namespace iad::device

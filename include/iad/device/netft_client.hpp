@@ -107,6 +107,7 @@ class NetftClient {
   std::uint32_t reference_sequence_{0};  // its rdt_sequence
   double newest_{0.0};
   double last_start_{0.0};
+  double drained_at_{-1.0};  // when a poll last found the socket empty (-1: never)
   std::array<double, 6> wrench_{};
   Vec<4> force_{Vec<4>::Zero()};
 };
