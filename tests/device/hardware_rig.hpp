@@ -5,6 +5,7 @@
 // simulation of the same push for comparison. Bounded waits only.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -54,6 +55,21 @@ struct Rig {
             out};
   }
 };
+
+/// The largest |v| over samples [begin, end) of a log column (a measured velocity).
+inline double peak(const std::vector<double>& v, std::size_t begin, std::size_t end) {
+  double m = 0.0;
+  for (std::size_t k = begin; k < end && k < v.size(); ++k)
+    m = std::max(m, std::fabs(v[k]));
+  return m;
+}
+/// Over the run's first third, and over its last 100 periods.
+inline double early_peak(const std::vector<double>& v) {
+  return peak(v, 0, v.size() / 3);
+}
+inline double final_peak(const std::vector<double>& v) {
+  return peak(v, v.size() < 100 ? 0 : v.size() - 100, v.size());
+}
 
 /// The x travel of `iadctl simulate --scenario replay` of x_force (one sample a 2 ms period,
 /// the other axes 0); NaN when the simulation failed.

@@ -73,12 +73,8 @@ TEST(HardwareRun, AKilledSensorEndsInADeviceAtRestAndACompleteLog) {
   EXPECT_FALSE(latched & (1u << static_cast<int>(iad::Fault::ForceInvalid))) << run.output();
   EXPECT_GE(log->rows(), 1400u);  // every period of the 3 s
   const auto& v = log->column("x_velocity");
-  double moving = 0.0;
-  for (std::size_t k = 0; k < v.size() / 3; ++k)
-    moving = std::max(moving, std::fabs(v[k]));
-  EXPECT_GT(moving, 0.1) << "it moved before the sensor died";
-  for (std::size_t k = v.size() - 100; k < v.size(); ++k)
-    ASSERT_LT(std::fabs(v[k]), 0.01) << "at rest at the end, measured by the drives";
+  EXPECT_GT(early_peak(v), 0.1) << "it moved before the sensor died";
+  EXPECT_LT(final_peak(v), 0.01) << "at rest at the end, measured by the drives";
 }
 
 // the controller dies mid-run: the drives' watchdog (abort connection: quick stop) stops them
@@ -136,14 +132,10 @@ TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
   const auto latched = static_cast<std::uint32_t>(log->column("faults_latched").back());
   EXPECT_TRUE(latched & (1u << static_cast<int>(iad::Fault::DriveFault))) << run.output();
   const auto& v = log->column("x_velocity");
-  double moving = 0.0;
-  for (std::size_t k = 0; k < v.size() / 3; ++k)
-    moving = std::max(moving, std::fabs(v[k]));
-  EXPECT_GT(moving, 0.1) << "it moved before the drive faulted";
+  EXPECT_GT(early_peak(v), 0.1) << "it moved before the drive faulted";
   for (const char* axis : {"x", "y", "theta"}) {
-    const auto& va = log->column(std::string(axis) + "_velocity");
-    for (std::size_t k = va.size() - 100; k < va.size(); ++k)
-      ASSERT_LT(std::fabs(va[k]), 0.01) << axis << " at rest at the end, measured by the drives";
+    EXPECT_LT(final_peak(log->column(std::string(axis) + "_velocity")), 0.01)
+        << axis << " at rest at the end, measured by the drives";
   }
   for (double z : log->column("z_position"))
     ASSERT_NEAR(z, 0.26, 0.01) << "z held";

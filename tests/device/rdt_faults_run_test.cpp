@@ -142,12 +142,8 @@ TEST(RdtFaults, AStalledLinkEndsInForceSilentAndADeviceAtRest) {
   EXPECT_FALSE(latched & (1u << static_cast<int>(iad::Fault::ForceInvalid))) << run.output();
   EXPECT_GE(log->rows(), 1400u);  // every period of the 3 s
   const auto& v = log->column("x_velocity");
-  double moving = 0.0;
-  for (std::size_t k = 0; k < v.size() / 3; ++k)
-    moving = std::max(moving, std::fabs(v[k]));
-  EXPECT_GT(moving, 0.1) << "it moved before the stall";
-  for (std::size_t k = v.size() - 100; k < v.size(); ++k)
-    ASSERT_LT(std::fabs(v[k]), 0.01) << "at rest at the end, measured by the drives";
+  EXPECT_GT(early_peak(v), 0.1) << "it moved before the stall";
+  EXPECT_LT(final_peak(v), 0.01) << "at rest at the end, measured by the drives";
 }
 
 }  // namespace
