@@ -3,11 +3,13 @@
 // and `iadctl emulate drives`), the arguments of `iadctl run --device hw` against them (or
 // against another sensor port: a proxy in between), the logs' paths, and the in-process
 // simulation of the same push for comparison. Bounded waits only.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -17,7 +19,44 @@
 
 namespace {
 
-const std::string kConfig = IAD_SOURCE_DIR "/configs/iad4.yaml";
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// The config text with the line of `key` (at any depth, its first occurrence) set to `value`;
+/// a key the text does not have is a test failure (the edit would do nothing).
+inline std::string with_line(std::string text, const std::string& key, const std::string& value) {
+  std::size_t at = 0;
+  while ((at = text.find(key + ":", at)) != std::string::npos) {
+    const auto line = text.rfind('\n', at);
+    const auto start = line == std::string::npos ? 0 : line + 1;
+    if (text.find_first_not_of(' ', start) == at) break;  // the key starts its line
+    at += key.size();
+  }
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "the config has no line '" << key << ":': the edit would do nothing";
+    return text;
+  }
+  const auto end = text.find('\n', at);
+  return text.replace(at, end - at, key + ": " + value);
+}
+
+/// The config of these tests: configs/iad4.yaml with the overrun rate bound raised from 5 to
+/// 50 per second. They test the links, not this machine's timing: a shared CI machine without
+/// real-time scheduling misses periods in bursts (7 overruns in 3 s latched the overrun fault
+/// of a run that was otherwise exact), and a gap of missed_periods_max (10 periods) still
+/// latches it.
+inline const std::string& rig_config() {
+  static const std::string path = [] {
+    const std::string p =
+        std::string(IAD_BINARY_DIR) + "/hw_rig_" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(p) << with_line(read_text(IAD_SOURCE_DIR "/configs/iad4.yaml"),
+                                  "overruns_per_second_max", "50");
+    return p;
+  }();
+  return path;
+}
 
 inline std::string out_path(const std::string& name) {
   return std::string(IAD_BINARY_DIR) + "/hw_" + name + "_" + std::to_string(getpid()) + ".csv";
@@ -33,7 +72,7 @@ inline std::vector<std::string> drive_args(const std::string& config,
 struct Rig {
   Emulator sensor;
   Emulator drives;
-  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = kConfig,
+  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = rig_config(),
       std::vector<std::string> more_drive_args = {})
       : sensor("netft", std::move(sensor_args)),
         drives("drives", drive_args(drives_config, std::move(more_drive_args))) {}
@@ -42,7 +81,7 @@ struct Rig {
                                     int sensor_port = 0) const {
     return {"run",
             "--config",
-            kConfig,
+            rig_config(),
             "--device",
             "hw",
             "--sensor",
@@ -82,7 +121,7 @@ inline double simulated_travel(const std::vector<double>& x_force, const std::st
       fl << static_cast<double>(k) * 0.002 << "," << x_force[k] << ",0,0,0\n";
   }
   const std::string sim = out_path(name);
-  Process s({"simulate", "--config", kConfig, "--scenario", "replay", "--force-log", force_log,
+  Process s({"simulate", "--config", rig_config(), "--scenario", "replay", "--force-log", force_log,
              "--seconds", std::to_string(static_cast<double>(x_force.size()) * 0.002), "--quiet",
              "--out", sim});
   if (s.wait_exit(30.0) != 0) return std::numeric_limits<double>::quiet_NaN();

@@ -119,7 +119,7 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
 // their measured state; the drive stays in Fault (nobody asked for a reset), and the log has
 // every period
 TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
-  Rig rig({"--force", "40,0,0,0,0,0"}, kConfig, {"--fault-after", "1.0"});
+  Rig rig({"--force", "40,0,0,0,0,0"}, rig_config(), {"--fault-after", "1.0"});
   ASSERT_GT(rig.drives.port, 0);
   const std::string out = out_path("drive_fault");
   Process run(rig.run_args(out, 3.0));
@@ -151,9 +151,6 @@ TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
       << "x's drive left Fault by itself: " << o.substr(fault);
 }
 
-std::string read_text(const std::string& path);
-std::string with_line(std::string text, const std::string& key, const std::string& line);
-
 // the CSV fallback (hardware.drive_mode: csv): the drives' velocity loop follows v_d, the
 // current is their torque offset; the device moves as with CST (within 10 % in 2 s; CSV
 // sends no target torque, so a master that sent CST's fields would not move it at all)
@@ -162,12 +159,13 @@ TEST(HardwareRun, TheCsvFallbackMovesTheDeviceAsCstDoes) {
     Rig rig({"--force", "40,0,0,0,0,0"});  // each mode from the same start: fresh emulators
     EXPECT_GT(rig.drives.port, 0);
     const std::string cfg = out_path("csv_" + mode) + ".yaml";
-    std::ofstream(cfg) << with_line(read_text(kConfig), "drive_mode", mode);
+    std::ofstream(cfg) << with_line(read_text(rig_config()), "drive_mode", mode);
     const std::string out = out_path("mode_" + mode);
     std::vector<std::string> args = rig.run_args(out, 2.0);
     args[2] = cfg;  // --config
     Process run(args);
     EXPECT_EQ(run.wait_exit(20.0), 0) << run.output();
+    EXPECT_NE(run.output().find("safety: normal"), std::string::npos) << run.output();
     const auto log = iad::io::read_log(out);
     EXPECT_TRUE(log) << log.error().message;
     if (!log) return 0.0;
@@ -182,25 +180,10 @@ TEST(HardwareRun, TheCsvFallbackMovesTheDeviceAsCstDoes) {
   EXPECT_NEAR(csv, cst, 0.1 * cst);
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string with_line(std::string text, const std::string& key, const std::string& line) {
-  const auto at = text.find("\n  " + key + ":");
-  if (at == std::string::npos) {
-    ADD_FAILURE() << "the config has no line '  " << key << ":': the edit would do nothing";
-    return text;
-  }
-  const auto end = text.find('\n', at + 1);
-  return text.replace(at + 1, end - at - 1, "  " + key + ": " + line);
-}
-
 // the config's hardware section names the links (no flags), the drive emulator and the run both
 // take its node ids (11 to 14) and encoder scale from it, and a flag overrides an address
 TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
-  const std::string base = read_text(kConfig);
+  const std::string base = read_text(rig_config());
   std::string text = with_line(base, "nodes", "[11, 12, 13, 14]");
   text = with_line(text, "counts_per_unit", "[200000, 200000, 100000, 100000]");
   const std::string cfg = out_path("hw_config") + ".yaml";
