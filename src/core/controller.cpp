@@ -255,6 +255,23 @@ Controller<N>::Controller(const Controller& other)
       last_(other.last_) {}
 
 template <int N>
+void Controller<N>::adopt_tuning(Controller& tuned, const Vec<N>& position) noexcept {
+  const Vec<N> vs = s_.admittance.velocity();
+  const Vec<N> ref = s_.limits.reference();
+  const bool limits_were_on = params_.virtual_limits.enabled;
+  std::swap(s_.admittance, tuned.s_.admittance);
+  s_.admittance.reset(vs);
+  std::swap(s_.limits, tuned.s_.limits);
+  s_.limits.reset(limits_were_on ? ref : position);
+  std::swap(s_.position, tuned.s_.position);
+  if (s_.velocity.index() != tuned.s_.velocity.index()) {
+    std::swap(s_.velocity, tuned.s_.velocity);
+    std::visit([&](auto& c) { c.reset(*model_, position); }, s_.velocity);
+  }
+  std::swap(params_, tuned.params_);
+}
+
+template <int N>
 Expected<Controller<N>> Controller<N>::create(const Params& params) {
   Validator v;
   params.validate(v);

@@ -4,6 +4,7 @@ iad_add_test(core_tests
     admittance_test.cpp
     command_limits_test.cpp
     controller_test.cpp
+    controller_tuning_test.cpp
     dynamics_model_test.cpp
     enum_names_test.cpp
     fast_math_test.cpp

@@ -119,6 +119,13 @@ class Controller {
   /// Clears latched safety faults unless a cause persists; true when cleared. Stopped axes
   /// then resume from the measured state (a braked one once its drive holds again).
   bool reset_faults() noexcept;
+  /// Takes the live settings of `tuned`, a controller built by create() from this one's params
+  /// with another `type`, `admittance` or `virtual_limits.enabled` (what `iadctl serve`
+  /// changes while it runs), and keeps this one's state: v_s, x_ref, the faults, the stops. The
+  /// stages that change are swapped (`tuned` gets the old ones, to be destroyed off the loop);
+  /// a new velocity controller starts from `position`, as do the virtual limits turned on.
+  /// RT-safe: swaps, no allocation.
+  void adopt_tuning(Controller& tuned, const Vec<N>& position) noexcept;
   /// The safety part of the last command frame.
   const SafetyReport& safety() const noexcept { return last_.safety; }
 
