@@ -8,7 +8,7 @@ option(IAD_STRICT "Treat warnings as errors" OFF)
 option(IAD_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(IAD_BUILD_PYTHON "Build the Python module (pybind11; left out of sanitizer builds)" ON)
 set(IAD_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
-set(IAD_PARTS "core;ident;sim;mujoco;io;experiments;rt;device" CACHE STRING "Library parts to build (folders of src/)")
+set(IAD_PARTS "core;ident;sim;mujoco;io;experiments;rt;device;web" CACHE STRING "Library parts to build (folders of src/)")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

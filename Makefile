@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 IADCTL := $(BUILD)/apps/iadctl/iadctl
 
-.PHONY: all deps configure build test demo bench sanitize-build fuzz test-sanitize test-tsan format format-check clean
+.PHONY: all deps configure build test test-web web-figure demo bench sanitize-build fuzz test-sanitize test-tsan format format-check clean
 
 all: build
 
@@ -22,6 +22,14 @@ build: configure
 
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+# the browser test of `iadctl serve`: Debian's chromium driven by npm playwright-core (both
+# installed by the script); its screenshot stays in the build; web-figure writes the README's
+test-web: build
+	@scripts/test-web $(BUILD) $(BUILD)/serve.png
+
+web-figure: build
+	@scripts/test-web $(BUILD) docs/figures/serve.png
 
 # the main job: every experiment of the paper on the simulated IAD (out/report.md), and the
 # two figures the README shows

@@ -8,6 +8,7 @@ set(IADCTL_NEEDS_demo experiments io)
 set(IADCTL_NEEDS_check_config io)
 set(IADCTL_NEEDS_replay io)
 set(IADCTL_NEEDS_emulate device io sim)
+set(IADCTL_NEEDS_serve rt sim io web)
 
 # iadctl_command_available(NAME OUT): OUT is TRUE when every part NAME needs is built
 function(iadctl_command_available name out)
@@ -22,7 +23,7 @@ endfunction()
 
 # the libraries of every built part
 set(IAD_BUILT_LIBS iad::core)
-foreach(part ident sim mujoco io experiments rt device)
+foreach(part ident sim mujoco io experiments rt device web)
   if(TARGET iad_${part})
     list(APPEND IAD_BUILT_LIBS iad::${part})
   endif()

@@ -18,3 +18,17 @@ endif()
 if(TARGET iad_device)
   target_compile_definitions(iadctl PRIVATE IAD_HAVE_DEVICE)
 endif()
+# serve's page, embedded: regenerated when a file of web/ changes
+if(IADCTL_SOURCES MATCHES "cmd_serve.cpp")
+  file(GLOB IADCTL_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
+  string(REPLACE ";" "|" iadctl_web_list "${IADCTL_WEB_FILES}")  # one argument
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp
+    COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp
+            -DNAMESPACE=iadctl -DFILES=${iadctl_web_list}
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+    DEPENDS ${IADCTL_WEB_FILES} ${PROJECT_SOURCE_DIR}/cmake/embed_assets.cmake
+    COMMENT "embedding the page of iadctl serve" VERBATIM)
+  target_sources(iadctl PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/embedded_assets.cpp)
+  target_include_directories(iadctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()

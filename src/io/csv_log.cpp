@@ -405,6 +405,16 @@ void LogWriter::flush() noexcept {
   buffer_.clear();
 }
 
+Expected<std::uint64_t> LogWriter::sync() {
+  if (file_ == nullptr) return unexpected(ErrorCode::IoError, "the log is closed");
+  flush();
+  if (std::fflush(file_) != 0) failed_ = true;
+  if (failed_) return unexpected(ErrorCode::IoError, out_.path().string() + ": write error");
+  const long at = std::ftell(file_);
+  if (at < 0) return unexpected(ErrorCode::IoError, out_.path().string() + ": ftell failed");
+  return static_cast<std::uint64_t>(at);
+}
+
 void LogWriter::row(std::span<const double> values) {
   if (file_ == nullptr) return;
   char buf[32];

@@ -5,7 +5,7 @@ if(NOT TARGET iadctl)
 endif()
 include(${PROJECT_SOURCE_DIR}/cmake/iadctl_commands.cmake)
 set(IADCTL_NEEDS_config io)
-set(IADCTL_NEEDS_readme ident sim io experiments rt)  # every command
+set(IADCTL_NEEDS_readme ident sim io experiments rt web)  # every command
 file(GLOB IAD_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_cli_test.cpp)
 set(sources "")
 foreach(file ${IAD_CLI_TESTS})

@@ -79,8 +79,8 @@ std::string join(const std::set<std::string>& s) {
 }
 
 TEST(Readme, TheCommandTableNamesEveryOptionOfEveryCommand) {
-  const std::string commands[] = {"check-config", "demo",      "emulate",  "identify",
-                                  "replay",       "reproduce", "simulate", "run"};
+  const std::string commands[] = {"check-config", "demo",     "emulate", "identify", "replay",
+                                  "reproduce",    "simulate", "run",     "serve"};
   for (const auto& c : commands) {
     const auto help = cli::run(c + " --help");
     ASSERT_EQ(help.exit_code, 0) << c << "\n" << help.output;

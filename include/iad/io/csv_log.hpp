@@ -121,6 +121,11 @@ class LogWriter {
   /// One row; values.size() must equal names().size() (extra values are ignored, missing ones
   /// written as nan).
   void row(std::span<const double> values);
+  /// Writes the rows so far to the file being written (write_path()) and returns its size:
+  /// whole rows only, readable by another thread or process while the log goes on.
+  Expected<std::uint64_t> sync();
+  /// Where the rows go until close() puts the file in place.
+  const std::filesystem::path& write_path() const noexcept { return out_.write_path(); }
   /// Flushes, closes and puts the file in place; reports a write error (the target is then
   /// left as it was).
   Expected<void> close();

@@ -1,0 +1,934 @@
+/// iadctl serve [--config F] [--device sim|mujoco] [--port 8080] [--bind 127.0.0.1]
+///              [--out LOG.csv] [--seconds S]
+/// The controller and the simulated device in the real-time loop (the loop of `run`), a page
+/// (embedded) that shows them live, and a WebSocket at /ws through which the page's mouse is the
+/// operator's hand (docs/serve.md). Threads:
+/// - the loop: reads the hand force from a seqlock and applies its decay, takes settings, faults
+///   and resets from a lock-free ring (at most one per period), never waits for the web side;
+/// - the writer (the loop's telemetry consumer): the log, and the newest state every 20 ms;
+/// - the broadcaster: the state to every client at 50 Hz; frees what the loop has retired;
+/// - civetweb's: the page, the messages, control ownership, the size and rate limits.
+/// SIGINT or SIGTERM stops the device first, then the loop, as `run` does. Exit codes: 0, 1 a
+/// latched fault at the end or a loop that missed most of its periods, 2 bad usage or input.
+#include <time.h>
+
+#include <unistd.h>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "command.hpp"
+#include "device_choice.hpp"
+#include "embedded_assets.hpp"
+#include "iad/core/enum_names.hpp"
+#include "iad/core/safety_monitor.hpp"
+#include "iad/io/config.hpp"
+#include "iad/io/csv_log.hpp"
+#include "iad/io/files.hpp"
+#include "iad/io/json.hpp"
+#include "iad/io/log_format.hpp"
+#include "iad/rt/rt_loop.hpp"
+#include "iad/sim/faults.hpp"
+#include "iad/sim/operators.hpp"
+#include "iad/sim/simulated_device.hpp"
+#include "iad/web/message.hpp"
+#include "iad/web/server.hpp"
+
+namespace {
+
+using iad::Vec;
+using iad::web::ClientId;
+
+std::atomic<bool> g_signalled{false};
+extern "C" void on_serve_signal(int) {
+  g_signalled.store(true, std::memory_order_relaxed);
+}
+
+double monotonic_now() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// the hand force: held for kHold after the last message, then decaying with kTau
+constexpr double kHold = 0.1;         // [s]: two messages at 20 Hz
+constexpr double kTau = 0.2;          // [s] (issue 15)
+constexpr double kControlIdle = 2.0;  // [s] without a message: control is free
+constexpr double kRateMax = 200.0;    // messages per second and client (a bucket of as many)
+constexpr int kLiveFaultsMax = 8;
+
+/// The newest hand force and the monotonic time it came: one writer (the web side, under its
+/// mutex), one reader (the loop), lock-free (a sequence lock of relaxed atomics).
+class HandForce {
+ public:
+  void write(const Vec<4>& f, double stamp) noexcept {
+    const auto s = seq_.load(std::memory_order_relaxed);
+    seq_.store(s + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    for (int i = 0; i < 4; ++i)
+      f_[static_cast<std::size_t>(i)].store(f[i], std::memory_order_relaxed);
+    stamp_.store(stamp, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    seq_.store(s + 2, std::memory_order_release);
+  }
+  /// The force applied at `now`: held, then decaying; zero when no consistent read came.
+  Vec<4> at(double now) const noexcept {
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const auto s0 = seq_.load(std::memory_order_acquire);
+      if (s0 & 1u) continue;
+      Vec<4> f;
+      for (int i = 0; i < 4; ++i)
+        f[i] = f_[static_cast<std::size_t>(i)].load(std::memory_order_relaxed);
+      const double stamp = stamp_.load(std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (seq_.load(std::memory_order_relaxed) != s0) continue;
+      const double age = now - stamp;
+      return age <= kHold ? f : Vec<4>(f * std::exp(-(age - kHold) / kTau));
+    }
+    return Vec<4>::Zero();
+  }
+
+ private:
+  std::atomic<std::uint32_t> seq_{0};
+  std::array<std::atomic<double>, 4> f_{};
+  std::atomic<double> stamp_{-1e9};
+};
+
+/// What the web side asks of the loop (one per period at most).
+struct LoopCommand {
+  enum class Kind : std::uint8_t { Payload, Tune, Fault, ResetFaults } kind{Kind::Payload};
+  double payload{0.0};
+  iad::Controller<4>* tuned{nullptr};       // owned by the web side; comes back retired
+  iad::sim::FaultInjector* fault{nullptr};  // likewise
+};
+/// What the loop hands back to be destroyed off the loop.
+struct Retired {
+  iad::Controller<4>* tuned{nullptr};
+  iad::sim::FaultInjector* fault{nullptr};
+};
+using CommandRing = iad::rt::SpscRing<LoopCommand, 64>;
+using RetireRing = iad::rt::SpscRing<Retired, 256>;
+
+/// The result of the last reset, for the state message.
+enum class ResetResult : int { None, Granted, Refused };
+
+/// The simulated device as the loop sees it in `serve`: the web side's commands applied between
+/// periods, the live faults on the frames and commands, the hand force into the plant (advance),
+/// and a signal's stop (the enabling input released, then the loop ended at rest).
+class LiveDevice final : public iad::Device<4> {
+ public:
+  LiveDevice(iad::sim::SimulatedDevice& sim, iad::Controller<4>& ctl, iad::rt::RtLoop<4>& loop,
+             CommandRing& commands, RetireRing& retired, const HandForce& hand, double payload)
+      : sim_(sim),
+        ctl_(ctl),
+        loop_(loop),
+        commands_(commands),
+        retired_(retired),
+        hand_(hand),
+        payload_(payload),
+        standstill_(ctl.params().safety.standstill_velocity) {}
+
+  iad::SensorFrame<4> read() noexcept override {
+    take_command();
+    const double t = sim_.time();
+    released_ = false;
+    for (auto& f : faults_) {
+      if (f.injector == nullptr) continue;
+      f.injector->begin_period(t - f.t0);
+      if (const auto p = f.injector->payload_change(payload_)) {
+        payload_ = *p;
+        sim_.set_payload(payload_);
+      }
+      released_ = released_ || f.injector->released();
+    }
+    iad::SensorFrame<4> frame = sim_.read();
+    for (auto& f : faults_) {
+      if (f.injector != nullptr) f.injector->apply_to_frame(frame);
+    }
+    for (auto& f : faults_) {
+      if (f.injector != nullptr) f.injector->delivered(frame);
+    }
+    if (reset_tries_ > 0) {
+      if (ctl_.reset_faults()) {
+        reset_result_.store(static_cast<int>(ResetResult::Granted), std::memory_order_relaxed);
+        reset_tries_ = 0;
+      } else if (--reset_tries_ == 0) {
+        reset_result_.store(static_cast<int>(ResetResult::Refused), std::memory_order_relaxed);
+      }
+    }
+    retire_finished(t);
+    if (g_signalled.load(std::memory_order_relaxed)) {
+      frame.enabling = false;
+      stopping_ += sim_.period();
+    }
+    position_ = frame.position;
+    return frame;
+  }
+
+  void write(const iad::CommandFrame<4>& command) noexcept override {
+    iad::CommandFrame<4> c = command;
+    for (auto& f : faults_) {
+      if (f.injector != nullptr) f.injector->apply_to_command(c);
+    }
+    sim_.write(c);
+    if (stopping_ <= 0.0) return;
+    bool at_rest = !c.safety.ramping.any() && c.safety.stopped();
+    for (int i = 0; i < 4; ++i)
+      at_rest = at_rest && std::fabs(c.velocity_measured[i]) <= standstill_[i];
+    rest_ = at_rest ? rest_ + sim_.period() : 0.0;
+    if (rest_ >= 0.1 || stopping_ >= 5.0) loop_.request_stop();
+  }
+
+  double period() const noexcept override { return sim_.period(); }
+
+  /// The plant moves on by one period under the hand's force (the loop's advance hook).
+  void advance() noexcept {
+    hand_now_ = released_ ? Vec<4>::Zero() : hand_.at(monotonic_now());
+    sim_.advance(hand_now_);
+  }
+
+  // read by the writer thread (relaxed: a display value)
+  double payload() const noexcept { return payload_display_.load(std::memory_order_relaxed); }
+  ResetResult reset_result() const noexcept {
+    return static_cast<ResetResult>(reset_result_.load(std::memory_order_relaxed));
+  }
+  bool signalled() const noexcept { return stopping_ > 0.0; }
+  const Vec<4>& hand_now() const noexcept { return hand_now_; }  // loop thread's
+
+ private:
+  struct LiveFault {
+    iad::sim::FaultInjector* injector{nullptr};
+    double t0{0.0};  // the device's time when it came [s]
+  };
+
+  void take_command() noexcept {
+    // a tune or fault is taken only when its retirement has room: nothing is ever leaked
+    if (retired_.size() + 2 * kLiveFaultsMax + 2 >= RetireRing::kCapacity) return;
+    LoopCommand c;
+    if (!commands_.try_pop(c)) return;
+    switch (c.kind) {
+      case LoopCommand::Kind::Payload:
+        payload_ = c.payload;
+        sim_.set_payload(payload_);
+        break;
+      case LoopCommand::Kind::Tune:
+        ctl_.adopt_tuning(*c.tuned, position_);
+        retired_.try_push(Retired{c.tuned, nullptr});
+        break;
+      case LoopCommand::Kind::Fault:
+        for (auto& f : faults_) {
+          if (f.injector == nullptr) {
+            f = {c.fault, sim_.time()};
+            c.fault = nullptr;
+            break;
+          }
+        }
+        if (c.fault != nullptr) retired_.try_push(Retired{nullptr, c.fault});  // no slot
+        break;
+      case LoopCommand::Kind::ResetFaults:
+        for (auto& f : faults_) {
+          if (f.injector != nullptr) retired_.try_push(Retired{nullptr, f.injector});
+          f = {};
+        }
+        reset_result_.store(static_cast<int>(ResetResult::None), std::memory_order_relaxed);
+        reset_tries_ = 100;  // 0.2 s for the causes to clear once the faults end
+        break;
+    }
+    payload_display_.store(payload_, std::memory_order_relaxed);
+  }
+
+  void retire_finished(double t) noexcept {
+    const double T = sim_.period();
+    for (auto& f : faults_) {
+      if (f.injector == nullptr) continue;
+      const iad::sim::FaultEvent& e = f.injector->events()[0];
+      const double local = t - f.t0;
+      const bool step =
+          e.kind == iad::sim::FaultKind::PayloadAdd || e.kind == iad::sim::FaultKind::PayloadDrop;
+      const bool over =
+          step ? local >= e.start : e.duration >= 0.0 && local > e.start + e.duration + T;
+      if (over) {
+        retired_.try_push(Retired{nullptr, f.injector});
+        f = {};
+      }
+    }
+    payload_display_.store(payload_, std::memory_order_relaxed);
+  }
+
+  iad::sim::SimulatedDevice& sim_;
+  iad::Controller<4>& ctl_;
+  iad::rt::RtLoop<4>& loop_;
+  CommandRing& commands_;
+  RetireRing& retired_;
+  const HandForce& hand_;
+  double payload_;
+  std::atomic<double> payload_display_{0.0};
+  std::atomic<int> reset_result_{0};
+  Vec<4> standstill_;
+  std::array<LiveFault, kLiveFaultsMax> faults_{};
+  Vec<4> position_{Vec<4>::Zero()};
+  Vec<4> hand_now_{Vec<4>::Zero()};
+  bool released_{false};
+  int reset_tries_{0};
+  double stopping_{0.0};
+  double rest_{0.0};
+};
+
+/// The settings the page may change, as the web side knows them (the loop adopts them in
+/// order).
+struct Settings {
+  iad::ControllerParams<4> params;
+  double payload{0.0};
+};
+
+struct ClientState {
+  double last_message{0.0};  // monotonic [s]
+  double bucket{kRateMax};   // messages left in the rate bucket
+  double bucket_time{0.0};
+  std::uint64_t ignored{0};
+};
+
+std::string quote(std::string_view s) {
+  return iad::io::json_quote(s);
+}
+std::string numbers(const Vec<4>& v) {
+  return iad::web::json_array(v.data(), 4);
+}
+std::string numbers(const std::array<double, 4>& v) {
+  return iad::web::json_array(v.data(), 4);
+}
+
+std::string settings_json(const Settings& s) {
+  const auto& p = s.params;
+  return "{\"controller\":" + quote(iad::to_string(p.type)) +
+         ",\"payload\":" + iad::io::json_number(s.payload) +
+         ",\"admittance_mass\":" + numbers(p.admittance.mass) +
+         ",\"admittance_damping\":" + numbers(p.admittance.damping) +
+         ",\"virtual_limits\":" + (p.virtual_limits.enabled ? "true" : "false") + "}";
+}
+
+std::string faults_json(std::uint32_t bits) {
+  std::string s = "[";
+  bool first = true;
+  for (int i = 0; i < iad::kFaultCount; ++i) {
+    if (((bits >> i) & 1u) == 0) continue;
+    if (!first) s += ',';
+    s += quote(iad::to_string(static_cast<iad::Fault>(i)));
+    first = false;
+  }
+  return s + "]";
+}
+
+// the serve's live ranges of the admittance: x, y, z in kg and N·s/m, theta a tenth of them
+constexpr std::array<std::array<double, 2>, 4> kMassRange{
+    {{5, 200}, {5, 200}, {5, 200}, {0.5, 20}}};
+constexpr std::array<std::array<double, 2>, 4> kDampingRange{
+    {{0, 300}, {0, 300}, {0, 300}, {0, 30}}};
+
+std::string ranges_json(const std::array<std::array<double, 2>, 4>& r) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < 4; ++i) {
+    s += (i ? ",[" : "[") + iad::io::json_number(r[i][0]) + "," + iad::io::json_number(r[i][1]) +
+         "]";
+  }
+  return s + "]";
+}
+
+/// The web side: clients, control, the limits, the messages into commands for the loop.
+class Hub {
+ public:
+  Hub(Settings settings, CommandRing& commands, HandForce& hand, bool read_only, double period)
+      : settings_(std::move(settings)),
+        commands_(commands),
+        hand_(hand),
+        read_only_(read_only),
+        period_(period) {}
+
+  void set_server(iad::web::WebServer* server) { server_ = server; }
+
+  void open(ClientId id, const std::string& hello) {
+    {
+      std::lock_guard lock(mutex_);
+      ClientState c;
+      c.last_message = c.bucket_time = monotonic_now();
+      clients_[id] = c;
+    }
+    server_->send(id, hello);
+  }
+
+  void close(ClientId id) {
+    std::lock_guard lock(mutex_);
+    clients_.erase(id);
+    if (owner_ == id) owner_ = 0;  // the hand force decays by itself: hands-off
+  }
+
+  void message(ClientId id, std::string_view text, bool binary) {
+    std::string reply;
+    {
+      std::lock_guard lock(mutex_);
+      const auto it = clients_.find(id);
+      if (it == clients_.end()) return;
+      ClientState& c = it->second;
+      const double now = monotonic_now();
+      c.bucket = std::min(kRateMax, c.bucket + (now - c.bucket_time) * kRateMax);
+      c.bucket_time = now;
+      if (c.bucket < 1.0) {
+        ++c.ignored;  // over the rate: not even read
+        ++ignored_total_;
+        return;
+      }
+      c.bucket -= 1.0;
+      if (binary) return ignore(c);
+      auto m = iad::web::parse_client_message(text);
+      if (!m) {
+        ignore(c);
+        return;
+      }
+      if (read_only_) return ignore(c);
+      // control: the owner's messages count; a client takes control while nobody has it
+      release_idle(now);
+      if (owner_ == 0) owner_ = id;
+      if (owner_ != id) return ignore(c);
+      c.last_message = now;
+      owner_last_ = now;
+      reply = std::visit([&](auto& msg) { return handle(msg, now); }, *m);
+    }
+    if (!reply.empty()) server_->send(id, reply);
+  }
+
+  /// "you", "other" or "free" for the client; its ignored count.
+  std::pair<const char*, std::uint64_t> view(ClientId id) {
+    std::lock_guard lock(mutex_);
+    release_idle(monotonic_now());
+    const auto it = clients_.find(id);
+    const std::uint64_t ignored = it == clients_.end() ? 0 : it->second.ignored;
+    return {owner_ == 0 ? "free" : owner_ == id ? "you" : "other", ignored};
+  }
+
+  std::string settings_json() {
+    std::lock_guard lock(mutex_);
+    return ::settings_json(settings_);
+  }
+  std::uint64_t ignored_total() {
+    std::lock_guard lock(mutex_);
+    return ignored_total_;
+  }
+  /// A fault injector the loop gave back.
+  void fault_retired() {
+    std::lock_guard lock(mutex_);
+    if (live_faults_ > 0) --live_faults_;
+  }
+
+ private:
+  void ignore(ClientState& c) {
+    ++c.ignored;
+    ++ignored_total_;
+  }
+  void release_idle(double now) {
+    if (owner_ != 0 && now - owner_last_ > kControlIdle) owner_ = 0;
+  }
+  static std::string reply(const char* kind, bool ok, const std::string& message) {
+    return std::string("{\"type\":\"reply\",\"for\":\"") + kind +
+           "\",\"ok\":" + (ok ? "true" : "false") + ",\"message\":" + quote(message) + "}";
+  }
+  bool push(const LoopCommand& c) { return commands_.try_push(c); }
+
+  std::string handle(const iad::web::ForceMessage& m, double now) {
+    Vec<4> f;
+    for (int i = 0; i < 4; ++i)
+      f[i] = m.value[static_cast<std::size_t>(i)];
+    hand_.write(f, now);
+    return {};
+  }
+
+  std::string handle(const iad::web::ResetMessage&, double) {
+    LoopCommand c;
+    c.kind = LoopCommand::Kind::ResetFaults;
+    if (!push(c)) return reply("reset_faults", false, "busy: try again");
+    live_faults_ = 0;  // the loop ends them all (and gives them back)
+    return reply("reset_faults", true, "the injected faults end; the reset is tried for 0.2 s");
+  }
+
+  std::string handle(const iad::web::FaultMessage& m, double) {
+    auto e = iad::sim::parse_fault(m.spec);
+    if (!e) return reply("fault", false, e.error().message);
+    if (e->kind == iad::sim::FaultKind::Overrun) {
+      return reply("fault", false,
+                   "overrun: serve's loop runs in real time; it does not skip periods on request");
+    }
+    if (live_faults_ >= kLiveFaultsMax) {
+      return reply(
+          "fault", false,
+          std::to_string(kLiveFaultsMax) + " faults act already: wait for one to end, or reset");
+    }
+    auto inj = iad::sim::FaultInjector::create(std::span(&*e, 1), period_);
+    if (!inj) return reply("fault", false, inj.error().message);
+    auto owned = std::make_unique<iad::sim::FaultInjector>(std::move(*inj));
+    LoopCommand c;
+    c.kind = LoopCommand::Kind::Fault;
+    c.fault = owned.get();
+    if (!push(c)) return reply("fault", false, "busy: try again");
+    owned.release();  // the loop's now; it comes back retired
+    ++live_faults_;
+    return reply("fault", true, m.spec);
+  }
+
+  std::string handle(const iad::web::SetMessage& m, double) {
+    Settings next = settings_;
+    const auto four = [&](const std::array<std::array<double, 2>, 4>& range,
+                          Vec<4>& out) -> std::string {
+      const auto* xs = std::get_if<std::vector<double>>(&m.value);
+      if (xs == nullptr || xs->size() != 4) return m.key + ": four numbers (x, y, z, theta)";
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double v = (*xs)[i];
+        if (!(v >= range[i][0] && v <= range[i][1])) {
+          return m.key + "[" + std::to_string(i) + "]: " + iad::io::json_number(v) +
+                 " is outside [" + iad::io::json_number(range[i][0]) + ", " +
+                 iad::io::json_number(range[i][1]) + "]";
+        }
+        out[static_cast<int>(i)] = v;
+      }
+      return {};
+    };
+    std::string error;
+    bool tune = true;
+    if (m.key == "controller") {
+      const auto* name = std::get_if<std::string>(&m.value);
+      const auto type = name ? iad::from_string<iad::ControllerType>(*name) : std::nullopt;
+      if (!type) {
+        error = "controller: one of " + iad::enum_choices<iad::ControllerType>();
+      } else {
+        next.params.type = *type;
+      }
+    } else if (m.key == "admittance_mass") {
+      error = four(kMassRange, next.params.admittance.mass);
+    } else if (m.key == "admittance_damping") {
+      error = four(kDampingRange, next.params.admittance.damping);
+    } else if (m.key == "virtual_limits") {
+      const auto* on = std::get_if<bool>(&m.value);
+      if (on == nullptr) {
+        error = "virtual_limits: true or false";
+      } else {
+        next.params.virtual_limits.enabled = *on;
+      }
+    } else if (m.key == "payload") {
+      tune = false;
+      const auto* kg = std::get_if<double>(&m.value);
+      if (kg == nullptr || !(*kg >= 0.0 && *kg <= iad::sim::PlantParams::kPayloadMax)) {
+        error = "payload: a number of kg in [0, " +
+                iad::io::json_number(iad::sim::PlantParams::kPayloadMax) + "]";
+      } else {
+        next.payload = *kg;
+      }
+    } else {
+      error = "'" + m.key +
+              "' is no live setting (controller, payload, admittance_mass, admittance_damping, "
+              "virtual_limits)";
+    }
+    if (!error.empty()) return reply("set", false, error);
+    LoopCommand c;
+    std::unique_ptr<iad::Controller<4>> owned;
+    if (tune) {
+      auto tuned = iad::Controller<4>::create(next.params);
+      if (!tuned) return reply("set", false, tuned.error().message);
+      owned = std::make_unique<iad::Controller<4>>(std::move(*tuned));
+      c.kind = LoopCommand::Kind::Tune;
+      c.tuned = owned.get();
+    } else {
+      c.kind = LoopCommand::Kind::Payload;
+      c.payload = next.payload;
+    }
+    if (!push(c)) return reply("set", false, "busy: try again");
+    owned.release();  // the loop's now; it comes back retired
+    settings_ = std::move(next);
+    return reply("set", true, m.key);
+  }
+
+  std::mutex mutex_;
+  Settings settings_;
+  CommandRing& commands_;
+  HandForce& hand_;
+  bool read_only_;
+  double period_;
+  iad::web::WebServer* server_{nullptr};
+  std::map<ClientId, ClientState> clients_;
+  ClientId owner_{0};
+  double owner_last_{0.0};
+  int live_faults_{0};
+  std::uint64_t ignored_total_{0};
+};
+
+struct Options {
+  std::string config{"configs/iad4.yaml"};
+  std::string device{"sim"};
+  int port{8080};
+  std::string bind{"127.0.0.1"};
+  std::string out;
+  double seconds{0.0};
+  std::uint64_t seed{1};
+  bool realtime{true};
+};
+
+std::string content_type(std::string_view name) {
+  if (name.ends_with(".html")) return "text/html; charset=utf-8";
+  if (name.ends_with(".js")) return "text/javascript; charset=utf-8";
+  if (name.ends_with(".css")) return "text/css; charset=utf-8";
+  if (name.ends_with(".png")) return "image/png";
+  return "application/octet-stream";
+}
+
+int serve(const Options& o) {
+  iad::sim::EngineFactory engine;
+  if (o.device == "hw") {
+    std::fprintf(stderr,
+                 "iadctl serve: --device hw is not served yet: use sim or mujoco (issue 15's "
+                 "read-only view of a real device is to come)\n");
+    return iadctl::kExitBadInput;
+  }
+  if (!iadctl::device_engine("serve", o.device, engine)) return iadctl::kExitBadInput;
+  if (o.port < 0 || o.port > 65535) {
+    std::fprintf(stderr, "iadctl serve: --port %d: a port is 0 (any free one) to 65535\n", o.port);
+    return iadctl::kExitBadInput;
+  }
+  if (o.seconds != 0.0 &&
+      !iadctl::flag_in_range("serve", "--seconds", o.seconds, 0.0, 1e7, "s", false)) {
+    return iadctl::kExitBadInput;
+  }
+  const std::filesystem::path out = o.out.empty()
+                                        ? std::filesystem::temp_directory_path() /
+                                              ("iadctl-serve-" + std::to_string(getpid()) + ".csv")
+                                        : std::filesystem::path(o.out);
+  const std::vector<std::filesystem::path> inputs{o.config};
+  if (auto c = iad::io::check_output(out, inputs); !c) {
+    std::fprintf(stderr, "iadctl serve: --out %s\n", c.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  const bool beside = iad::io::writes_beside(out);
+  if (beside) {
+    if (auto c = iad::io::check_beside(out, inputs); !c) {
+      std::fprintf(stderr, "iadctl serve: %s\n", c.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
+  const auto config = iad::io::load_config(o.config);
+  if (!config) {
+    std::fprintf(stderr, "%s\n", config.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  if (!config->simulation) {
+    std::fprintf(stderr, "iadctl serve: %s has no 'simulation' section\n", o.config.c_str());
+    return iadctl::kExitBadInput;
+  }
+  auto controller = iad::Controller<4>::create(config->controller);
+  iad::rt::LoopOptions lo;
+  lo.duration = o.seconds > 0.0 ? o.seconds : 1e8;
+  lo.realtime = o.realtime;  // a browser shares the machine: asked by default
+  auto loop = iad::rt::RtLoop<4>::create(lo);
+  auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed, engine);
+  for (const iad::Error* e : {controller ? nullptr : &controller.error(),
+                              loop ? nullptr : &loop.error(), device ? nullptr : &device.error()}) {
+    if (e != nullptr) {
+      std::fprintf(stderr, "iadctl serve: %s\n", e->message.c_str());
+      return iadctl::kExitBadInput;
+    }
+  }
+  iad::sim::SimulatedDevice& sim = *device;
+  iad::Controller<4>& ctl = *controller;
+  const double period = config->controller.period;
+
+  // the log, written by the writer thread; the page downloads the rows so far
+  iad::io::LogMeta meta;
+  meta.command = "serve";
+  meta.config_yaml = iad::io::to_yaml(*config);
+  meta.config = beside ? iad::io::config_beside(out) : std::filesystem::path();
+  meta.period = period;
+  meta.columns = iad::log_schema::log_columns(
+      {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
+  meta.extra = {{"device", quote(o.device)}, {"seed", std::to_string(o.seed)}};
+  auto writer = iad::io::LogWriter::open(out, meta.columns);
+  if (!writer) {
+    std::fprintf(stderr, "iadctl serve: %s\n", writer.error().message.c_str());
+    return iadctl::kExitBadInput;
+  }
+  std::mutex log_mutex;  // the download's view: the file being written and its whole rows
+  std::uint64_t log_bytes = 0;
+  const std::filesystem::path log_staging = writer->write_path();
+
+  CommandRing commands;
+  RetireRing retired;
+  HandForce hand;
+  Settings settings{config->controller, config->simulation->device.plant.payload};
+  Hub hub(settings, commands, hand, false, period);
+  LiveDevice live(sim, ctl, *loop, commands, retired, hand, settings.payload);
+
+  // the hello: what the page needs to draw and to offer
+  const auto& vl = config->controller.virtual_limits;
+  const auto& in = config->controller.input;
+  std::string kinds = "[";
+  for (const auto& k : iad::sim::list_fault_kinds()) {
+    if (k.kind == iad::sim::FaultKind::Overrun) continue;
+    kinds += (kinds.size() > 1 ? "," : "") + quote(k.name);
+  }
+  kinds += "]";
+  std::string maze = "[";
+  for (const auto& p : iad::sim::maze_centreline()) {
+    maze += (maze.size() > 1 ? ",[" : "[") + iad::io::json_number(p.x()) + "," +
+            iad::io::json_number(p.y()) + "]";
+  }
+  maze += "]";
+  std::string controllers = "[";
+  for (const auto& n : iad::enum_names(iad::ControllerType{}))
+    controllers += (controllers.size() > 1 ? "," : "") + quote(n.name);
+  controllers += "]";
+  const auto& sp = config->controller.safety;
+  const std::string hello =
+      "{\"type\":\"hello\",\"version\":1,\"period\":" + iad::io::json_number(period) +
+      ",\"device\":" + quote(o.device) + ",\"read_only\":false" +
+      ",\"axes\":[\"x\",\"y\",\"z\",\"theta\"]" + ",\"bounds\":{\"lower\":" + numbers(vl.lower) +
+      ",\"upper\":" + numbers(vl.upper) + "},\"travel\":{\"lower\":" + numbers(in.position_min) +
+      ",\"upper\":" + numbers(in.position_max) +
+      "},\"velocity_max\":" + numbers(config->controller.saturation.limit) +
+      ",\"bound_tolerance\":" + numbers(sp.bound_tolerance) + ",\"controllers\":" + controllers +
+      ",\"ranges\":{\"payload\":[0," + iad::io::json_number(iad::sim::PlantParams::kPayloadMax) +
+      "],\"admittance_mass\":" + ranges_json(kMassRange) +
+      ",\"admittance_damping\":" + ranges_json(kDampingRange) +
+      "},\"settings\":" + settings_json(settings) + ",\"fault_kinds\":" + kinds +
+      ",\"maze\":" + maze + ",\"circle_radius\":" +
+      iad::io::json_number(config->simulation->operators.human.circle_radius) +
+      ",\"log\":\"/log.csv\"}";
+
+  // the page's assets, and the log as a download
+  std::vector<iad::web::Asset> assets;
+  for (std::size_t i = 0; i < iadctl::kAssetCount; ++i) {
+    const auto& a = iadctl::kAssets[i];
+    const std::string path = a.name == "index.html" ? "/" : "/" + std::string(a.name);
+    assets.push_back({path, content_type(a.name), a.body});
+    if (a.name == "index.html") assets.push_back({"/index.html", content_type(a.name), a.body});
+  }
+  iad::web::ServerHandlers handlers;
+  handlers.open = [&](ClientId id) { hub.open(id, hello); };
+  handlers.close = [&](ClientId id) { hub.close(id); };
+  handlers.message = [&](ClientId id, std::string_view text, bool binary) {
+    hub.message(id, text, binary);
+  };
+  handlers.download = [&](std::string_view path) -> std::optional<iad::web::Download> {
+    if (path != "/log.csv") return std::nullopt;
+    std::uint64_t bytes = 0;
+    {
+      std::lock_guard lock(log_mutex);
+      bytes = log_bytes;
+    }
+    std::ifstream f(log_staging, std::ios::binary);
+    iad::web::Download d;
+    d.body.resize(bytes);
+    f.read(d.body.data(), static_cast<std::streamsize>(bytes));
+    d.body.resize(static_cast<std::size_t>(f.gcount()));
+    d.content_type = "text/csv";
+    d.filename = "iadctl-serve.csv";
+    return d;
+  };
+  iad::web::ServerOptions so;
+  so.bind = o.bind;
+  so.port = o.port;
+  auto server = iad::web::WebServer::start(so, std::move(assets), std::move(handlers));
+  if (!server) {
+    std::fprintf(stderr, "iadctl serve: %s\n", server.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  hub.set_server(server->get());
+
+  // the writer thread: the log's rows, and the newest state every 20 ms
+  std::mutex state_mutex;
+  std::string state_json;  // without its closing brace: each client's part goes after it
+  std::uint64_t state_seq = 0;
+  std::condition_variable state_ready;
+  std::uint64_t overruns = 0;
+  std::int64_t last_period = -1, periods = 0;
+  std::vector<double> row(meta.columns.size());
+  double last_sync = 0.0;
+  iad::io::LogWriter& log = *writer;
+  iad::rt::LoopHooks<4> hooks;
+  hooks.advance = [&live] { live.advance(); };
+  hooks.on_overrun = [&ctl](int missed) { ctl.notify_overrun(missed); };
+  hooks.consumer = [&](const iad::rt::TelemetryRecord<4>& r) {
+    std::size_t j = 0;
+    row[j++] = r.time;
+    for (std::size_t i = 0; i < 4; ++i) {
+      row[j++] = r.force[i];
+      row[j++] = r.position[i];
+      row[j++] = r.velocity_measured[i];
+      row[j++] = r.velocity_desired[i];
+      row[j++] = r.acceleration_desired[i];
+      row[j++] = r.position_reference[i];
+      row[j++] = r.current[i];
+      row[j++] = (r.brake >> i) & 1u;
+      row[j++] = static_cast<double>(r.stop[i]);
+    }
+    row[j++] = static_cast<double>(static_cast<int>(r.status));
+    row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
+    row[j++] = r.faults_active;
+    row[j] = r.faults_latched;
+    log.row(row);
+    if (last_period >= 0 && r.period > last_period + 1) ++overruns;
+    last_period = r.period;
+    ++periods;
+    const double now = monotonic_now();
+    if (now - last_sync >= 0.25) {
+      last_sync = now;
+      if (auto b = log.sync()) {
+        std::lock_guard lock(log_mutex);
+        log_bytes = *b;
+      }
+    }
+    if (r.period % 10 != 0) return;  // 20 ms
+    const Vec<4> h = hand.at(now);
+    const ResetResult rr = live.reset_result();
+    std::string s =
+        "{\"type\":\"state\",\"t\":" + iad::io::json_number(r.time) +
+        ",\"position\":" + numbers(r.position) + ",\"velocity\":" + numbers(r.velocity_measured) +
+        ",\"velocity_desired\":" + numbers(r.velocity_desired) + ",\"force\":" + numbers(r.force) +
+        ",\"command\":" + numbers(r.current) + ",\"hand\":" + numbers(h) +
+        ",\"safety_mode\":" + quote(iad::to_string(r.safety_mode)) +
+        ",\"faults\":" + faults_json(r.faults_latched) +
+        ",\"faults_active\":" + faults_json(r.faults_active) +
+        ",\"payload\":" + iad::io::json_number(live.payload()) + ",\"last_reset\":" +
+        quote(rr == ResetResult::Granted   ? "granted"
+              : rr == ResetResult::Refused ? "refused"
+                                           : "none") +
+        ",\"settings\":" + hub.settings_json() +
+        ",\"stats\":{\"periods\":" + std::to_string(periods) +
+        ",\"overruns\":" + std::to_string(overruns);
+    {
+      std::lock_guard lock(state_mutex);
+      state_json = std::move(s);
+      ++state_seq;
+    }
+    state_ready.notify_one();
+  };
+
+  // the broadcaster: each new state (50 Hz) to every client, as soon as the writer made it;
+  // what the loop retired is destroyed here
+  std::atomic<bool> done{false};
+  std::thread broadcaster([&] {
+    std::uint64_t sent_seq = 0;
+    while (!done.load()) {
+      std::string s;
+      {
+        std::unique_lock lock(state_mutex);
+        state_ready.wait_for(lock, std::chrono::milliseconds(100),
+                             [&] { return state_seq != sent_seq || done.load(); });
+        if (state_seq != sent_seq) s = state_json;
+        sent_seq = state_seq;
+      }
+      Retired r;
+      while (retired.try_pop(r)) {
+        delete r.tuned;
+        if (r.fault != nullptr) {
+          delete r.fault;
+          hub.fault_retired();
+        }
+      }
+      if (s.empty()) continue;
+      for (ClientId id : (*server)->clients()) {
+        const auto [control, ignored] = hub.view(id);
+        (*server)->send(id, s + ",\"ignored\":" + std::to_string(ignored) + "},\"control\":\"" +
+                                control + "\"}");
+      }
+    }
+  });
+
+  std::printf("serving http://%s:%d/\nlog: %s\n", o.bind.c_str(), (*server)->port(), out.c_str());
+  std::fflush(stdout);
+  struct sigaction sa {
+  }, old_int{}, old_term{};
+  sa.sa_handler = on_serve_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+  const auto report = loop->run(ctl, live, hooks);
+  {
+    std::lock_guard lock(state_mutex);
+    done.store(true);
+  }
+  state_ready.notify_one();
+  broadcaster.join();
+  server->reset();  // no more web threads
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+  // what is left in flight: the web side owns it again
+  LoopCommand c;
+  while (commands.try_pop(c)) {
+    delete c.tuned;
+    delete c.fault;
+  }
+  Retired r;
+  while (retired.try_pop(r)) {
+    delete r.tuned;
+    delete r.fault;
+  }
+  if (!report) {
+    std::fprintf(stderr, "iadctl serve: %s\n", report.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  const std::uint64_t rows = log.rows();
+  if (auto cl = log.close(); !cl) {
+    std::fprintf(stderr, "iadctl serve: %s\n", cl.error().message.c_str());
+    return iadctl::kExitFailed;
+  }
+  if (beside) {
+    meta.rows = rows;
+    for (const auto& w :
+         {iad::io::write_text(meta.config, meta.config_yaml), iad::io::write_log_meta(out, meta)}) {
+      if (!w) {
+        std::fprintf(stderr, "iadctl serve: %s\n", w.error().message.c_str());
+        return iadctl::kExitFailed;
+      }
+    }
+  }
+  std::fputs(iad::rt::format_report(*report).c_str(), stdout);
+  if (live.signalled()) std::printf("stopped on a signal: the device first, then the loop\n");
+  std::printf("messages ignored: %llu\nsafety: %s%s%s\nlog: %s\n",
+              static_cast<unsigned long long>(hub.ignored_total()),
+              iad::to_string(ctl.safety().mode), ctl.safety().any_latched() ? ", first fault " : "",
+              ctl.safety().any_latched() ? iad::to_string(ctl.safety().first) : "", out.c_str());
+  const bool missed_most = report->periods_missed > report->periods_run;
+  if (ctl.safety().any_latched() || missed_most) {
+    std::fprintf(stderr, "iadctl serve: %s\n",
+                 missed_most ? "the loop missed most of its periods" : "a fault is latched");
+    return iadctl::kExitFailed;
+  }
+  return iadctl::kExitOk;
+}
+
+const iadctl::Register reg{
+    "serve", "a live page of the simulated IAD: the mouse is the operator's hand (docs/serve.md)",
+    [](CLI::App& sub) -> iadctl::Runner {
+      auto o = std::make_shared<Options>();
+      sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
+      sub.add_option("--device", o->device, "the device: sim (the project's plant) or mujoco")
+          ->capture_default_str();
+      sub.add_option("--port", o->port, "the HTTP port (0: any free one, printed)")
+          ->capture_default_str();
+      sub.add_option("--bind", o->bind, "the address to listen on (127.0.0.1: this machine only)")
+          ->capture_default_str();
+      sub.add_option("--out", o->out,
+                     "the log of the run (CSV; default: a file in the temporary folder, printed)");
+      sub.add_option("--seconds", o->seconds, "stop after S seconds (default: on Ctrl-C)");
+      sub.add_option("--seed", o->seed, "seed of the simulated sensors")->capture_default_str();
+      sub.add_flag("!--no-realtime", o->realtime,
+                   "do not ask for SCHED_FIFO and mlockall for the loop (asked by default: a "
+                   "browser on the same machine makes the loop late otherwise)");
+      return [=] { return serve(*o); };
+    }};
+
+}  // namespace

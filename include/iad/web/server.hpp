@@ -1,0 +1,79 @@
+#pragma once
+/// The HTTP and WebSocket server of `iadctl serve`, on civetweb: a fixed set of assets (the
+/// embedded page) and downloads by path, and a WebSocket endpoint whose clients get an id.
+/// No document root: it serves nothing from the file system but what a download handler names.
+/// Every callback runs on one of civetweb's threads (one per open connection); send() may be
+/// called from any thread. Web-side code: never called by the real-time loop.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "iad/core/expected.hpp"
+
+namespace iad::web {
+
+using ClientId = std::uint64_t;
+
+struct Asset {
+  std::string path;          ///< "/", "/app.js", ...
+  std::string content_type;  ///< "text/html; charset=utf-8", ...
+  std::string_view body;     ///< static storage (the embedded bytes)
+};
+
+/// A download: the bytes to send and their name on the user's disk.
+struct Download {
+  std::string body;
+  std::string content_type;
+  std::string filename;
+};
+
+struct ServerHandlers {
+  /// A WebSocket client connected (after the handshake).
+  std::function<void(ClientId)> open;
+  /// A text frame; binary and other frames come with binary = true (text is then empty).
+  std::function<void(ClientId, std::string_view text, bool binary)> message;
+  /// The client is gone; no send() to it succeeds afterwards.
+  std::function<void(ClientId)> close;
+  /// GET of a path that is no asset: a download, or nullopt (404).
+  std::function<std::optional<Download>(std::string_view path)> download;
+};
+
+struct ServerOptions {
+  std::string bind{"127.0.0.1"};
+  int port{8080};   ///< 0: a free port (see WebServer::port())
+  int threads{64};  ///< civetweb's workers: each open WebSocket holds one
+  std::string ws_path{"/ws"};
+};
+
+class WebServer {
+ public:
+  /// Listens and serves until destroyed. Fails when the address cannot be bound.
+  static Expected<std::unique_ptr<WebServer>> start(const ServerOptions& options,
+                                                    std::vector<Asset> assets,
+                                                    ServerHandlers handlers);
+  ~WebServer();
+  WebServer(const WebServer&) = delete;
+  WebServer& operator=(const WebServer&) = delete;
+
+  /// The port it listens on.
+  int port() const noexcept { return port_; }
+  /// A text frame to one client; false when it is gone or the write failed. Writes to one
+  /// client are serialised; a slow client delays only the thread sending to it.
+  bool send(ClientId id, std::string_view text);
+  /// The clients open now.
+  std::vector<ClientId> clients() const;
+
+  struct Impl;
+
+ private:
+  WebServer() = default;
+  std::unique_ptr<Impl> impl_;
+  int port_{0};
+};
+
+}  // namespace iad::web

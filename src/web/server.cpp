@@ -1,0 +1,188 @@
+#include "iad/web/server.hpp"
+
+#include <civetweb.h>
+
+#include <map>
+#include <mutex>
+
+namespace iad::web {
+
+// one WebSocket client: its connection while open, and the lock of its writes
+struct Client {
+  ClientId id{0};
+  mg_connection* conn{nullptr};
+  std::mutex write;
+  bool open{true};
+};
+
+struct WebServer::Impl {
+  mg_context* ctx{nullptr};
+  std::vector<Asset> assets;
+  ServerHandlers handlers;
+  std::string ws_path;
+  mutable std::mutex clients_mutex;
+  std::map<ClientId, std::shared_ptr<Client>> clients;
+  ClientId next_id{1};
+
+  std::shared_ptr<Client> find(ClientId id) const {
+    std::lock_guard lock(clients_mutex);
+    const auto it = clients.find(id);
+    return it == clients.end() ? nullptr : it->second;
+  }
+};
+
+namespace {
+
+int on_request(mg_connection* conn, void* data) {
+  auto& s = *static_cast<WebServer::Impl*>(data);
+  const mg_request_info* ri = mg_get_request_info(conn);
+  const std::string_view method = ri->request_method != nullptr ? ri->request_method : "";
+  const std::string_view uri = ri->local_uri != nullptr ? ri->local_uri : "";
+  if (uri == s.ws_path) return 0;  // the WebSocket handler's
+  if (method != "GET" && method != "HEAD") {
+    mg_send_http_error(conn, 405, "%s", "only GET and HEAD");
+    return 405;
+  }
+  const bool head = method == "HEAD";
+  for (const auto& a : s.assets) {
+    if (a.path == uri) {
+      mg_send_http_ok(conn, a.content_type.c_str(), static_cast<long long>(a.body.size()));
+      if (!head) mg_write(conn, a.body.data(), a.body.size());
+      return 200;
+    }
+  }
+  if (s.handlers.download) {
+    if (auto d = s.handlers.download(uri)) {
+      mg_printf(conn,
+                "HTTP/1.1 200 OK\r\nContent-Type: %s\r\nContent-Length: %zu\r\n"
+                "Content-Disposition: attachment; filename=\"%s\"\r\nCache-Control: no-store\r\n"
+                "Connection: close\r\n\r\n",
+                d->content_type.c_str(), d->body.size(), d->filename.c_str());
+      if (!head) mg_write(conn, d->body.data(), d->body.size());
+      return 200;
+    }
+  }
+  mg_send_http_error(conn, 404, "%s", "not found");
+  return 404;
+}
+
+int on_ws_connect(const mg_connection*, void*) {
+  return 0;  // accept
+}
+
+void on_ws_ready(mg_connection* conn, void* data) {
+  auto& s = *static_cast<WebServer::Impl*>(data);
+  auto c = std::make_shared<Client>();
+  c->conn = conn;
+  {
+    std::lock_guard lock(s.clients_mutex);
+    c->id = s.next_id++;
+    s.clients.emplace(c->id, c);
+  }
+  mg_set_user_connection_data(conn, reinterpret_cast<void*>(static_cast<std::uintptr_t>(c->id)));
+  if (s.handlers.open) s.handlers.open(c->id);
+}
+
+int on_ws_data(mg_connection* conn, int bits, char* buf, size_t len, void* data) {
+  auto& s = *static_cast<WebServer::Impl*>(data);
+  const auto id =
+      static_cast<ClientId>(reinterpret_cast<std::uintptr_t>(mg_get_user_connection_data(conn)));
+  const int opcode = bits & 0xf;
+  if (opcode == MG_WEBSOCKET_OPCODE_CONNECTION_CLOSE) return 0;
+  if (opcode == MG_WEBSOCKET_OPCODE_PING || opcode == MG_WEBSOCKET_OPCODE_PONG) return 1;
+  if (s.handlers.message) {
+    if (opcode == MG_WEBSOCKET_OPCODE_TEXT && (bits & 0x80) != 0) {
+      s.handlers.message(id, std::string_view(buf, len), false);
+    } else {
+      s.handlers.message(id, {}, true);  // binary, or a fragment
+    }
+  }
+  return 1;
+}
+
+void on_ws_close(const mg_connection* conn, void* data) {
+  auto& s = *static_cast<WebServer::Impl*>(data);
+  const auto id =
+      static_cast<ClientId>(reinterpret_cast<std::uintptr_t>(mg_get_user_connection_data(conn)));
+  std::shared_ptr<Client> c;
+  {
+    std::lock_guard lock(s.clients_mutex);
+    const auto it = s.clients.find(id);
+    if (it == s.clients.end()) return;
+    c = it->second;
+    s.clients.erase(it);
+  }
+  {
+    std::lock_guard lock(c->write);  // a write in progress ends first
+    c->open = false;
+  }
+  if (s.handlers.close) s.handlers.close(id);
+}
+
+int on_log(const mg_connection*, const char*) {
+  return 1;  // civetweb's own log lines stay quiet
+}
+
+}  // namespace
+
+Expected<std::unique_ptr<WebServer>> WebServer::start(const ServerOptions& options,
+                                                      std::vector<Asset> assets,
+                                                      ServerHandlers handlers) {
+  static std::once_flag init;
+  std::call_once(init, [] { mg_init_library(0); });
+  std::unique_ptr<WebServer> w(new WebServer());
+  w->impl_ = std::make_unique<Impl>();
+  Impl& s = *w->impl_;
+  s.assets = std::move(assets);
+  s.handlers = std::move(handlers);
+  s.ws_path = options.ws_path;
+  const std::string listen = options.bind + ":" + std::to_string(options.port);
+  const std::string threads = std::to_string(options.threads);
+  const char* opts[] = {"listening_ports",
+                        listen.c_str(),
+                        "num_threads",
+                        threads.c_str(),
+                        "request_timeout_ms",
+                        "10000",
+                        "enable_directory_listing",
+                        "no",
+                        "tcp_nodelay",
+                        "1",  // small frames go now: no Nagle delay on the telemetry
+                        nullptr};
+  mg_callbacks cb{};
+  cb.log_message = on_log;
+  s.ctx = mg_start(&cb, nullptr, opts);
+  if (s.ctx == nullptr) {
+    return unexpected(ErrorCode::IoError,
+                      "cannot listen on " + listen + " (in use, or not an address of this host)");
+  }
+  mg_set_request_handler(s.ctx, "/", on_request, &s);
+  mg_set_websocket_handler(s.ctx, s.ws_path.c_str(), on_ws_connect, on_ws_ready, on_ws_data,
+                           on_ws_close, &s);
+  mg_server_port ports[4]{};
+  const int n = mg_get_server_ports(s.ctx, 4, ports);
+  w->port_ = n > 0 ? ports[0].port : 0;
+  return w;
+}
+
+WebServer::~WebServer() {
+  if (impl_ && impl_->ctx != nullptr) mg_stop(impl_->ctx);
+}
+
+bool WebServer::send(ClientId id, std::string_view text) {
+  const auto c = impl_->find(id);
+  if (!c) return false;
+  std::lock_guard lock(c->write);
+  if (!c->open) return false;
+  return mg_websocket_write(c->conn, MG_WEBSOCKET_OPCODE_TEXT, text.data(), text.size()) > 0;
+}
+
+std::vector<ClientId> WebServer::clients() const {
+  std::lock_guard lock(impl_->clients_mutex);
+  std::vector<ClientId> ids;
+  for (const auto& [id, c] : impl_->clients)
+    ids.push_back(id);
+  return ids;
+}
+
+}  // namespace iad::web
