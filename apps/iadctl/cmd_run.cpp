@@ -29,6 +29,7 @@
 #include "iad/sim/operators.hpp"
 #include "iad/sim/simulated_device.hpp"
 #ifdef IAD_HAVE_DEVICE
+#include "hardware_link.hpp"
 #include "iad/device/hardware_device.hpp"
 #endif
 
@@ -271,83 +272,10 @@ int run(const Options& o) {
 #ifdef IAD_HAVE_DEVICE
   std::optional<iad::device::HardwareDevice> hw;
   if (hardware) {
-    // the section's values, the flags over them
-    if (!config->hardware && (o.sensor.empty() || o.drives.empty())) {
-      std::fprintf(stderr,
-                   "iadctl run: --device hw needs --sensor and --drives, or a 'hardware' section "
-                   "in %s (docs/devices.md)\n",
-                   o.config.c_str());
-      return iadctl::kExitBadInput;
-    }
-    const iad::io::HardwareConfig hc = config->hardware.value_or(iad::io::HardwareConfig{});
-    const auto sensor_at =
-        iad::io::parse_link_address(o.sensor.empty() ? hc.sensor : o.sensor, {"netft"});
-    const auto drives_at = iad::io::parse_link_address(o.drives.empty() ? hc.drives : o.drives,
-                                                       {"cia402+udp", "cia402+socketcan"});
-    hw_links =
-        (o.sensor.empty() ? hc.sensor : o.sensor) + " " + (o.drives.empty() ? hc.drives : o.drives);
-    iad::device::NetftParams sp;
-    sp.host = sensor_at->host;
-    sp.port = sensor_at->port;
-    sp.scale = {hc.counts_per_force, hc.counts_per_torque};
-    sp.axes = hc.axis_map();
-    sp.record_rate = hc.sensor_rate;
-    sp.force_max = config->controller.input.force_max.maxCoeff();
-    auto sensor = iad::device::NetftClient::create(sp, 0.0);
-    const auto& drive = config->controller.drive;
-    iad::device::Cia402DriveParams dp;
-    dp.nodes = hc.nodes;
-    dp.counts_per_unit = hc.counts_per_unit;
-    dp.mode = hc.drive_mode == iad::io::DriveMode::Csv
-                  ? iad::device::cia402::Mode::CyclicSynchronousVelocity
-                  : iad::device::cia402::Mode::CyclicSynchronousTorque;
-    dp.force_constant = drive.force_constant;
-    for (int i = 0; i < 4; ++i) {
-      dp.rated_torque[i] = hc.rated_torque[i] > 0.0
-                               ? hc.rated_torque[i]
-                               : drive.force_constant[i] * drive.current_max[i];
-    }
-    iad::Expected<std::unique_ptr<iad::device::CanTransport>> transport =
-        iad::unexpected(iad::ErrorCode::InvalidArgument, "no transport");
-    if (drives_at->scheme == "cia402+socketcan") {
-      auto t = iad::device::SocketCanTransport::create(drives_at->host);
-      if (t)
-        transport = std::unique_ptr<iad::device::CanTransport>(std::move(*t));
-      else
-        transport = iad::unexpected(t.error());
-    } else {
-      auto t = iad::device::UdpCanTransport::create(drives_at->host, drives_at->port);
-      if (t)
-        transport = std::unique_ptr<iad::device::CanTransport>(std::move(*t));
-      else
-        transport = iad::unexpected(t.error());
-    }
-    if (!transport) {
-      std::fprintf(stderr, "iadctl run: %s\n", transport.error().message.c_str());
-      return iadctl::exit_code(transport.error());
-    }
-    auto drives = iad::device::Cia402Drives::create(dp, std::move(*transport));
-    for (const iad::Error* e :
-         {sensor ? nullptr : &sensor.error(), drives ? nullptr : &drives.error()}) {
-      if (e != nullptr) {
-        std::fprintf(stderr, "iadctl run: %s\n", e->message.c_str());
-        return iadctl::exit_code(*e);
-      }
-    }
-    hw.emplace(std::move(*sensor), std::move(*drives), config->controller.period);
-    // z holds its weight while the drives come up
-    const auto& m = config->controller.model;
-    iad::Vec<4> hold = iad::Vec<4>::Zero();
-    for (int i = 0; i < 4; ++i)
-      hold[i] = m.mass[i] * m.gravity[i] / drive.force_constant[i];
-    if (!hw->bring_up(hold, hc.bring_up_time)) {
-      std::fprintf(stderr,
-                   "iadctl run: the device did not come up in %g s: sensor %s, drives %s (x %s)\n",
-                   hc.bring_up_time, hw->sensor().has_sample() ? "streaming" : "silent",
-                   hw->drives().enabled() ? "enabled" : "not enabled",
-                   iad::device::cia402::to_string(hw->drives().state(0)));
-      hw->shut_down();
-      return iadctl::kExitFailed;
+    if (const int rc =
+            iadctl::open_hardware("run", *config, o.config, o.sensor, o.drives, hw, hw_links);
+        rc != iadctl::kExitOk) {
+      return rc;
     }
     chosen = &*hw;
   }

@@ -30,6 +30,7 @@
 #include "command.hpp"
 #include "device_choice.hpp"
 #include "embedded_assets.hpp"
+#include "hardware_link.hpp"
 #include "iad/core/enum_names.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/io/config.hpp"
@@ -127,9 +128,13 @@ enum class ResetResult : int { None, Granted, Refused };
 /// and a signal's stop (the enabling input released, then the loop ended at rest).
 class LiveDevice final : public iad::Device<4> {
  public:
-  LiveDevice(iad::sim::SimulatedDevice& sim, iad::Controller<4>& ctl, iad::rt::RtLoop<4>& loop,
-             CommandRing& commands, RetireRing& retired, const HandForce& hand, double payload)
-      : sim_(sim),
+  /// `sim`: the simulated device that `device` is, or nullptr (a real one: read-only, no
+  /// commands, faults or hand).
+  LiveDevice(iad::Device<4>& device, iad::sim::SimulatedDevice* sim, iad::Controller<4>& ctl,
+             iad::rt::RtLoop<4>& loop, CommandRing& commands, RetireRing& retired,
+             const HandForce& hand, double payload)
+      : dev_(device),
+        sim_(sim),
         ctl_(ctl),
         loop_(loop),
         commands_(commands),
@@ -139,19 +144,20 @@ class LiveDevice final : public iad::Device<4> {
         standstill_(ctl.params().safety.standstill_velocity) {}
 
   iad::SensorFrame<4> read() noexcept override {
+    if (sim_ == nullptr) return read_only();
     take_command();
-    const double t = sim_.time();
+    const double t = sim_->time();
     released_ = false;
     for (auto& f : faults_) {
       if (f.injector == nullptr) continue;
       f.injector->begin_period(t - f.t0);
       if (const auto p = f.injector->payload_change(payload_)) {
         payload_ = *p;
-        sim_.set_payload(payload_);
+        sim_->set_payload(payload_);
       }
       released_ = released_ || f.injector->released();
     }
-    iad::SensorFrame<4> frame = sim_.read();
+    iad::SensorFrame<4> frame = sim_->read();
     for (auto& f : faults_) {
       if (f.injector != nullptr) f.injector->apply_to_frame(frame);
     }
@@ -167,12 +173,7 @@ class LiveDevice final : public iad::Device<4> {
       }
     }
     retire_finished(t);
-    if (g_signalled.load(std::memory_order_relaxed)) {
-      frame.enabling = false;
-      stopping_ += sim_.period();
-    }
-    position_ = frame.position;
-    return frame;
+    return signal_stop(frame);
   }
 
   void write(const iad::CommandFrame<4>& command) noexcept override {
@@ -180,21 +181,22 @@ class LiveDevice final : public iad::Device<4> {
     for (auto& f : faults_) {
       if (f.injector != nullptr) f.injector->apply_to_command(c);
     }
-    sim_.write(c);
+    dev_.write(c);
     if (stopping_ <= 0.0) return;
     bool at_rest = !c.safety.ramping.any() && c.safety.stopped();
     for (int i = 0; i < 4; ++i)
       at_rest = at_rest && std::fabs(c.velocity_measured[i]) <= standstill_[i];
-    rest_ = at_rest ? rest_ + sim_.period() : 0.0;
+    rest_ = at_rest ? rest_ + dev_.period() : 0.0;
     if (rest_ >= 0.1 || stopping_ >= 5.0) loop_.request_stop();
   }
 
-  double period() const noexcept override { return sim_.period(); }
+  double period() const noexcept override { return dev_.period(); }
 
   /// The plant moves on by one period under the hand's force (the loop's advance hook).
   void advance() noexcept {
+    if (sim_ == nullptr) return;
     hand_now_ = released_ ? Vec<4>::Zero() : hand_.at(monotonic_now());
-    sim_.advance(hand_now_);
+    sim_->advance(hand_now_);
   }
 
   // read by the writer thread (relaxed: a display value)
@@ -211,6 +213,20 @@ class LiveDevice final : public iad::Device<4> {
     double t0{0.0};  // the device's time when it came [s]
   };
 
+  iad::SensorFrame<4> read_only() noexcept {
+    iad::SensorFrame<4> frame = dev_.read();
+    return signal_stop(frame);
+  }
+  // a signal releases the enabling input; write() ends the loop once at rest
+  iad::SensorFrame<4> signal_stop(iad::SensorFrame<4>& frame) noexcept {
+    if (g_signalled.load(std::memory_order_relaxed)) {
+      frame.enabling = false;
+      stopping_ += dev_.period();
+    }
+    position_ = frame.position;
+    return frame;
+  }
+
   void take_command() noexcept {
     // a tune or fault is taken only when its retirement has room: nothing is ever leaked
     if (retired_.size() + 2 * kLiveFaultsMax + 2 >= RetireRing::kCapacity) return;
@@ -219,7 +235,7 @@ class LiveDevice final : public iad::Device<4> {
     switch (c.kind) {
       case LoopCommand::Kind::Payload:
         payload_ = c.payload;
-        sim_.set_payload(payload_);
+        sim_->set_payload(payload_);
         break;
       case LoopCommand::Kind::Tune:
         ctl_.adopt_tuning(*c.tuned, position_);
@@ -228,7 +244,7 @@ class LiveDevice final : public iad::Device<4> {
       case LoopCommand::Kind::Fault:
         for (auto& f : faults_) {
           if (f.injector == nullptr) {
-            f = {c.fault, sim_.time()};
+            f = {c.fault, sim_->time()};
             c.fault = nullptr;
             break;
           }
@@ -248,7 +264,7 @@ class LiveDevice final : public iad::Device<4> {
   }
 
   void retire_finished(double t) noexcept {
-    const double T = sim_.period();
+    const double T = sim_->period();
     for (auto& f : faults_) {
       if (f.injector == nullptr) continue;
       const iad::sim::FaultEvent& e = f.injector->events()[0];
@@ -265,7 +281,8 @@ class LiveDevice final : public iad::Device<4> {
     payload_display_.store(payload_, std::memory_order_relaxed);
   }
 
-  iad::sim::SimulatedDevice& sim_;
+  iad::Device<4>& dev_;
+  iad::sim::SimulatedDevice* sim_;
   iad::Controller<4>& ctl_;
   iad::rt::RtLoop<4>& loop_;
   CommandRing& commands_;
@@ -571,6 +588,8 @@ class Hub {
 struct Options {
   std::string config{"configs/iad4.yaml"};
   std::string device{"sim"};
+  std::string sensor;  // hw: netft://HOST:PORT
+  std::string drives;  // hw: cia402+udp://HOST:PORT
   int port{8080};
   std::string bind{"127.0.0.1"};
   std::string out;
@@ -589,13 +608,20 @@ std::string content_type(std::string_view name) {
 
 int serve(const Options& o) {
   iad::sim::EngineFactory engine;
-  if (o.device == "hw") {
-    std::fprintf(stderr,
-                 "iadctl serve: --device hw is not served yet: use sim or mujoco (issue 15's "
-                 "read-only view of a real device is to come)\n");
+  const bool hardware = o.device == "hw";
+#ifndef IAD_HAVE_DEVICE
+  if (hardware) {
+    std::fprintf(stderr, "iadctl serve: --device hw: this build has no device part\n");
     return iadctl::kExitBadInput;
   }
-  if (!iadctl::device_engine("serve", o.device, engine)) return iadctl::kExitBadInput;
+#endif
+  if (!hardware && !iadctl::device_engine("serve", o.device, engine)) {
+    return iadctl::kExitBadInput;
+  }
+  if (!hardware && (!o.sensor.empty() || !o.drives.empty())) {
+    std::fprintf(stderr, "iadctl serve: --sensor and --drives are for --device hw\n");
+    return iadctl::kExitBadInput;
+  }
   if (o.port < 0 || o.port > 65535) {
     std::fprintf(stderr, "iadctl serve: --port %d: a port is 0 (any free one) to 65535\n", o.port);
     return iadctl::kExitBadInput;
@@ -625,7 +651,7 @@ int serve(const Options& o) {
     std::fprintf(stderr, "%s\n", config.error().message.c_str());
     return iadctl::kExitBadInput;
   }
-  if (!config->simulation) {
+  if (!config->simulation && !hardware) {
     std::fprintf(stderr, "iadctl serve: %s has no 'simulation' section\n", o.config.c_str());
     return iadctl::kExitBadInput;
   }
@@ -634,15 +660,37 @@ int serve(const Options& o) {
   lo.duration = o.seconds > 0.0 ? o.seconds : 1e8;
   lo.realtime = o.realtime;  // a browser shares the machine: asked by default
   auto loop = iad::rt::RtLoop<4>::create(lo);
-  auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed, engine);
-  for (const iad::Error* e : {controller ? nullptr : &controller.error(),
-                              loop ? nullptr : &loop.error(), device ? nullptr : &device.error()}) {
+  for (const iad::Error* e :
+       {controller ? nullptr : &controller.error(), loop ? nullptr : &loop.error()}) {
     if (e != nullptr) {
       std::fprintf(stderr, "iadctl serve: %s\n", e->message.c_str());
       return iadctl::kExitBadInput;
     }
   }
-  iad::sim::SimulatedDevice& sim = *device;
+  // the device: simulated, or a real one (a read-only view)
+  std::optional<iad::sim::SimulatedDevice> simulated;
+  iad::Device<4>* chosen = nullptr;
+  std::string hw_links;
+#ifdef IAD_HAVE_DEVICE
+  std::optional<iad::device::HardwareDevice> hw;
+  if (hardware) {
+    if (const int rc =
+            iadctl::open_hardware("serve", *config, o.config, o.sensor, o.drives, hw, hw_links);
+        rc != iadctl::kExitOk) {
+      return rc;
+    }
+    chosen = &*hw;
+  }
+#endif
+  if (!hardware) {
+    auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed, engine);
+    if (!device) {
+      std::fprintf(stderr, "iadctl serve: %s\n", device.error().message.c_str());
+      return iadctl::kExitBadInput;
+    }
+    simulated.emplace(std::move(*device));
+    chosen = &*simulated;
+  }
   iad::Controller<4>& ctl = *controller;
   const double period = config->controller.period;
 
@@ -654,7 +702,8 @@ int serve(const Options& o) {
   meta.period = period;
   meta.columns = iad::log_schema::log_columns(
       {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
-  meta.extra = {{"device", quote(o.device)}, {"seed", std::to_string(o.seed)}};
+  meta.extra = {{"device", quote(hardware ? o.device + " " + hw_links : o.device)},
+                {"seed", std::to_string(o.seed)}};
   auto writer = iad::io::LogWriter::open(out, meta.columns);
   if (!writer) {
     std::fprintf(stderr, "iadctl serve: %s\n", writer.error().message.c_str());
@@ -667,9 +716,10 @@ int serve(const Options& o) {
   CommandRing commands;
   RetireRing retired;
   HandForce hand;
-  Settings settings{config->controller, config->simulation->device.plant.payload};
-  Hub hub(settings, commands, hand, false, period);
-  LiveDevice live(sim, ctl, *loop, commands, retired, hand, settings.payload);
+  Settings settings{config->controller, simulated ? config->simulation->device.plant.payload : 0.0};
+  Hub hub(settings, commands, hand, hardware, period);
+  LiveDevice live(*chosen, simulated ? &*simulated : nullptr, ctl, *loop, commands, retired, hand,
+                  settings.payload);
 
   // the hello: what the page needs to draw and to offer
   const auto& vl = config->controller.virtual_limits;
@@ -693,7 +743,7 @@ int serve(const Options& o) {
   const auto& sp = config->controller.safety;
   const std::string hello =
       "{\"type\":\"hello\",\"version\":1,\"period\":" + iad::io::json_number(period) +
-      ",\"device\":" + quote(o.device) + ",\"read_only\":false" +
+      ",\"device\":" + quote(o.device) + ",\"read_only\":" + (hardware ? "true" : "false") +
       ",\"axes\":[\"x\",\"y\",\"z\",\"theta\"]" + ",\"bounds\":{\"lower\":" + numbers(vl.lower) +
       ",\"upper\":" + numbers(vl.upper) + "},\"travel\":{\"lower\":" + numbers(in.position_min) +
       ",\"upper\":" + numbers(in.position_max) +
@@ -704,7 +754,8 @@ int serve(const Options& o) {
       ",\"admittance_damping\":" + ranges_json(kDampingRange) +
       "},\"settings\":" + settings_json(settings) + ",\"fault_kinds\":" + kinds +
       ",\"maze\":" + maze + ",\"circle_radius\":" +
-      iad::io::json_number(config->simulation->operators.human.circle_radius) +
+      iad::io::json_number(config->simulation ? config->simulation->operators.human.circle_radius
+                                              : iad::sim::HumanParams{}.circle_radius) +
       ",\"log\":\"/log.csv\"}";
 
   // the page's assets, and the log as a download
@@ -863,6 +914,9 @@ int serve(const Options& o) {
   state_ready.notify_one();
   broadcaster.join();
   server->reset();  // no more web threads
+#ifdef IAD_HAVE_DEVICE
+  if (hw) hw->shut_down();
+#endif
   sigaction(SIGINT, &old_int, nullptr);
   sigaction(SIGTERM, &old_term, nullptr);
   // what is left in flight: the web side owns it again
@@ -915,8 +969,15 @@ const iadctl::Register reg{
     [](CLI::App& sub) -> iadctl::Runner {
       auto o = std::make_shared<Options>();
       sub.add_option("--config", o->config, "the YAML config")->capture_default_str();
-      sub.add_option("--device", o->device, "the device: sim (the project's plant) or mujoco")
+      sub.add_option("--device", o->device,
+                     "the device: sim (the project's plant), mujoco, or hw (a real one, as in run: "
+                     "the page is then a read-only view)")
           ->capture_default_str();
+      sub.add_option("--sensor", o->sensor,
+                     "hw: the force sensor, netft://HOST:PORT (over the config's hardware.sensor)");
+      sub.add_option("--drives", o->drives,
+                     "hw: the drives, cia402+udp://HOST:PORT or cia402+socketcan://INTERFACE (over "
+                     "hardware.drives)");
       sub.add_option("--port", o->port, "the HTTP port (0: any free one, printed)")
           ->capture_default_str();
       sub.add_option("--bind", o->bind, "the address to listen on (127.0.0.1: this machine only)")

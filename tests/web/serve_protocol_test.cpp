@@ -27,6 +27,9 @@
 #include <vector>
 
 #include "../device/emulator_process.hpp"
+#ifdef IAD_HAVE_DEVICE
+#include "../device/hardware_rig.hpp"
+#endif
 #include "iad/io/csv_log.hpp"
 
 namespace {
@@ -556,3 +559,40 @@ TEST(Serve, TheControllingClientSetsFaultsAndResetsAndTheLogDownloads) {
   EXPECT_NE(http_get(s.port, "/../configs/iad4.yaml").find(" 404 "), std::string::npos);
   EXPECT_NE(http_get(s.port, "/CMakeLists.txt").find(" 404 "), std::string::npos);
 }
+
+#ifdef IAD_HAVE_DEVICE
+// with --device hw (the two emulators as the real device's sensor and drives) the page is a
+// read-only view: forces, settings, faults and resets are counted and ignored, nobody takes
+// control, and the drives' measured position does not move
+TEST(Serve, WithARealDeviceThePageIsAReadOnlyView) {
+  Rig rig({"--force", "0,0,0,0,0,0"});
+  ASSERT_GT(rig.sensor.port, 0);
+  ASSERT_GT(rig.drives.port, 0);
+  Process serve({"serve", "--config", rig_config(), "--device", "hw", "--sensor",
+                 "netft://127.0.0.1:" + std::to_string(rig.sensor.port), "--drives",
+                 "cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port), "--port", "0",
+                 "--seconds", "8", "--out", Serve::log_path("hw")});
+  const std::string key = "serving http://127.0.0.1:";
+  ASSERT_TRUE(serve.wait_for(key, 20.0)) << serve.output();
+  const int port = std::atoi(serve.output().c_str() + serve.output().find(key) + key.size());
+  Client c(port);
+  ASSERT_TRUE(c.ok()) << c.error();
+  const std::string hello = c.next("hello", 0.0);
+  EXPECT_NE(hello.find("\"read_only\":true"), std::string::npos) << hello;
+  const std::string before = c.state();
+  ASSERT_FALSE(before.empty());
+  push(c, force(100.0), 1.0);
+  c.send("{\"type\":\"set\",\"key\":\"controller\",\"value\":\"pid\"}");
+  c.send("{\"type\":\"fault\",\"spec\":\"estop@0\"}");
+  c.send("{\"type\":\"reset_faults\"}");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string after = c.state();
+  EXPECT_EQ(text(after, "control"), "free") << after;
+  EXPECT_GE(number(after, "ignored"), 30.0) << after;
+  EXPECT_EQ(text(after, "controller"), "ct");
+  EXPECT_NE(after.find("\"faults\":[]"), std::string::npos) << after;
+  EXPECT_NEAR(numbers(after, "position").at(0), numbers(before, "position").at(0), 1e-3);
+  EXPECT_NEAR(numbers(after, "hand").at(0), 0.0, 1e-9) << "no hand on a real device";
+  EXPECT_EQ(serve.wait_exit(20.0), 0) << serve.output();
+}
+#endif
