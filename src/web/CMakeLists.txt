@@ -9,6 +9,6 @@ endif()
 add_library(iad_web message.cpp server.cpp)
 add_library(iad::web ALIAS iad_web)
 target_include_directories(iad_web SYSTEM PRIVATE ${CIVETWEB_INCLUDE_DIR})
-target_link_libraries(iad_web PUBLIC iad::core iad::io ${CIVETWEB_LIBRARY} PRIVATE
+target_link_libraries(iad_web PUBLIC iad::core iad::sim iad::rt iad::io ${CIVETWEB_LIBRARY} PRIVATE
                       $<BUILD_INTERFACE:iad_options>)
 target_compile_features(iad_web PUBLIC cxx_std_20)

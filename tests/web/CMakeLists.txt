@@ -1,7 +1,7 @@
 if(NOT TARGET iad_web)
   return()
 endif()
-set(web_sources message_test.cpp)
+set(web_sources message_test.cpp live_device_test.cpp)
 # the server through its real binary, in real time: as the device run tests, only in an
 # optimised build (under the sanitizers the loop overruns and the rates are not kept)
 if(TARGET iadctl AND NOT IAD_SANITIZE)
