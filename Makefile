@@ -68,7 +68,7 @@ test-tsan: deps
 # libFuzzer targets, each run for FUZZ_SECONDS on its committed seed corpus
 FUZZ_SECONDS ?= 60
 fuzz: sanitize-build
-	@for t in controller_step:controller config_loader:config csv_reader:csv rdt_record:rdt cia402_pdo:cia402; do \
+	@for t in controller_step:controller config_loader:config csv_reader:csv rdt_record:rdt cia402_pdo:cia402 web_message:web; do \
 	  name=$${t%%:*}; corpus=$${t##*:}; mkdir -p $(SANITIZE_BUILD)/corpus/$$corpus; \
 	  echo "== fuzz_$$name ($(FUZZ_SECONDS) s)"; \
 	  $(SANITIZE_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=10 -print_final_stats=1 \

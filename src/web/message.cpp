@@ -17,8 +17,8 @@ struct Value {
   bool flag{false};
   double number{0.0};
   std::string text;
-  std::vector<Value> items;
-  std::vector<std::pair<std::string, Value>> members;
+  std::vector<Value> items;       // an array's; an object's values
+  std::vector<std::string> keys;  // an object's keys, in the order of its values
 };
 
 constexpr int kDepth = 4;
@@ -196,15 +196,16 @@ class Parser {
       if (i_ >= s_.size() || s_[i_] != '"') return fail("a key expected");
       std::string key;
       if (auto e = string(key); !e) return e;
-      for (const auto& m : v.members) {
-        if (m.first == key) return fail("the key '" + key + "' twice");
+      for (const auto& k : v.keys) {
+        if (k == key) return fail("the key '" + key + "' twice");
       }
       skip();
       if (i_ >= s_.size() || s_[i_] != ':') return fail("':' expected");
       ++i_;
       Value item;
       if (auto e = value(item, depth + 1); !e) return e;
-      v.members.emplace_back(std::move(key), std::move(item));
+      v.keys.push_back(std::move(key));
+      v.items.push_back(std::move(item));
       skip();
       if (i_ >= s_.size()) return fail("an unterminated object");
       if (s_[i_] == '}') {
@@ -221,8 +222,8 @@ class Parser {
 };
 
 const Value* member(const Value& o, std::string_view key) {
-  for (const auto& m : o.members) {
-    if (m.first == key) return &m.second;
+  for (std::size_t i = 0; i < o.keys.size(); ++i) {
+    if (o.keys[i] == key) return &o.items[i];
   }
   return nullptr;
 }
@@ -234,12 +235,12 @@ Error bad(const std::string& what) {
 // the keys of a message of this type: exactly these, no others
 Expected<void> keys_are(const Value& o, std::initializer_list<std::string_view> keys,
                         std::string_view type) {
-  for (const auto& m : o.members) {
+  for (const auto& m : o.keys) {
     bool known = false;
     for (auto k : keys)
-      known = known || m.first == k;
+      known = known || m == k;
     if (!known)
-      return unexpected(bad("a " + std::string(type) + " message has no key '" + m.first + "'"));
+      return unexpected(bad("a " + std::string(type) + " message has no key '" + m + "'"));
   }
   for (auto k : keys) {
     if (member(o, k) == nullptr)

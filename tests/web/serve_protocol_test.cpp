@@ -544,6 +544,9 @@ TEST(Serve, TheControllingClientSetsFaultsAndResetsAndTheLogDownloads) {
   const auto log = iad::io::read_log(path);
   ASSERT_TRUE(log) << log.error().message;
   EXPECT_GT(log->rows(), 500u);
+  Process replay({"replay", path, "--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--out",
+                  s.log + ".replayed.csv"});
+  EXPECT_EQ(replay.wait_exit(60.0), 0) << "replay reads the page's log\n" << replay.output();
   // 60 kg on the plant that the model does not know: z sinks, and the standstill function
   // stops it (measured z; issue 16 estimates the payload instead)
   const double z0 = numbers(a.state(), "position").at(2);
