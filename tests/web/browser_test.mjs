@@ -28,6 +28,7 @@ if (!binary) {
 const GLOBAL_TIMEOUT = 90_000;
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 let server = null, browser = null, serverGone = null;
+let serverOut = '';  // everything the server printed: its report at the end
 class Failure extends Error {}  // a failed check: its message, no stack
 
 function killServer() {
@@ -55,6 +56,7 @@ function startServer() {
     server.on('error', (e) => { clearTimeout(timer); reject(new Failure(`cannot start ${binary}: ${e.message}`)); });
     server.on('exit', (code, sig) => { clearTimeout(timer); reject(new Failure(`the server exited (${code ?? sig}) before serving`)); });
     server.stdout.on('data', (d) => {
+      serverOut += d;
       buf += d;
       const m = buf.match(/serving (http:\/\/\S+\/)/);
       if (m) {
@@ -217,7 +219,14 @@ try {
   code = 1;
 } finally {
   if (browser) await browser.close().catch(() => {});
-  killServer();
+  // the server's own report (timing, realtime granted, safety) once it has stopped
+  if (server && server.exitCode === null && server.signalCode === null) {
+    const gone = new Promise((r) => server.on('exit', r));
+    killServer();
+    await Promise.race([gone, sleep(10_000)]);
+  }
+  for (const line of serverOut.split('\n').filter((l) => l && !l.startsWith('serving')))
+    console.log(`[server] ${line}`);
   clearTimeout(watchdog);
 }
 process.exit(code);

@@ -31,6 +31,7 @@
 #include "../device/hardware_rig.hpp"
 #endif
 #include "iad/io/csv_log.hpp"
+#include "test_config.hpp"
 
 namespace {
 
@@ -261,8 +262,8 @@ struct Serve {
   int port{0};
   std::string log;
   explicit Serve(double seconds, const std::string& name)
-      : process({"serve", "--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--port", "0",
-                 "--seconds", std::to_string(seconds), "--out", log_path(name)}),
+      : process({"serve", "--config", rig_config(), "--port", "0", "--seconds",
+                 std::to_string(seconds), "--out", log_path(name)}),
         log(log_path(name)) {
     const std::string key = "serving http://127.0.0.1:";
     if (!process.wait_for(key, 20.0)) return;
