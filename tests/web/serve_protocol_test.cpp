@@ -261,8 +261,8 @@ struct Serve {
   Process process;
   int port{0};
   std::string log;
-  explicit Serve(double seconds, const std::string& name)
-      : process({"serve", "--config", rig_config(), "--port", "0", "--seconds",
+  Serve(double seconds, const std::string& name, const std::string& device = "sim")
+      : process({"serve", "--config", rig_config(), "--device", device, "--port", "0", "--seconds",
                  std::to_string(seconds), "--out", log_path(name)}),
         log(log_path(name)) {
     const std::string key = "serving http://127.0.0.1:";
@@ -374,6 +374,27 @@ TEST(Serve, TheHandMovesTheDeviceAndTheLatencyIsMeasured) {
     EXPECT_EQ(text(r.text, "control"), "you");
   }
 }
+
+#ifdef IAD_HAVE_MUJOCO
+// the MuJoCo plant behind the page: the hand moves it +x, and letting go it comes to rest
+TEST(Serve, TheHandMovesTheMujocoDeviceToo) {
+  Serve s(15.0, "mujoco", "mujoco");
+  ASSERT_GT(s.port, 0) << s.process.output();
+  Client c(s.port);
+  ASSERT_TRUE(c.ok()) << c.error();
+  const std::string before = c.state();
+  ASSERT_FALSE(before.empty());
+  push(c, force(60.0), 1.5);
+  const std::string moving = c.state();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  const std::string after = c.state();
+  const double travel = numbers(after, "position").at(0) - numbers(before, "position").at(0);
+  std::printf("mujoco: 60 N for 1.5 s moved x %.3f m\n", travel);
+  EXPECT_GT(numbers(moving, "velocity").at(0), 0.3) << moving;
+  EXPECT_GT(travel, 0.3);
+  EXPECT_LT(std::fabs(numbers(after, "velocity").at(0)), 0.01) << "at rest by hands-off";
+}
+#endif
 
 // malformed, unknown, oversized and binary messages are counted and ignored; the device stays
 TEST(Serve, MalformedOversizedAndBinaryMessagesAreCountedAndIgnored) {
