@@ -7,6 +7,7 @@ add_library(iad_core
   dynamics_model.cpp
   filters.cpp
   input_check.cpp
+  payload_estimator.cpp
   jerk_limiter.cpp
   multisine.cpp
   paper_params.cpp

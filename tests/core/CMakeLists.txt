@@ -12,6 +12,7 @@ iad_add_test(core_tests
     force_conditioning_test.cpp
     jerk_limiter_test.cpp
     no_allocation_test.cpp
+    payload_estimator_test.cpp
     safety_functions_test.cpp
     sample_age_test.cpp
     velocity_controllers_test.cpp
