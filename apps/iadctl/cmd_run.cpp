@@ -317,23 +317,7 @@ int run(const Options& o) {
   hooks.on_overrun = [&ctl](int missed) { ctl.notify_overrun(missed); };
   // the row in the schema's order (log_schema.hpp): time, per axis, the global columns
   hooks.consumer = [&log, &row](const iad::rt::TelemetryRecord<4>& r) {  // writer thread
-    std::size_t j = 0;
-    row[j++] = r.time;
-    for (std::size_t i = 0; i < 4; ++i) {
-      row[j++] = r.force[i];
-      row[j++] = r.position[i];
-      row[j++] = r.velocity_measured[i];
-      row[j++] = r.velocity_desired[i];
-      row[j++] = r.acceleration_desired[i];
-      row[j++] = r.position_reference[i];
-      row[j++] = r.current[i];
-      row[j++] = (r.brake >> i) & 1u;
-      row[j++] = static_cast<double>(r.stop[i]);
-    }
-    row[j++] = static_cast<double>(static_cast<int>(r.status));
-    row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
-    row[j++] = r.faults_active;
-    row[j] = r.faults_latched;
+    iad::rt::fill_log_row(r, row.data());
     log.row(row);
   };
   // a signal stops the device, then the loop (5 s at most for the stop)

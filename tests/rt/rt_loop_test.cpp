@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "iad/core/log_schema.hpp"
 #include "iad/rt/rt_loop.hpp"
 #include "no_alloc.hpp"
 
@@ -455,4 +456,39 @@ TEST(Telemetry, ARecordCarriesTheFaultsAndTheBrakes) {
   EXPECT_EQ(r.faults_latched, (1u << static_cast<unsigned>(iad::Fault::Standstill)) |
                                   (1u << static_cast<unsigned>(iad::Fault::EncoderJump)));
   EXPECT_EQ(r.brake, 1u << 2);
+}
+
+// fill_log_row writes the log schema's sensor and controller columns, each value under its name
+TEST(Telemetry, ALogRowHasEveryColumnUnderItsName) {
+  iad::SensorFrame<4> in;
+  in.time = 2.5;
+  in.force = iad::Vec<4>(11, 12, 13, 14);
+  in.position = iad::Vec<4>(21, 22, 23, 24);
+  iad::CommandFrame<4> out;
+  out.velocity_desired = iad::Vec<4>(31, 32, 33, 34);
+  out.current = iad::Vec<4>(41, 42, 43, 44);
+  out.brake.set(2);
+  out.safety.latched.add(iad::Fault::EncoderJump);
+  const auto r = iad::rt::make_record<4>(3, 0.006, 0.0, in, out);
+  const auto names = iad::log_schema::log_columns(
+      {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
+  std::vector<double> row(names.size() + 1, -999.0);
+  iad::rt::fill_log_row(r, row.data());
+  EXPECT_EQ(row.back(), -999.0) << "no value beyond the columns";
+  const auto at = [&](const std::string& n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    EXPECT_NE(it, names.end()) << n;
+    return row[static_cast<std::size_t>(it - names.begin())];
+  };
+  EXPECT_EQ(at("time"), 2.5);
+  EXPECT_EQ(at("y_force"), 12.0);
+  EXPECT_EQ(at("theta_position"), 24.0);
+  EXPECT_EQ(at("z_velocity_desired"), 33.0);
+  EXPECT_EQ(at("x_command"), 41.0);
+  EXPECT_EQ(at("z_brake_command"), 1.0);
+  EXPECT_EQ(at("x_brake_command"), 0.0);
+  EXPECT_EQ(at("faults_latched"),
+            static_cast<double>(1u << static_cast<unsigned>(iad::Fault::EncoderJump)));
+  for (double v : std::vector<double>(row.begin(), row.end() - 1))
+    EXPECT_NE(v, -999.0) << "every column written";
 }

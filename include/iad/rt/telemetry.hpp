@@ -70,4 +70,29 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
   return r;
 }
 
+/// The record as a row of the log's sensor and controller columns (log_schema::log_columns(
+/// {Source::Sensor, Source::Controller}), in that order: time; per axis force, position,
+/// velocity, velocity_desired, acceleration_desired, position_reference, current, brake, stop;
+/// status, safety_mode, faults_active, faults_latched). `row` holds at least 1 + 9 N + 4 values.
+template <int N>
+void fill_log_row(const TelemetryRecord<N>& r, double* row) noexcept {
+  std::size_t j = 0;
+  row[j++] = r.time;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) {
+    row[j++] = r.force[i];
+    row[j++] = r.position[i];
+    row[j++] = r.velocity_measured[i];
+    row[j++] = r.velocity_desired[i];
+    row[j++] = r.acceleration_desired[i];
+    row[j++] = r.position_reference[i];
+    row[j++] = r.current[i];
+    row[j++] = (r.brake >> i) & 1u;
+    row[j++] = static_cast<double>(r.stop[i]);
+  }
+  row[j++] = static_cast<double>(static_cast<int>(r.status));
+  row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
+  row[j++] = r.faults_active;
+  row[j] = r.faults_latched;
+}
+
 }  // namespace iad::rt
