@@ -137,6 +137,12 @@ controller:
       force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
       drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
 
+  payload_estimation:           # issue 16: the payload online (include/iad/core/payload_estimator.hpp)
+    enabled: false              # off until proven: 20 kg holds, 60 and 113 kg still latch standstill
+    forgetting: 0.98            # memory 0.1 s at 2 ms
+    lowpass_hz: 10              # Hz, on the current and the acceleration alike
+    initial_stddev: 60          # kg: half the payload range
+
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),
   # the model above its identified row, as on the real device; reproduce identifies the model

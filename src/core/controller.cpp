@@ -91,6 +91,7 @@ void ControllerParams<N>::validate(Validator& v) const {
   section("model", model);
   section("drive", drive);
   section("safety", safety);
+  timed("payload_estimation", payload_estimation);
 
   // checks that span sections
   for (int i = 0; i < N; ++i) {
@@ -234,6 +235,7 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
     resume_step_[i] = std::fmax(current_step_[i],
                                 m * p.safety.stop_jerk[i] * p.period / p.drive.force_constant[i]);
     if (p.model.gravity[i] != 0.0) gravity_axes_.set(i);
+    if (p.model.gravity[i] != 0.0 && payload_axis_ < 0) payload_axis_ = i;
   }
 }
 
@@ -250,6 +252,8 @@ Controller<N>::Controller(const Controller& other)
       brakes_holding_(other.brakes_holding_),
       brakes_released_(other.brakes_released_),
       last_sos_violation_(other.last_sos_violation_),
+      payload_axis_(other.payload_axis_),
+      payload_velocity_(other.payload_velocity_),
       enabled_(other.enabled_),
       sequence_(other.sequence_),
       last_(other.last_) {}
@@ -366,18 +370,23 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   auto velocity = make_velocity_controller();
   auto command = CommandLimits<N>::create(params.drive, t);
   auto brake_control = BrakeControl<N>::create(brakes, sp.brake_engage_time);
+  PayloadEstimatorParams pe = params.payload_estimation.estimator;
+  pe.payload_max = params.model.payload_max > 0.0 ? params.model.payload_max : pe.payload_max;
+  auto payload = PayloadEstimator::create(pe, t, std::min(params.model.payload, pe.payload_max));
   Error err;
   if (!(take(input, err) && take(detectors, err) && take(speed, err) && take(position, err) &&
         take(monitor, err) && take(stop, err) && take(force, err) && take(limits, err) &&
         take(admittance, err) && take(acceleration, err) && take(saturation, err) &&
-        take(jerk, err) && take(velocity, err) && take(command, err) && take(brake_control, err))) {
+        take(jerk, err) && take(velocity, err) && take(command, err) && take(brake_control, err) &&
+        take(payload, err))) {
     return unexpected(err);
   }
   Stages stages{std::move(*input),        std::move(*detectors),  std::move(*speed),
                 std::move(*position),     std::move(*monitor),    std::move(*stop),
                 std::move(*force),        std::move(*limits),     std::move(*admittance),
                 std::move(*acceleration), std::move(*saturation), std::move(*jerk),
-                std::move(*velocity),     std::move(*command),    std::move(*brake_control)};
+                std::move(*velocity),     std::move(*command),    std::move(*brake_control),
+                std::move(*payload)};
   return Controller(params, std::move(model), std::move(stages));
 }
 
@@ -399,6 +408,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   // the paper's chain and the jerk limiter: v_d and a_d
   CommandFrame<N> out;
   const Motion mo = motion(m, sf.decision, sf.stop, sf.limits, out);
+  estimate_payload(m, mo.force, dt);
 
   // the velocity controller and the command limits
   command(m, mo, out);
@@ -483,6 +493,36 @@ void Controller<N>::command(const Measurement<N>& m, const Motion& mo,
   out.current = cmd.current;
   out.velocity_desired = mo.velocity;
   out.acceleration_desired = mo.acceleration;
+}
+
+template <int N>
+void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& force,
+                                     double dt) noexcept {
+  if (!params_.payload_estimation.enabled || payload_axis_ < 0) return;
+  const int a = payload_axis_;
+  const double v = m.velocity[a];
+  const double acc = (v - payload_velocity_) / dt;
+  payload_velocity_ = std::isfinite(v) ? v : 0.0;
+  // what cannot support it: an unmeasured axis, a saturated current, a brake holding the load,
+  // an axis not yet powered, a latched fault (the device is being stopped)
+  const bool usable = m.measured.test(a) && std::isfinite(v) &&
+                      std::fabs(last_.current[a]) < 0.95 * params_.drive.current_max[a] &&
+                      !brakes_holding_.test(a) && !power_ramp_.test(a) &&
+                      s_.monitor.latched().empty();
+  PayloadSample ps;
+  ps.current = last_.current[a];
+  ps.velocity = v;
+  ps.acceleration = acc;
+  ps.handle_force = force[a];
+  ps.force_constant = params_.drive.force_constant[a];
+  ps.mass = params_.model.mass[a];
+  ps.payload_inertia = params_.model.payload_inertia[a];
+  ps.gravity = params_.model.gravity[a];
+  Vec<N> vv = Vec<N>::Zero();
+  vv[a] = v;
+  ps.friction = model_->friction(vv)[a];
+  s_.payload.step(ps, usable);
+  if (!s_.payload.frozen()) model_->set_payload(s_.payload.estimate());
 }
 
 template <int N>
@@ -710,6 +750,8 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
   }
   if (out.safety.any_latched()) out.status = Status::Fault;
   out.sequence = ++sequence_;
+  out.payload_estimate =
+      params_.payload_estimation.enabled ? s_.payload.estimate() : params_.model.payload;
   last_ = out;
 }
 

@@ -1,6 +1,7 @@
 #include "iad/core/dynamics_model.hpp"
 #include "iad/core/fast_math.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace iad {
@@ -21,9 +22,18 @@ void DecoupledAxesParams<N>::validate(Validator& v) const {
 
 template <int N>
 DecoupledAxesModel<N>::DecoupledAxesModel(const Params& p) : params_(p) {
-  inertia_ = p.mass + p.payload * p.payload_inertia;
+  set_payload(p.payload);
+}
+
+template <int N>
+bool DecoupledAxesModel<N>::set_payload(double payload) noexcept {
+  if (!std::isfinite(payload)) return false;
+  const double m = std::clamp(payload, 0.0, params_.payload_max);
+  params_.payload = m;
+  inertia_ = params_.mass + m * params_.payload_inertia;
   // the weight of moving mass and payload acts along axes with gravity (z for the IAD)
-  gravity_force_ = ((p.mass.array() + p.payload) * p.gravity.array()).matrix();
+  gravity_force_ = ((params_.mass.array() + m) * params_.gravity.array()).matrix();
+  return true;
 }
 
 template <int N>

@@ -233,6 +233,21 @@ void visit_controller(V& v, P& p) {
               }
             });
       });
+  v.section("payload_estimation",
+            "the payload online: RLS on the gravity axis's force balance, the model's mass and "
+            "gravity following it (include/iad/core/payload_estimator.hpp)",
+            [&] {
+              auto& e = p.payload_estimation;
+              v.field({"enabled", "", "true, false", "off until proven on the device"}, e.enabled);
+              v.field({"forgetting", "", "[0.9, 1)", "λ per period: memory T / (1 - λ)"},
+                      e.estimator.forgetting);
+              v.field({"lowpass_hz", "Hz", "(0, 0.5/T)",
+                       "second-order low-pass on both sides of the regression"},
+                      e.estimator.lowpass_hz);
+              v.field({"initial_stddev", "kg", "> 0",
+                       "the prior's spread, and the bound of the estimate's covariance"},
+                      e.estimator.initial_stddev);
+            });
 }
 
 template <class V>

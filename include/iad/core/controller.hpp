@@ -34,6 +34,7 @@
 #include "iad/core/frames.hpp"
 #include "iad/core/input_check.hpp"
 #include "iad/core/jerk_limiter.hpp"
+#include "iad/core/payload_estimator.hpp"
 #include "iad/core/safe_limits.hpp"
 #include "iad/core/safe_stop.hpp"
 #include "iad/core/safety_detectors.hpp"
@@ -60,6 +61,7 @@ struct ControllerParams {
   DecoupledAxesParams<N> model;  ///< the controller's (identified) model
   DriveParams<N> drive;
   SafetyParams<N> safety;
+  PayloadEstimationParams payload_estimation;  ///< the payload online (issue 16)
 
   /// Every section, plus the checks that span sections.
   void validate(Validator& v) const;
@@ -156,6 +158,7 @@ class Controller {
     VelocityController velocity;
     CommandLimits<N> command;
     BrakeControl<N> brakes;
+    PayloadEstimator payload;
   };
 
   /// v_d[k], a_d[k] and what shaped them.
@@ -192,6 +195,9 @@ class Controller {
   /// STO, the current ramps of unpowered axes, SBC and the report: the frame to send.
   void power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop, double dt,
              CommandFrame<N>& out) noexcept;
+  /// The payload estimate on the gravity axis from this period's measurement and the current
+  /// of the last; the model carries it from now on.
+  void estimate_payload(const Measurement<N>& m, const Vec<N>& force, double dt) noexcept;
   /// The current each axis falls back to without measurement: the model's gravity or 0.
   Vec<N> safe_current(const Vec<N>& position) const noexcept;
   SafetyReport report(const SafetyDecision<N>& d, const std::array<AxisStop, N>& state,
@@ -208,6 +214,8 @@ class Controller {
   AxisMask brakes_holding_;   // BrakeControl, last period
   AxisMask brakes_released_;  // BrakeControl, last period
   AxisMask last_sos_violation_;
+  int payload_axis_{-1};          // the axis that carries the weight (z), -1: none
+  double payload_velocity_{0.0};  // its v̂ last period [m/s]
   bool enabled_{false};
   std::uint32_t sequence_{0};
   CommandFrame<N> last_;

@@ -5,8 +5,9 @@
 ///   τ = M(q) q̈ + C(q, q̇) v + g(q) + τ_f(v)                        (paper eq. 8)
 ///   τ_f(v) = f_v v + f_c sign(v) (1 - e^{-α|v|})                    (paper eq. 16)
 /// </pre>
-/// in joint space (for the IAD: x, y, z [m], θ [rad]; τ in N and N·m). Implementations are
-/// immutable after construction and every query is noexcept and allocation-free.
+/// in joint space (for the IAD: x, y, z [m], θ [rad]; τ in N and N·m). Implementations change
+/// only through set_payload() (an online payload estimate); every query is noexcept and
+/// allocation-free.
 
 #include <memory>
 
@@ -36,6 +37,10 @@ class DynamicsModel {
   }
 
   virtual std::unique_ptr<DynamicsModel> clone() const = 0;
+
+  /// Carries payload m_p [kg] from now on (an online estimate); false when the model has no
+  /// payload to change (then nothing changes). RT-safe: no allocation.
+  virtual bool set_payload(double /*payload*/) noexcept { return false; }
 };
 
 /// Parameters of a robot whose axes are mechanically decoupled (the IAD gantry, paper §3.1).
@@ -66,8 +71,10 @@ class DecoupledAxesModel final : public DynamicsModel<N> {
   Vec<N> friction(const Vec<N>& v) const noexcept override;
   Vec<N> inertia_force(const Vec<N>& q, const Vec<N>& a) const noexcept override;
   std::unique_ptr<DynamicsModel<N>> clone() const override;
+  /// M and g at payload m_p, clamped to [0, payload_max]; false (unchanged) when not finite.
+  bool set_payload(double payload) noexcept override;
 
-  /// The diagonal of M at the configured payload.
+  /// The diagonal of M at the configured (or last set) payload.
   const Vec<N>& inertia() const noexcept { return inertia_; }
   const Params& params() const noexcept { return params_; }
 

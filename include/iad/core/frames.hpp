@@ -39,8 +39,9 @@ struct CommandFrame {
   Status status{Status::Ok};                    ///< worst axis status
   Cause frame_cause{Cause::None};               ///< a cause that concerns the whole frame (time)
   AxisMask brake;                               ///< engage the axis's holding brake
-  std::array<AxisReport, N> axes{};             ///< per-axis trace of limits and faults
-  SafetyReport safety{};                        ///< the safety monitor's mode and faults
+  double payload_estimate{0.0};  ///< the model's payload [kg]: the online estimate when it is on
+  std::array<AxisReport, N> axes{};  ///< per-axis trace of limits and faults
+  SafetyReport safety{};             ///< the safety monitor's mode and faults
 };
 
 }  // namespace iad

@@ -29,12 +29,21 @@
 namespace iad {
 
 struct PayloadEstimatorParams {
-  double forgetting{0.995};  ///< λ per period, in [0.9, 1): memory T / (1 − λ) (0.4 s at 2 ms)
-  double lowpass_hz{4.0};    ///< the regression's low-pass [Hz], > 0 and below Nyquist
+  double forgetting{0.98};  ///< λ per period, in [0.9, 1): memory T / (1 − λ) (0.1 s at 2 ms)
+  double lowpass_hz{10.0};  ///< the regression's low-pass [Hz], > 0 and below Nyquist
   double initial_stddev{60.0};  ///< √P₀ [kg], > 0: the prior's spread, and P's bound
   double payload_max{113.0};    ///< the estimate's range is [0, payload_max] [kg], > 0
 
   void validate(Validator& v, double period) const;
+};
+
+/// The controller's section `payload_estimation` (docs/config_reference.md): the estimator on
+/// the gravity axis, its payload range the model's [0, payload_max].
+struct PayloadEstimationParams {
+  bool enabled{false};  ///< off until proven on the device
+  PayloadEstimatorParams estimator;
+
+  void validate(Validator& v, double period) const { estimator.validate(v, period); }
 };
 
 /// The axis's measurements and model of one period.
