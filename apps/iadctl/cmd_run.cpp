@@ -10,7 +10,6 @@
 /// effective config and LOG.meta.json; --rotate S starts a new part every S seconds of the run.
 #include <atomic>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -28,56 +27,13 @@
 #include "iad/rt/run_report.hpp"
 #include "iad/sim/operators.hpp"
 #include "iad/sim/simulated_device.hpp"
+#include "loop_command.hpp"
 #ifdef IAD_HAVE_DEVICE
 #include "hardware_link.hpp"
 #include "iad/device/hardware_device.hpp"
 #endif
 
 namespace {
-
-// the signal handler's view of the run: a lock-free flag (async-signal-safe)
-std::atomic<bool> g_signalled{false};
-extern "C" void on_signal(int) {
-  g_signalled.store(true, std::memory_order_relaxed);
-}
-
-/// The device as the loop sees it: once a signal came, its enabling input is released, and the
-/// loop is asked to end once every axis has stopped (SOS, or STO) and has been measured at rest
-/// (|v̂| <= standstill_velocity) for 0.1 s, or after max_stop_s.
-class StopOnSignal final : public iad::Device<4> {
- public:
-  StopOnSignal(iad::Device<4>& device, iad::rt::RtLoop<4>& loop, const iad::Vec<4>& standstill,
-               double max_stop_s)
-      : device_(device), loop_(loop), standstill_(standstill), max_stop_s_(max_stop_s) {}
-  iad::SensorFrame<4> read() noexcept override {
-    iad::SensorFrame<4> f = device_.read();
-    if (g_signalled.load(std::memory_order_relaxed)) {
-      f.enabling = false;
-      stopping_ += device_.period();
-    }
-    return f;
-  }
-  void write(const iad::CommandFrame<4>& command) noexcept override {
-    device_.write(command);
-    if (stopping_ <= 0.0) return;
-    const auto& s = command.safety;
-    bool at_rest = !s.ramping.any() && s.stopped();
-    for (int i = 0; i < 4; ++i)
-      at_rest = at_rest && std::fabs(command.velocity_measured[i]) <= standstill_[i];
-    rest_ = at_rest ? rest_ + device_.period() : 0.0;
-    if (rest_ >= 0.1 || stopping_ >= max_stop_s_) loop_.request_stop();
-  }
-  double period() const noexcept override { return device_.period(); }
-  bool signalled() const noexcept { return stopping_ > 0.0; }
-
- private:
-  iad::Device<4>& device_;
-  iad::rt::RtLoop<4>& loop_;
-  iad::Vec<4> standstill_;
-  double max_stop_s_;
-  double stopping_{0.0};  // since the signal [s]
-  double rest_{0.0};      // at rest, stopped [s]
-};
 
 struct Options {
   std::string config{"configs/iad4.yaml"};
@@ -321,16 +277,11 @@ int run(const Options& o) {
     log.row(row);
   };
   // a signal stops the device, then the loop (5 s at most for the stop)
-  StopOnSignal device_view(*chosen, *loop, config->controller.safety.standstill_velocity, 5.0);
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  iadctl::StopOnSignal device_view(*chosen, *loop, config->controller.safety.standstill_velocity,
+                                   5.0);
+  iadctl::SignalScope signals;
   const auto report = loop->run(ctl, device_view, hooks);
-  sigaction(SIGINT, &old_int, nullptr);  // the loop is over: a signal now ends the process
-  sigaction(SIGTERM, &old_term, nullptr);
+  signals.restore();  // the loop is over: a signal now ends the process
 #ifdef IAD_HAVE_DEVICE
   if (hw) {
     hw->shut_down();
@@ -375,21 +326,13 @@ int run(const Options& o) {
   std::fputs(iad::rt::format_report(*report).c_str(), stdout);
   if (device_view.signalled())
     std::printf("stopped on a signal: the device first, then the loop\n");
-  std::printf("safety: %s%s%s\nlog: %s\n", iad::to_string(ctl.safety().mode),
-              ctl.safety().any_latched() ? ", first fault " : "",
-              ctl.safety().any_latched() ? iad::to_string(ctl.safety().first) : "", o.out.c_str());
+  iadctl::print_safety(ctl);
+  std::printf("log: %s\n", o.out.c_str());
   if (log.parts() > 1) {
     std::printf("log parts: %d (%s to %s)\n", log.parts(), o.out.c_str(),
                 part_path(o.out, log.parts() - 1).c_str());
   }
-  // a latched fault, or a loop that missed most of its periods, is a failed run
-  const bool missed_most = report->periods_missed > report->periods_run;
-  if (ctl.safety().any_latched() || missed_most) {
-    std::fprintf(stderr, "iadctl run: %s\n",
-                 missed_most ? "the loop missed most of its periods" : "a fault latched");
-    return iadctl::kExitFailed;
-  }
-  return iadctl::kExitOk;
+  return iadctl::loop_exit_code("run", ctl, *report);
 }
 
 const iadctl::Register reg{
@@ -401,11 +344,7 @@ const iadctl::Register reg{
                      "the device: sim (the project's plant), mujoco, or hw (a Net F/T sensor and "
                      "CiA 402 drives: --sensor, --drives)")
           ->capture_default_str();
-      sub.add_option("--sensor", o->sensor,
-                     "hw: the force sensor, netft://HOST:PORT (over the config's hardware.sensor)");
-      sub.add_option("--drives", o->drives,
-                     "hw: the drives, cia402+udp://HOST:PORT or cia402+socketcan://INTERFACE (over "
-                     "hardware.drives)");
+      iadctl::add_link_options(sub, o->sensor, o->drives);
       sub.add_flag("--realtime", o->realtime,
                    "ask for SCHED_FIFO and mlockall (says if not granted)");
       sub.add_option("--seconds", o->seconds, "duration [s]")->capture_default_str();

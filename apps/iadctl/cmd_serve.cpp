@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -45,6 +44,7 @@
 #include "iad/web/live_device.hpp"
 #include "iad/web/message.hpp"
 #include "iad/web/server.hpp"
+#include "loop_command.hpp"
 
 namespace {
 
@@ -62,11 +62,6 @@ using iad::web::RetireRing;
 
 constexpr double kControlIdle = 2.0;  // [s] without a message: control is free
 constexpr double kRateMax = 200.0;    // messages per second and client (a bucket of as many)
-
-std::atomic<bool> g_signalled{false};
-extern "C" void on_serve_signal(int) {
-  g_signalled.store(true, std::memory_order_relaxed);
-}
 
 /// The settings the page may change, as the web side knows them (the loop adopts them in
 /// order).
@@ -225,7 +220,6 @@ class Hub {
     return std::string("{\"type\":\"reply\",\"for\":\"") + kind +
            "\",\"ok\":" + (ok ? "true" : "false") + ",\"message\":" + quote(message) + "}";
   }
-  bool push(const LoopCommand& c) { return commands_.try_push(c); }
 
   std::string handle(const iad::web::ForceMessage& m, double now) {
     Vec<4> f;
@@ -238,7 +232,7 @@ class Hub {
   std::string handle(const iad::web::ResetMessage&, double) {
     LoopCommand c;
     c.kind = LoopCommand::Kind::ResetFaults;
-    if (!push(c)) return reply("reset_faults", false, "busy: try again");
+    if (!commands_.try_push(c)) return reply("reset_faults", false, "busy: try again");
     live_faults_ = 0;  // the loop ends them all (and gives them back)
     return reply("reset_faults", true, "the injected faults end; the reset is tried for 0.2 s");
   }
@@ -261,7 +255,7 @@ class Hub {
     LoopCommand c;
     c.kind = LoopCommand::Kind::Fault;
     c.fault = owned.get();
-    if (!push(c)) return reply("fault", false, "busy: try again");
+    if (!commands_.try_push(c)) return reply("fault", false, "busy: try again");
     owned.release();  // the loop's now; it comes back retired
     ++live_faults_;
     return reply("fault", true, m.spec);
@@ -332,7 +326,7 @@ class Hub {
       c.kind = LoopCommand::Kind::Payload;
       c.payload = next.payload;
     }
-    if (!push(c)) return reply("set", false, "busy: try again");
+    if (!commands_.try_push(c)) return reply("set", false, "busy: try again");
     owned.release();  // the loop's now; it comes back retired
     settings_ = std::move(next);
     return reply("set", true, m.key);
@@ -485,8 +479,9 @@ int serve(const Options& o) {
   HandForce hand;
   Settings settings{config->controller, simulated ? config->simulation->device.plant.payload : 0.0};
   Hub hub(settings, commands, hand, hardware, period);
-  LiveDevice live(*chosen, simulated ? &*simulated : nullptr, ctl, *loop, commands, retired, hand,
-                  settings.payload, &g_signalled);
+  LiveDevice live(*chosen, simulated ? &*simulated : nullptr, ctl, commands, retired, hand,
+                  settings.payload);
+  iadctl::StopOnSignal device_view(live, *loop, config->controller.safety.standstill_velocity, 5.0);
 
   // the hello: what the page needs to draw and to offer
   const auto& vl = config->controller.virtual_limits;
@@ -651,13 +646,8 @@ int serve(const Options& o) {
 
   std::printf("serving http://%s:%d/\nlog: %s\n", o.bind.c_str(), (*server)->port(), out.c_str());
   std::fflush(stdout);
-  struct sigaction sa {
-  }, old_int{}, old_term{};
-  sa.sa_handler = on_serve_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
-  const auto report = loop->run(ctl, live, hooks);
+  iadctl::SignalScope signals;
+  const auto report = loop->run(ctl, device_view, hooks);
   {
     std::lock_guard lock(state_mutex);
     done.store(true);
@@ -668,8 +658,7 @@ int serve(const Options& o) {
 #ifdef IAD_HAVE_DEVICE
   if (hw) hw->shut_down();
 #endif
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
+  signals.restore();
   // what is left in flight: the web side owns it again
   LoopCommand c;
   while (commands.try_pop(c)) {
@@ -701,18 +690,12 @@ int serve(const Options& o) {
     }
   }
   std::fputs(iad::rt::format_report(*report).c_str(), stdout);
-  if (live.signalled()) std::printf("stopped on a signal: the device first, then the loop\n");
-  std::printf("messages ignored: %llu\nsafety: %s%s%s\nlog: %s\n",
-              static_cast<unsigned long long>(hub.ignored_total()),
-              iad::to_string(ctl.safety().mode), ctl.safety().any_latched() ? ", first fault " : "",
-              ctl.safety().any_latched() ? iad::to_string(ctl.safety().first) : "", out.c_str());
-  const bool missed_most = report->periods_missed > report->periods_run;
-  if (ctl.safety().any_latched() || missed_most) {
-    std::fprintf(stderr, "iadctl serve: %s\n",
-                 missed_most ? "the loop missed most of its periods" : "a fault is latched");
-    return iadctl::kExitFailed;
-  }
-  return iadctl::kExitOk;
+  if (device_view.signalled())
+    std::printf("stopped on a signal: the device first, then the loop\n");
+  std::printf("messages ignored: %llu\n", static_cast<unsigned long long>(hub.ignored_total()));
+  iadctl::print_safety(ctl);
+  std::printf("log: %s\n", out.c_str());
+  return iadctl::loop_exit_code("serve", ctl, *report);
 }
 
 const iadctl::Register reg{
@@ -724,11 +707,7 @@ const iadctl::Register reg{
                      "the device: sim (the project's plant), mujoco, or hw (a real one, as in run: "
                      "the page is then a read-only view)")
           ->capture_default_str();
-      sub.add_option("--sensor", o->sensor,
-                     "hw: the force sensor, netft://HOST:PORT (over the config's hardware.sensor)");
-      sub.add_option("--drives", o->drives,
-                     "hw: the drives, cia402+udp://HOST:PORT or cia402+socketcan://INTERFACE (over "
-                     "hardware.drives)");
+      iadctl::add_link_options(sub, o->sensor, o->drives);
       sub.add_option("--port", o->port, "the HTTP port (0: any free one, printed)")
           ->capture_default_str();
       sub.add_option("--bind", o->bind, "the address to listen on (127.0.0.1: this machine only)")

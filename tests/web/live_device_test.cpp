@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "iad/io/config.hpp"
+#include "iad/rt/rt_loop.hpp"
 #include "iad/web/live_device.hpp"
 #include "no_alloc.hpp"
 
@@ -51,7 +52,7 @@ struct Rig {
         ctl(*iad::Controller<4>::create(config.controller)),
         sim(*iad::sim::SimulatedDevice::create(config.simulation->device, 1)),
         loop(*iad::rt::RtLoop<4>::create(options(1500))),
-        live(sim, &sim, ctl, loop, commands, retired, hand, 0.0) {
+        live(sim, &sim, ctl, commands, retired, hand, 0.0) {
     hooks.advance = [this] { live.advance(); };
     hooks.allocation_probe = [] { return iad::test::allocations_so_far(); };
   }

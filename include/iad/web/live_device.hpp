@@ -14,7 +14,6 @@
 
 #include "iad/core/controller.hpp"
 #include "iad/core/device.hpp"
-#include "iad/rt/rt_loop.hpp"
 #include "iad/rt/spsc_ring.hpp"
 #include "iad/sim/faults.hpp"
 #include "iad/sim/simulated_device.hpp"
@@ -92,28 +91,24 @@ enum class ResetResult : int { None, Granted, Refused };
 
 /// The simulated device as the loop sees it in `serve`: the web side's commands applied between
 /// periods, the live faults on the frames and commands, the hand force into the plant (advance),
-/// and a stop request's (a signal's) stop: the enabling input released, then the loop ended
-/// once at rest.
+/// (a signal's stop is iadctl's StopOnSignal around it).
 class LiveDevice final : public iad::Device<4> {
  public:
   /// `sim`: the simulated device that `device` is, or nullptr (a real one: read-only, no
   /// commands, faults or hand).
   LiveDevice(iad::Device<4>& device, iad::sim::SimulatedDevice* sim, iad::Controller<4>& ctl,
-             iad::rt::RtLoop<4>& loop, CommandRing& commands, RetireRing& retired,
-             const HandForce& hand, double payload, const std::atomic<bool>* stop_request = nullptr)
+             CommandRing& commands, RetireRing& retired, const HandForce& hand, double payload)
       : dev_(device),
-        stop_request_(stop_request),
         sim_(sim),
         ctl_(ctl),
-        loop_(loop),
         commands_(commands),
         retired_(retired),
         hand_(hand),
         payload_(payload),
-        standstill_(ctl.params().safety.standstill_velocity) {}
+        payload_display_(payload) {}
 
   iad::SensorFrame<4> read() noexcept override {
-    if (sim_ == nullptr) return read_only();
+    if (sim_ == nullptr) return remember(dev_.read());
     take_command();
     const double t = sim_->time();
     released_ = false;
@@ -142,7 +137,8 @@ class LiveDevice final : public iad::Device<4> {
       }
     }
     retire_finished(t);
-    return signal_stop(frame);
+    payload_display_.store(payload_, std::memory_order_relaxed);
+    return remember(frame);
   }
 
   void write(const iad::CommandFrame<4>& command) noexcept override {
@@ -151,12 +147,6 @@ class LiveDevice final : public iad::Device<4> {
       if (f.injector != nullptr) f.injector->apply_to_command(c);
     }
     dev_.write(c);
-    if (stopping_ <= 0.0) return;
-    bool at_rest = !c.safety.ramping.any() && c.safety.stopped();
-    for (int i = 0; i < 4; ++i)
-      at_rest = at_rest && std::fabs(c.velocity_measured[i]) <= standstill_[i];
-    rest_ = at_rest ? rest_ + dev_.period() : 0.0;
-    if (rest_ >= 0.1 || stopping_ >= 5.0) loop_.request_stop();
   }
 
   double period() const noexcept override { return dev_.period(); }
@@ -164,8 +154,7 @@ class LiveDevice final : public iad::Device<4> {
   /// The plant moves on by one period under the hand's force (the loop's advance hook).
   void advance() noexcept {
     if (sim_ == nullptr) return;
-    hand_now_ = released_ ? Vec<4>::Zero() : hand_.at(monotonic_now());
-    sim_->advance(hand_now_);
+    sim_->advance(released_ ? Vec<4>::Zero() : hand_.at(monotonic_now()));
   }
 
   // read by the writer thread (relaxed: a display value)
@@ -173,8 +162,6 @@ class LiveDevice final : public iad::Device<4> {
   ResetResult reset_result() const noexcept {
     return static_cast<ResetResult>(reset_result_.load(std::memory_order_relaxed));
   }
-  bool signalled() const noexcept { return stopping_ > 0.0; }
-  const Vec<4>& hand_now() const noexcept { return hand_now_; }  // loop thread's
 
  private:
   struct LiveFault {
@@ -182,16 +169,8 @@ class LiveDevice final : public iad::Device<4> {
     double t0{0.0};  // the device's time when it came [s]
   };
 
-  iad::SensorFrame<4> read_only() noexcept {
-    iad::SensorFrame<4> frame = dev_.read();
-    return signal_stop(frame);
-  }
-  // a signal releases the enabling input; write() ends the loop once at rest
-  iad::SensorFrame<4> signal_stop(iad::SensorFrame<4>& frame) noexcept {
-    if (stop_request_ != nullptr && stop_request_->load(std::memory_order_relaxed)) {
-      frame.enabling = false;
-      stopping_ += dev_.period();
-    }
+  // the position a tuned controller starts from
+  iad::SensorFrame<4> remember(const iad::SensorFrame<4>& frame) noexcept {
     position_ = frame.position;
     return frame;
   }
@@ -229,7 +208,6 @@ class LiveDevice final : public iad::Device<4> {
         reset_tries_ = 100;  // 0.2 s for the causes to clear once the faults end
         break;
     }
-    payload_display_.store(payload_, std::memory_order_relaxed);
   }
 
   void retire_finished(double t) noexcept {
@@ -247,28 +225,21 @@ class LiveDevice final : public iad::Device<4> {
         f = {};
       }
     }
-    payload_display_.store(payload_, std::memory_order_relaxed);
   }
 
   iad::Device<4>& dev_;
-  const std::atomic<bool>* stop_request_;
   iad::sim::SimulatedDevice* sim_;
   iad::Controller<4>& ctl_;
-  iad::rt::RtLoop<4>& loop_;
   CommandRing& commands_;
   RetireRing& retired_;
   const HandForce& hand_;
   double payload_;
-  std::atomic<double> payload_display_{0.0};
+  std::atomic<double> payload_display_;
   std::atomic<int> reset_result_{0};
-  Vec<4> standstill_;
   std::array<LiveFault, kLiveFaultsMax> faults_{};
   Vec<4> position_{Vec<4>::Zero()};
-  Vec<4> hand_now_{Vec<4>::Zero()};
   bool released_{false};
   int reset_tries_{0};
-  double stopping_{0.0};
-  double rest_{0.0};
 };
 
 }  // namespace iad::web
