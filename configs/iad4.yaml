@@ -139,9 +139,12 @@ controller:
 
   payload_estimation:           # issue 16: the payload online (include/iad/core/payload_estimator.hpp)
     enabled: false              # off until proven: 20 kg holds, 60 and 113 kg still latch standstill
-    forgetting: 0.98            # memory 0.1 s at 2 ms
-    lowpass_hz: 10              # Hz, on the current and the acceleration alike
+    forgetting: 0.95            # memory 40 ms at 2 ms
+    lowpass_hz: 20              # Hz, on the current and the acceleration alike
     initial_stddev: 60          # kg: half the payload range
+    standstill_window_per_kg: 0.001  # m per kg of σ: z's standstill window widens while uncertain
+    standstill_window_max: 0.035     # m: never wider (the 113 kg sink is at most 30 mm)
+    settled_stddev: 1           # kg: settled, z's window is safety.standstill_window again
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),
@@ -262,6 +265,14 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
     back_and_forth:
       amplitude: 40             # N (ALG §12.3)
       frequency_hz: 0.25        # Hz (ALG §12.3)
+    pick_place:                 # issue 16: carry, hold (attach the payload), lift z, carry back
+      x: 0.8                    # m, from the start
+      y: 0.4                    # m
+      lift: 0.15                # m of z at the point
+      speed: 0.3                # m/s, mean of a leg
+      hold: 2                   # s at the point and at the end
+      stiffness: 400            # N/m, the hand on its intended path
+      damping: 60               # N·s/m
     rotating:
       amplitude: 35             # N, 30-40 N (ALG §12.5)
       period: 3                 # s, 2-4 s (ALG §12.5)

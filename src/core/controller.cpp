@@ -132,6 +132,14 @@ void ControllerParams<N>::validate(Validator& v) const {
              "must exceed saturation.limit " + format_number(saturation.limit[i]) + " (got " +
                  format_number(safety.speed_limit[i]) + ")");
     }
+    // the payload estimate widens the weight-carrying axis's standstill window, never narrows it
+    if (payload_estimation.enabled && model.gravity[i] != 0.0 &&
+        payload_estimation.standstill_window_max < safety.standstill_window[i]) {
+      v.fail("payload_estimation.standstill_window_max",
+             "must be at least safety.standstill_window " +
+                 format_number(safety.standstill_window[i]) + " of the axis with gravity (got " +
+                 format_number(payload_estimation.standstill_window_max) + ")");
+    }
     // a weight-carrying axis without a brake cannot be given STO: its load would fall
     if (model.gravity[i] != 0.0 && !safety.brake[static_cast<std::size_t>(i)]) {
       for (const FaultInfo& f : kFaultTable) {
@@ -254,6 +262,8 @@ Controller<N>::Controller(const Controller& other)
       last_sos_violation_(other.last_sos_violation_),
       payload_axis_(other.payload_axis_),
       payload_velocity_(other.payload_velocity_),
+      payload_sigma_peak_(other.payload_sigma_peak_),
+      payload_residual_(other.payload_residual_),
       enabled_(other.enabled_),
       sequence_(other.sequence_),
       last_(other.last_) {}
@@ -521,8 +531,36 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   Vec<N> vv = Vec<N>::Zero();
   vv[a] = v;
   ps.friction = model_->friction(vv)[a];
-  s_.payload.step(ps, usable);
+  // at rest and in the friction model's transition (|v| < 3/α, below 95 % of f_c) the friction
+  // is known only to ±f_c: a residual within that band says nothing of the payload (it would
+  // only wander inside it); a larger one (a payload attached, z sinking) is used. The residual
+  // is averaged over 50 ms there: the structure's mode rings on after a stop, no payload change
+  const double residual =
+      ps.force_constant * ps.current + ps.handle_force -
+      (ps.mass + ps.payload_inertia * s_.payload.estimate()) * (acc + ps.gravity) - ps.friction;
+  constexpr double kRestResidualTime = 0.05;  // [s]
+  if (std::isfinite(residual)) {
+    payload_residual_ += dt / (kRestResidualTime + dt) * (residual - payload_residual_);
+  }
+  const bool at_rest = std::fabs(v) < 3.0 / params_.model.friction_alpha[a];
+  const bool informative = !at_rest || !(std::fabs(payload_residual_) <= params_.model.coulomb[a]);
+  s_.payload.step(ps, usable && informative);
   if (!s_.payload.frozen()) model_->set_payload(s_.payload.estimate());
+
+  // the standstill window follows the estimate's confidence: wider while it is uncertain, the
+  // safety section's again once it has settled, from where the axis then is
+  const PayloadEstimationParams& pp = params_.payload_estimation;
+  const double sigma = s_.payload.stddev();
+  if (sigma < pp.settled_stddev) {
+    if (payload_sigma_peak_ > 0.0) s_.detectors.rearm_standstill(a);
+    payload_sigma_peak_ = 0.0;
+  } else {
+    payload_sigma_peak_ = std::fmax(payload_sigma_peak_, sigma);
+  }
+  const double base = params_.safety.standstill_window[a];
+  const double widened = base + pp.standstill_window_per_kg * payload_sigma_peak_;
+  s_.detectors.set_standstill_window(a,
+                                     std::fmin(std::fmax(base, pp.standstill_window_max), widened));
 }
 
 template <int N>

@@ -49,17 +49,20 @@ void PayloadEstimator::step(const PayloadSample& s, bool usable) noexcept {
   const double load = s.acceleration + s.gravity;
   const double y = s.force_constant * s.current + s.handle_force - s.mass * load - s.friction;
   const double phi = s.payload_inertia * load;
-  if (!usable || !std::isfinite(y) || !std::isfinite(phi)) {
-    frozen_ = true;
+  frozen_ = true;
+  if (!std::isfinite(y) || !std::isfinite(phi)) {
     restart_ = true;
     return;
   }
+  // the filters run on every finite sample, so an update that resumes starts from a settled
+  // state, not from one sample's quantised acceleration
   const Vec<2> raw(y, phi);
   if (restart_) {
     lowpass_.reset(raw);
     restart_ = false;
   }
   const Vec<2> f = lowpass_.step(raw);
+  if (!usable) return;
   const double lambda = params_.forgetting;
   const double e = f[0] - f[1] * m_;
   const double k = p_ * f[1] / (lambda + f[1] * p_ * f[1]);

@@ -49,12 +49,12 @@ void SafetyDetectors<N>::observe(const Measurement<N>& m, const CommandFrame<N>&
     if (std::fabs(dv) > p.following_error_max[i]) obs.following_error.set(i);
     // standstill: the travel relative to the reference since |v_d| fell to the standstill
     // velocity; beyond the window the alarm stays on while the axis still moves by itself
-    if (p.standstill_window[i] > 0.0 && std::fabs(vd) <= p.standstill_velocity[i]) {
+    if (window_[i] > 0.0 && std::fabs(vd) <= p.standstill_velocity[i]) {
       if (moved_before.test(i)) {
         if (std::fabs(dv) > p.standstill_velocity[i]) moved_.set(i);
       } else {
         travel_[i] += dt * dv;
-        if (std::fabs(travel_[i]) > p.standstill_window[i]) {
+        if (std::fabs(travel_[i]) > window_[i]) {
           moved_.set(i);
           travel_[i] = 0.0;  // re-armed where the axis comes to rest
         }

@@ -174,7 +174,14 @@ void ComputedTorqueController<N>::reset(const DynamicsModel<N>& model,
                                         const Vec<N>& position) noexcept {
   VelocityControlInput<N> rest;
   rest.position = position;
-  lowpass_.reset(model_current(model, rest, weights_, force_constant_));
+  lowpass_.reset(model_current(model, rest, weights_, force_constant_) -
+                 gravity_current(model, position));
+}
+
+template <int N>
+Vec<N> ComputedTorqueController<N>::gravity_current(const DynamicsModel<N>& model,
+                                                    const Vec<N>& position) const noexcept {
+  return weights_.gravity.cwiseProduct(model.gravity(position)).cwiseQuotient(force_constant_);
 }
 
 template <int N>
@@ -185,7 +192,9 @@ VelocityControlOutput<N> ComputedTorqueController<N>::step(
   const Vec<N> e = feedback_error(raw, in);
   Vec<N> model_part = model_current(model, in, weights_, force_constant_);
   if (params_.force_feedforward) model_part -= in.force.cwiseQuotient(force_constant_);
-  out.feedforward = lowpass_.step(model_part);
+  // the weight is no noise: it bypasses the low-pass, so a payload estimate acts at once
+  const Vec<N> gravity = gravity_current(model, in.position);
+  out.feedforward = lowpass_.step(model_part - gravity) + gravity;
   out.current = out.feedforward + params_.feedback_gain.cwiseProduct(e);
   return out;
 }

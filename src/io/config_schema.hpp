@@ -247,6 +247,17 @@ void visit_controller(V& v, P& p) {
               v.field({"initial_stddev", "kg", "> 0",
                        "the prior's spread, and the bound of the estimate's covariance"},
                       e.estimator.initial_stddev);
+              v.field({"standstill_window_per_kg", "m/kg", ">= 0",
+                       "the gravity axis's standstill window widens by this per kg of the "
+                       "estimate's largest standard deviation since it last settled"},
+                      e.standstill_window_per_kg);
+              v.field({"standstill_window_max", "m", ">= safety.standstill_window",
+                       "the widest that window gets"},
+                      e.standstill_window_max);
+              v.field({"settled_stddev", "kg", "> 0",
+                       "below it the estimate has settled: the window is the safety section's "
+                       "again, and the travel is measured from where the axis is"},
+                      e.settled_stddev);
             });
 }
 
@@ -329,6 +340,17 @@ void visit_simulation(V& v, sim::SimParams& p) {
       v.field({"ramp_time", "s", "[0, 60]", "linear ramp-in"}, p.operators.rotating.ramp_time);
       v.field({"clockwise", "", "true, false", "direction seen from above"},
               p.operators.rotating.clockwise);
+    });
+    v.section("pick_place", "a pick and place: carry, hold, lift z, carry back (issue 16)", [&] {
+      auto& q = p.operators.pick_place;
+      v.field({"x", "m", "[-3, 3]", "the point on x, from the start"}, q.x);
+      v.field({"y", "m", "[-3, 3]", "the point on y, from the start"}, q.y);
+      v.field({"lift", "m", "[0, 0.5]", "z's lift at the point"}, q.lift);
+      v.field({"speed", "m/s", "(0, 2]", "mean speed of a leg (each at least 1 s)"}, q.speed);
+      v.field({"hold", "s", "[0, 60]", "the hold at the point (attach the payload) and at the end"},
+              q.hold);
+      v.field({"stiffness", "N/m", "[0, 1e4]", "K of the hand on the intended path"}, q.stiffness);
+      v.field({"damping", "N·s/m", "[0, 1e4]", "B of the hand on the intended path"}, q.damping);
     });
     v.section("human", "path-following subjects: ranges their parameters are drawn from", [&] {
       auto& h = p.operators.human;

@@ -73,6 +73,84 @@ Vec<4> RotatingForce::force(const PlantState& s) noexcept {
 }
 
 // ------------------------------------------------------------------------------------------
+void PickPlaceParams::validate(Validator& v) const {
+  v.in_range("x", x, -3.0, 3.0);
+  v.in_range("y", y, -3.0, 3.0);
+  v.in_range("lift", lift, 0.0, 0.5);
+  v.check(speed > 0.0 && speed <= 2.0, "speed",
+          "must be in (0, 2] (got " + format_number(speed) + ")");
+  v.in_range("hold", hold, 0.0, 60.0);
+  v.in_range("stiffness", stiffness, 0.0, 1e4);
+  v.in_range("damping", damping, 0.0, 1e4);
+}
+
+Expected<PickPlace> PickPlace::create(const PickPlaceParams& params, const Vec<3>& mass,
+                                      const Vec<3>& damping, double period) {
+  Validator v;
+  params.validate(v);
+  v.positive("period", period);
+  v.non_negative("mass", mass);
+  v.non_negative("damping", damping);
+  if (!v.ok()) return unexpected(v.to_error("pick-place operator"));
+  return PickPlace(params, mass, damping, period);
+}
+
+PickPlace::PickPlace(const PickPlaceParams& p, const Vec<3>& mass, const Vec<3>& damping,
+                     double period)
+    : params_(p), mass_(mass), damping_(damping), period_(period) {
+  // the legs: from a to b with minimum-jerk timing over max(1 s, length / speed)
+  Vec<3> at = Vec<3>::Zero();
+  const auto hold = [&](double seconds) {
+    const auto n = static_cast<std::size_t>(std::llround(seconds / period));
+    for (std::size_t k = 0; k < n; ++k) {
+      position_.push_back(at);
+      velocity_.push_back(Vec<3>::Zero());
+      acceleration_.push_back(Vec<3>::Zero());
+    }
+  };
+  const auto leg = [&](const Vec<3>& to) {
+    const Vec<3> d = to - at;
+    const double time = std::max(1.0, d.norm() / p.speed);
+    const auto n = static_cast<std::size_t>(std::llround(time / period));
+    for (std::size_t k = 0; k < n; ++k) {
+      const double tau = static_cast<double>(k) / static_cast<double>(n);
+      position_.push_back(at + minimum_jerk(tau) * d);
+      velocity_.push_back(minimum_jerk_rate(tau) / time * d);
+      acceleration_.push_back(minimum_jerk_curvature(tau) / (time * time) * d);
+    }
+    at = to;
+  };
+  const Vec<3> point(p.x, p.y, 0.0), lifted(p.x, p.y, p.lift), back(0.0, 0.0, p.lift);
+  hold(0.5);
+  leg(point);
+  hold_start_ = static_cast<double>(position_.size()) * period;
+  hold(p.hold);
+  leg(lifted);
+  leg(back);
+  leg(Vec<3>::Zero());
+  hold(p.hold);
+}
+
+Vec<4> PickPlace::force(const PlantState& s) noexcept {
+  Vec<3> x, v;
+  for (int i = 0; i < 3; ++i) {
+    x[i] = s.axes[static_cast<std::size_t>(i)].structure_position;
+    v[i] = s.axes[static_cast<std::size_t>(i)].structure_velocity;
+  }
+  if (!started_) {
+    started_ = true;
+    origin_ = x;
+  }
+  const std::size_t k = std::min(period_index(s.time, period_), position_.size() - 1);
+  intended_ = position_[k];
+  const Vec<3> e = origin_ + intended_ - x;
+  const Vec<3> e_rate = velocity_[k] - v;
+  const Vec<3> f = mass_.cwiseProduct(acceleration_[k]) + damping_.cwiseProduct(velocity_[k]) +
+                   params_.stiffness * e + params_.damping * e_rate;
+  return Vec<4>(f[0], f[1], f[2], 0.0);
+}
+
+// ------------------------------------------------------------------------------------------
 Expected<ReplayForce> ReplayForce::create(std::vector<Vec<4>> samples, double period) {
   if (!(period > 0.0)) {
     return unexpected(ErrorCode::InvalidArgument,

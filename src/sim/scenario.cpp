@@ -18,6 +18,10 @@ constexpr ScenarioInfo kScenarios[] = {
     {"maze", "path-following human draws the maze of Fig. 11 (ALGORITHMS 12.4)", 0.0},
     {"circles", "path-following human traces circles in mid air (paper 7.3, Fig. 12)", 0.0},
     {"rotating-force", "open-loop rotating force on x-y, 35 N, 3 s period (ALGORITHMS 12.5)", 12.0},
+    {"pick-place",
+     "carry to a point, hold (attach a payload there: --fault payload-add@4=KG), lift z, carry "
+     "back, lower z (operators.pick_place)",
+     0.0},
     {"replay", "replays a recorded operator force sequence", 0.0},
     {"identify-x", "multisine excitation tracked by a PD loop on x, others held (2.7)", 0.0},
     {"identify-y", "multisine excitation tracked by a PD loop on y, others held (2.7)", 0.0},
@@ -69,6 +73,10 @@ void OperatorParams::validate(Validator& v) const {
   {
     Validator c = v.child("human");
     human.validate(c);
+  }
+  {
+    Validator c = v.child("pick_place");
+    pick_place.validate(c);
   }
 }
 
@@ -200,6 +208,11 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     load.mass = controller.admittance.mass.head<2>();
     load.damping = controller.admittance.damping.head<2>();
     op = boxed(PathFollowingHuman::create(subject, std::move(*motion), load, options.seed));
+  } else if (name == "pick-place") {
+    auto pp = PickPlace::create(s.operators.pick_place, controller.admittance.mass.head<3>(),
+                                controller.admittance.damping.head<3>(), period);
+    if (pp) seconds = pp->duration();
+    op = boxed(std::move(pp));
   } else if (name == "rotating-force") {
     op = boxed(RotatingForce::create(s.operators.rotating));
   } else if (name == "replay") {
@@ -315,6 +328,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     row[j++] = static_cast<double>(static_cast<int>(cmd.safety.mode));
     row[j++] = static_cast<double>(cmd.safety.active.bits);
     row[j++] = static_cast<double>(cmd.safety.latched.bits);
+    row[j++] = cmd.payload_estimate;
     row[j] = st.payload;
     if (stream) {
       options.row_sink(row);

@@ -469,6 +469,7 @@ TEST(Telemetry, ALogRowHasEveryColumnUnderItsName) {
   out.current = iad::Vec<4>(41, 42, 43, 44);
   out.brake.set(2);
   out.safety.latched.add(iad::Fault::EncoderJump);
+  out.payload_estimate = 51.5;
   const auto r = iad::rt::make_record<4>(3, 0.006, 0.0, in, out);
   const auto names = iad::log_schema::log_columns(
       {iad::log_schema::Source::Sensor, iad::log_schema::Source::Controller});
@@ -489,6 +490,7 @@ TEST(Telemetry, ALogRowHasEveryColumnUnderItsName) {
   EXPECT_EQ(at("x_brake_command"), 0.0);
   EXPECT_EQ(at("faults_latched"),
             static_cast<double>(1u << static_cast<unsigned>(iad::Fault::EncoderJump)));
+  EXPECT_EQ(at("payload_estimate"), 51.5);
   for (double v : std::vector<double>(row.begin(), row.end() - 1))
     EXPECT_NE(v, -999.0) << "every column written";
 }

@@ -214,8 +214,10 @@ class Controller {
   AxisMask brakes_holding_;   // BrakeControl, last period
   AxisMask brakes_released_;  // BrakeControl, last period
   AxisMask last_sos_violation_;
-  int payload_axis_{-1};          // the axis that carries the weight (z), -1: none
-  double payload_velocity_{0.0};  // its v̂ last period [m/s]
+  int payload_axis_{-1};            // the axis that carries the weight (z), -1: none
+  double payload_velocity_{0.0};    // its v̂ last period [m/s]
+  double payload_sigma_peak_{0.0};  // the estimate's largest σ since it settled [kg]
+  double payload_residual_{0.0};    // the force balance's residual, averaged over 50 ms [N]
   bool enabled_{false};
   std::uint32_t sequence_{0};
   CommandFrame<N> last_;

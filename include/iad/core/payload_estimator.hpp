@@ -13,8 +13,9 @@
 /// the load). At rest the friction is stiction, anywhere in ±f_c, which the model's τ_f(0) = 0
 /// cannot know: there the estimate is only within f_c / g of the truth, and closer once the axis
 /// has moved. A sample that cannot support it (the caller's `usable`: a saturated current, an
-/// unmeasured period, a latched fault, a brake holding) freezes the estimate; the filters restart
-/// from the next usable sample. Non-finite samples are not usable.
+/// unmeasured period, a latched fault, a brake holding, a residual at rest within the stiction)
+/// freezes the estimate; the filters still run on it, so the update resumes from a settled
+/// state. A non-finite sample freezes it too, and the filters restart from the next one.
 ///
 /// stddev() is the estimate's standard deviation, √(P σ²), σ² the innovation's variance
 /// (forgotten at the same rate, bias-corrected), at most the prior's √P₀: large after a payload
@@ -29,8 +30,8 @@
 namespace iad {
 
 struct PayloadEstimatorParams {
-  double forgetting{0.98};  ///< λ per period, in [0.9, 1): memory T / (1 − λ) (0.1 s at 2 ms)
-  double lowpass_hz{10.0};  ///< the regression's low-pass [Hz], > 0 and below Nyquist
+  double forgetting{0.95};  ///< λ per period, in [0.9, 1): memory T / (1 − λ) (40 ms at 2 ms)
+  double lowpass_hz{20.0};  ///< the regression's low-pass [Hz], > 0 and below Nyquist
   double initial_stddev{60.0};  ///< √P₀ [kg], > 0: the prior's spread, and P's bound
   double payload_max{113.0};    ///< the estimate's range is [0, payload_max] [kg], > 0
 
@@ -38,12 +39,28 @@ struct PayloadEstimatorParams {
 };
 
 /// The controller's section `payload_estimation` (docs/config_reference.md): the estimator on
-/// the gravity axis, its payload range the model's [0, payload_max].
+/// the gravity axis, its payload range the model's [0, payload_max], and how the standstill
+/// function's window on that axis follows the estimate's confidence:
+///
+/// <pre>
+///   w = w_ss + min(w_max − w_ss, κ σ_peak),   σ_peak = the largest σ since it was last settled
+///   σ < σ_settled after σ_peak >= σ_settled: the travel is measured anew from here, w = w_ss
+/// </pre>
+/// A payload attached makes z sink until the estimate has it; the window widens while the
+/// estimate is uncertain, never beyond w_max, and narrows again once it has settled, where z is.
 struct PayloadEstimationParams {
   bool enabled{false};  ///< off until proven on the device
   PayloadEstimatorParams estimator;
+  double standstill_window_per_kg{0.001};  ///< κ [m/kg], >= 0: widening per kg of σ_peak
+  double standstill_window_max{0.035};     ///< w_max [m], >= the axis's standstill window
+  double settled_stddev{1.0};              ///< σ_settled [kg], > 0
 
-  void validate(Validator& v, double period) const { estimator.validate(v, period); }
+  void validate(Validator& v, double period) const {
+    estimator.validate(v, period);
+    v.non_negative("standstill_window_per_kg", standstill_window_per_kg);
+    v.non_negative("standstill_window_max", standstill_window_max);
+    v.positive("settled_stddev", settled_stddev);
+  }
 };
 
 /// The axis's measurements and model of one period.

@@ -34,11 +34,21 @@ class SafetyDetectors {
   /// The standstill travel restarts (a reset, a re-enable).
   void reset() noexcept;
 
+  /// Axis i's standstill window from the next period [m] (the payload estimate's confidence:
+  /// PayloadEstimationParams); the safety parameters' until then.
+  void set_standstill_window(int i, double window) noexcept { window_[i] = window; }
+  /// Axis i's standstill travel is measured anew from here, unless its alarm is raised.
+  void rearm_standstill(int i) noexcept {
+    if (!moved_.test(i)) travel_[i] = 0.0;
+  }
+
  private:
-  SafetyDetectors(const SafetyParams<N>& p, const Vec<N>& imax) : params_(p), current_max_(imax) {}
+  SafetyDetectors(const SafetyParams<N>& p, const Vec<N>& imax)
+      : params_(p), current_max_(imax), window_(p.standstill_window) {}
   SafetyParams<N> params_;
   Vec<N> current_max_;
   Vec<N> last_force_{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
+  Vec<N> window_;                  // w [m]
   Vec<N> travel_{Vec<N>::Zero()};  // e [m]
   AxisMask moved_;
 };

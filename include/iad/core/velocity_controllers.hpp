@@ -4,12 +4,14 @@
 /// <pre>
 ///   open loop (eq. 9):   u = [M(q) a_d + C(q, v̂) v_d + g(q) + τ_f(v_d)] / K_f
 ///   PID (eq. 10):        u = K_P e + K_D (e[k] - e[k-1])/T + K_I T Σ e,   e = v_d - v̂ + v_c
-///   computed torque:     u = LP2(u_ff; f_ff) + K_fb (v_d - v̂ + v_c)                 (40)-(41)
+///   computed torque:     u = LP2(u_ff - β_g g; f_ff) + β_g g + K_fb (v_d - v̂ + v_c)   (40)-(41)
 ///                        u_ff = [β_m M a_d + β_c C v_d + β_g g + β_f τ_f(v_d) - ρ_h f_h] / K_f
 ///                        (ρ_h = 1 with force_feedforward, else 0: the paper's law)
 /// </pre>
 /// v_c is the virtual limits' hold correction (0 elsewhere). K_f [N/A] converts force to current.
-/// The low-pass filters the model part only, never the feedback. The PID integral is frozen
+/// The low-pass filters the model part only, never the feedback, and not the weight: g is no
+/// noise, and a payload estimate that changes it acts at once (the same output while it is
+/// constant). The PID integral is frozen
 /// while the output is at the current limit and the error would push it further (anti-wind-up).
 /// Units: v [m/s], a [m/s²], u [A]; gains in A·s/m. RT-safe: step() noexcept, no allocation.
 
@@ -149,6 +151,7 @@ class ComputedTorqueController {
 
  private:
   ComputedTorqueController(const Params& p, const Vec<N>& kf, Lowpass2<N> lp);
+  Vec<N> gravity_current(const DynamicsModel<N>& model, const Vec<N>& position) const noexcept;
   Params params_;
   Vec<N> force_constant_;
   ModelWeights<N> weights_;

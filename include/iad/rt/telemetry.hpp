@@ -35,6 +35,7 @@ struct TelemetryRecord {
   std::uint32_t faults_active{0};                ///< CommandFrame::safety.active (bit i: Fault i)
   std::uint32_t faults_latched{0};               ///< CommandFrame::safety.latched (bit i: Fault i)
   std::uint32_t brake{0};                        ///< CommandFrame::brake (bit i: axis i)
+  double payload_estimate{0.0};                  ///< CommandFrame::payload_estimate [kg]
   std::array<AxisStop, N> stop{};                ///< each axis's stop (axis_stop())
 };
 
@@ -67,13 +68,15 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
   r.faults_active = out.safety.active.bits;
   r.faults_latched = out.safety.latched.bits;
   r.brake = out.brake.bits;
+  r.payload_estimate = out.payload_estimate;
   return r;
 }
 
 /// The record as a row of the log's sensor and controller columns (log_schema::log_columns(
 /// {Source::Sensor, Source::Controller}), in that order: time; per axis force, position,
 /// velocity, velocity_desired, acceleration_desired, position_reference, current, brake, stop;
-/// status, safety_mode, faults_active, faults_latched). `row` holds at least 1 + 9 N + 4 values.
+/// status, safety_mode, faults_active, faults_latched, payload_estimate). `row` holds at least
+/// 1 + 9 N + 5 values.
 template <int N>
 void fill_log_row(const TelemetryRecord<N>& r, double* row) noexcept {
   std::size_t j = 0;
@@ -92,7 +95,8 @@ void fill_log_row(const TelemetryRecord<N>& r, double* row) noexcept {
   row[j++] = static_cast<double>(static_cast<int>(r.status));
   row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
   row[j++] = r.faults_active;
-  row[j] = r.faults_latched;
+  row[j++] = r.faults_latched;
+  row[j] = r.payload_estimate;
 }
 
 }  // namespace iad::rt

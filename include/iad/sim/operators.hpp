@@ -87,6 +87,53 @@ class RotatingForce final : public Operator {
 };
 
 // ------------------------------------------------------------------------------------------
+/// A pick and place (issue 16): the operator carries the device from where it starts to a point
+/// in the xy plane, holds it there (where a payload is attached: `--fault payload-add@S=KG`),
+/// lifts z, carries it back, lowers z, and holds. The hand follows the intended path p_int with
+/// minimum-jerk timing per leg (x and y together, then z alone), pushing
+///
+/// <pre>
+///   f = m_L p̈_int + c_L ṗ_int + K (p_int − p) + B (ṗ_int − ṗ)     on x, y, z
+/// </pre>
+/// with m_L, c_L the admittance it has learned (the controller's), p the handle (structure
+/// side). It does not lift the payload: the device carries it. No delay, no noise.
+struct PickPlaceParams {
+  double x{0.8}, y{0.4};    ///< the point, from the start [m], |.| <= 3
+  double lift{0.15};        ///< z's lift there [m], in [0, 0.5]
+  double speed{0.3};        ///< mean speed of a leg [m/s], in (0, 2]
+  double hold{2.0};         ///< the hold at the point and at the end [s], in [0, 60]
+  double stiffness{400.0};  ///< K [N/m], in [0, 1e4]
+  double damping{60.0};     ///< B [N·s/m], in [0, 1e4]
+
+  void validate(Validator& v) const;
+};
+
+class PickPlace final : public Operator {
+ public:
+  /// m_L, c_L: the admittance the operator has learned (x, y, z); period T [s].
+  static Expected<PickPlace> create(const PickPlaceParams& params, const Vec<3>& mass,
+                                    const Vec<3>& damping, double period);
+  Vec<4> force(const PlantState& s) noexcept override;
+  double duration() const noexcept { return static_cast<double>(position_.size()) * period_; }
+  /// When the hold at the point starts and ends [s] (a payload is attached in between).
+  double hold_start() const noexcept { return hold_start_; }
+  double hold_end() const noexcept { return hold_start_ + params_.hold; }
+  /// The intended point at the last force() call, from the start [m].
+  const Vec<3>& intended() const noexcept { return intended_; }
+
+ private:
+  PickPlace(const PickPlaceParams& p, const Vec<3>& mass, const Vec<3>& damping, double period);
+  PickPlaceParams params_;
+  Vec<3> mass_, damping_;
+  double period_;
+  double hold_start_{0.0};
+  std::vector<Vec<3>> position_, velocity_, acceleration_;  // p_int[k] and its derivatives
+  bool started_{false};
+  Vec<3> origin_{Vec<3>::Zero()};
+  Vec<3> intended_{Vec<3>::Zero()};
+};
+
+// ------------------------------------------------------------------------------------------
 /// Replays a force sequence sampled at the control period (the lead's CSV reader fills it).
 class ReplayForce final : public Operator {
  public:

@@ -44,8 +44,9 @@ struct OperatorParams {
   BackAndForthParams back_and_forth;
   RotatingForceParams rotating;
   HumanParams human;
+  PickPlaceParams pick_place;
 
-  void validate(Validator& v) const;  // keys sine, back_and_forth, rotating, human
+  void validate(Validator& v) const;  // keys sine, back_and_forth, rotating, human, pick_place
 };
 
 /// Everything the simulator needs besides the controller.
@@ -93,7 +94,7 @@ struct Recording {
 };
 
 /// The columns of a Recording: time, 16 per axis, 5 global.
-inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 5;
+inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 6;
 
 struct ScenarioInfo {
   std::string_view name;
