@@ -30,6 +30,15 @@ controller:
     mass: [36, 36, 36, 3.6]     # m = 36 kg (paper §7.2); theta: same time constant (assumption)
     damping: [60, 60, 60, 6]    # c = 60 N·s/m (paper §7.2); theta as for mass
 
+  variable_admittance:          # damping from the intent (not in the paper; docs/control_law.md)
+    enabled: false              # off: the paper's constant damping (reproduce compares both)
+    damping_min: [20, 20, 20, 2]      # c_min = c_0 / 3 (assumption)
+    damping_max: [120, 120, 120, 12]  # c_max = 2 c_0 (assumption)
+    accel_gain: [80, 80, 80, 8]       # α_acc: c_min reached at |a_s| = 0.5 m/s² (assumption)
+    decel_gain: [120, 120, 120, 12]   # α_dec: c_max reached at |a_s| = 0.5 m/s² (assumption)
+    speed_deadband: [0.005, 0.005, 0.005, 0.01]  # v_db: safety.standstill_velocity (assumption)
+    damping_rate: [500, 500, 500, 50] # ċ_max: ċ v_sat / m <= J / 4 on x, y (assumption)
+
   saturation:                   # paper §5.1, Fig. 4
     shape: cubic                # 3rd order (paper §5.1)
     limit: [0.7, 0.7, 0.35, 1.0]     # v_sat 0.7 m/s (paper §5.1); z, theta assumption

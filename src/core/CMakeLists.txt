@@ -8,6 +8,7 @@ add_library(iad_core
   filters.cpp
   input_check.cpp
   payload_estimator.cpp
+  variable_admittance.cpp
   jerk_limiter.cpp
   multisine.cpp
   paper_params.cpp

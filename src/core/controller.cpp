@@ -82,6 +82,11 @@ void ControllerParams<N>::validate(Validator& v) const {
   timed("input", input);
   timed("force", force);
   section("admittance", admittance);
+  section("variable_admittance", variable_admittance);
+  {
+    Validator c = v.child("variable_admittance");
+    variable_admittance.validate_nominal(c, admittance.damping);
+  }
   section("saturation", saturation);
   section("acceleration", acceleration);
   section("acceleration", jerk);  // jerk_limit lives in the acceleration section
@@ -265,6 +270,8 @@ void Controller<N>::adopt_tuning(Controller& tuned, const Vec<N>& position) noex
   const bool limits_were_on = params_.virtual_limits.enabled;
   std::swap(s_.admittance, tuned.s_.admittance);
   s_.admittance.reset(vs);
+  std::swap(s_.variable, tuned.s_.variable);
+  s_.variable.reset(vs);
   std::swap(s_.limits, tuned.s_.limits);
   s_.limits.reset(limits_were_on ? ref : position);
   std::swap(s_.position, tuned.s_.position);
@@ -363,6 +370,8 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   auto force = ForceConditioning<N>::create(params.force, t);
   auto limits = VirtualLimits<N>::create(params.virtual_limits, params.acceleration.decel,
                                          params.admittance.damping, t);
+  auto variable =
+      VariableAdmittance<N>::create(params.variable_admittance, params.admittance.damping, t);
   auto admittance = Admittance<N>::create(params.admittance, t);
   auto acceleration = AccelerationLimits<N>::create(params.acceleration);
   auto saturation = VelocitySaturation<N>::create(params.saturation);
@@ -376,17 +385,17 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   Error err;
   if (!(take(input, err) && take(detectors, err) && take(speed, err) && take(position, err) &&
         take(monitor, err) && take(stop, err) && take(force, err) && take(limits, err) &&
-        take(admittance, err) && take(acceleration, err) && take(saturation, err) &&
-        take(jerk, err) && take(velocity, err) && take(command, err) && take(brake_control, err) &&
-        take(payload, err))) {
+        take(variable, err) && take(admittance, err) && take(acceleration, err) &&
+        take(saturation, err) && take(jerk, err) && take(velocity, err) && take(command, err) &&
+        take(brake_control, err) && take(payload, err))) {
     return unexpected(err);
   }
-  Stages stages{std::move(*input),        std::move(*detectors),  std::move(*speed),
-                std::move(*position),     std::move(*monitor),    std::move(*stop),
-                std::move(*force),        std::move(*limits),     std::move(*admittance),
-                std::move(*acceleration), std::move(*saturation), std::move(*jerk),
-                std::move(*velocity),     std::move(*command),    std::move(*brake_control),
-                std::move(*payload)};
+  Stages stages{std::move(*input),         std::move(*detectors),    std::move(*speed),
+                std::move(*position),      std::move(*monitor),      std::move(*stop),
+                std::move(*force),         std::move(*limits),       std::move(*variable),
+                std::move(*admittance),    std::move(*acceleration), std::move(*saturation),
+                std::move(*jerk),          std::move(*velocity),     std::move(*command),
+                std::move(*brake_control), std::move(*payload)};
   return Controller(params, std::move(model), std::move(stages));
 }
 
@@ -540,6 +549,7 @@ void Controller<N>::enable(const Measurement<N>& m) noexcept {
   }
   s_.force.reset();
   s_.admittance.reset(v);
+  s_.variable.reset(v);
   s_.limits.reset(m.position);
   s_.jerk.reset(v);
   std::visit([&](auto& c) { c.reset(*model_, m.position); }, s_.velocity);
@@ -596,6 +606,11 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m,
   typename Admittance<N>::Input in;
   in.force = vl.force;
   in.damping = vl.damping;
+  if (params_.variable_admittance.enabled) {
+    // the damping from the operator's intent, faded out where the virtual limits raise theirs
+    in.damping = combine_damping(s_.variable.step(vs).damping, vl.damping,
+                                 params_.admittance.damping, params_.virtual_limits.damping);
+  }
   in.accel_lo = interval.lo;
   in.accel_hi = interval.hi;
   const Vec<N>& wb = s_.saturation.windup_bound();

@@ -23,6 +23,15 @@ ControllerParams<4> paper_controller_params() {
   p.admittance.mass = V(36, 36, 36, 3.6);
   p.admittance.damping = V(60, 60, 60, 6);
 
+  // not in the paper: the variable admittance, off (docs/control_law.md "Variable admittance")
+  p.variable_admittance.enabled = false;
+  p.variable_admittance.damping_min = V(20, 20, 20, 2);
+  p.variable_admittance.damping_max = V(120, 120, 120, 12);
+  p.variable_admittance.accel_gain = V(80, 80, 80, 8);
+  p.variable_admittance.decel_gain = V(120, 120, 120, 12);
+  p.variable_admittance.speed_deadband = V(0.005, 0.005, 0.005, 0.01);
+  p.variable_admittance.damping_rate = V(500, 500, 500, 50);
+
   p.saturation.shape = SaturationShape::Cubic;
   p.saturation.limit = V(0.7, 0.7, 0.35, 1.0);
   p.saturation.delta = V(0.23, 0.23, 0.115, 0.33);

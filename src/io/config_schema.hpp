@@ -60,6 +60,32 @@ void visit_controller(V& v, P& p) {
     v.field({"damping", "N·s/m", ">= 0", "virtual damping c (paper §7.2: 60 N·s/m)"},
             p.admittance.damping);
   });
+  v.section("variable_admittance",
+            "the damping from the operator's intent: lower while speeding up, higher while slowing "
+            "down (docs/control_law.md \"Variable admittance\"; this project's law)",
+            [&] {
+              auto& a = p.variable_admittance;
+              v.field({"enabled", "", "true, false", "off: the admittance's constant damping"},
+                      a.enabled);
+              v.field({"damping_min", "N·s/m", "> 0, <= admittance damping",
+                       "c_min, the damping while accelerating at the most"},
+                      a.damping_min);
+              v.field({"damping_max", "N·s/m", ">= admittance damping, >= damping_min",
+                       "c_max, the damping while decelerating at the most"},
+                      a.damping_max);
+              v.field({"accel_gain", "N·s³/m²", ">= 0",
+                       "α_acc: c = max(c_min, c_0 - α_acc |a_s|) while |v_s| grows"},
+                      a.accel_gain);
+              v.field({"decel_gain", "N·s³/m²", ">= 0",
+                       "α_dec: c = min(c_max, c_0 + α_dec |a_s|) while |v_s| falls"},
+                      a.decel_gain);
+              v.field(
+                  {"speed_deadband", "m/s", ">= 0", "v_db: at or below |v_s| the damping is c_0"},
+                  a.speed_deadband);
+              v.field({"damping_rate", "N·s/m/s", "> 0",
+                       "ċ_max: the damping changes by at most ċ_max T per period"},
+                      a.damping_rate);
+            });
   v.section("saturation", "velocity saturation (paper §5.1, Fig. 4; ALGORITHMS §7)", [&] {
     v.field({"shape", "", "none, clamp, cubic, quintic",
              "shape of the saturation: hard clamp ('basic'), 3rd or 5th order polynomial"},

@@ -13,6 +13,7 @@ iad_add_test(core_tests
     jerk_limiter_test.cpp
     no_allocation_test.cpp
     payload_estimator_test.cpp
+    variable_admittance_test.cpp
     safety_functions_test.cpp
     sample_age_test.cpp
     velocity_controllers_test.cpp

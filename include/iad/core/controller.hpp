@@ -39,6 +39,7 @@
 #include "iad/core/safe_stop.hpp"
 #include "iad/core/safety_detectors.hpp"
 #include "iad/core/safety_monitor.hpp"
+#include "iad/core/variable_admittance.hpp"
 #include "iad/core/velocity_controllers.hpp"
 #include "iad/core/velocity_saturation.hpp"
 #include "iad/core/virtual_limits.hpp"
@@ -52,6 +53,7 @@ struct ControllerParams {
   InputLimitsParams<N> input;
   ForceConditioningParams<N> force;
   AdmittanceParams<N> admittance;
+  VariableAdmittanceParams<N> variable_admittance;  ///< damping from the intent (issue 16)
   VelocitySaturationParams<N> saturation;
   AccelerationLimitsParams<N> acceleration;
   JerkLimiterParams<N> jerk;  ///< the config's acceleration.jerk_limit
@@ -135,6 +137,8 @@ class Controller {
   const DynamicsModel<N>& model() const noexcept { return *model_; }
   /// v_s, the admittance state.
   const Vec<N>& admittance_velocity() const noexcept { return s_.admittance.velocity(); }
+  /// The variable admittance's damping c[k] of the last period (c_0 when it is off) [N·s/m].
+  const Vec<N>& variable_damping() const noexcept { return s_.variable.damping(); }
   bool enabled() const noexcept { return enabled_; }
 
  private:
@@ -151,6 +155,7 @@ class Controller {
     SafeStop<N> stop;
     ForceConditioning<N> force;
     VirtualLimits<N> limits;
+    VariableAdmittance<N> variable;
     Admittance<N> admittance;
     AccelerationLimits<N> acceleration;
     VelocitySaturation<N> saturation;
