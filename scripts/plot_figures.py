@@ -327,6 +327,50 @@ def mismatch(out):
     save(fig, out, "mismatch")
 
 
+def variable_admittance(out):
+    """Not in the paper: constant against variable admittance damping (the operator's intent)."""
+    d = load(out, "variable_admittance")
+    p = load(out, "variable_admittance_push")
+    if d is None or p is None:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.9))
+    s = d["subject"]
+    w = 0.38
+    for ax, task, title in ((axes[0], "maze", "Maze"), (axes[1], "circles", "Circles")):
+        c, v = d[task + "_const_effort"], d[task + "_var_effort"]
+        ax.bar(s - w / 2, c, w, color="b", label="constant c (mean %.1f N·s)" % c.mean())
+        ax.bar(s + w / 2, v, w, color="r", label="variable c (mean %.1f N·s)" % v.mean())
+        ax.set_xlabel("subject")
+        ax.set_ylabel("effort ∫|f| dt (N·s)")
+        ax.set_xticks(s)
+        ax.grid(True, axis="y", alpha=0.3)
+        ax.legend(loc="lower right", fontsize=7)
+        if task == "maze":
+            sub = "overshoot mean %.2f → %.2f cm, time %.1f → %.1f s" % (
+                d["maze_const_overshoot_cm"].mean(), d["maze_var_overshoot_cm"].mean(),
+                d["maze_const_time"].mean(), d["maze_var_time"].mean())
+        else:
+            sub = "axis ratio mean %.3f → %.3f" % (d["circles_const_ratio"].mean(),
+                                                   d["circles_var_ratio"].mean())
+        ax.set_title("%s: operator's effort per subject\n(%s)" % (title, sub), fontsize=9)
+    ax = axes[2]
+    ax.plot(p["time"], p["const_velocity"], "b-", lw=1.2, label="v_d, constant c")
+    ax.plot(p["time"], p["var_velocity"], "r-", lw=1.2, label="v_d, variable c")
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel("Desired velocity (m/s)")
+    ax.grid(True, alpha=0.3)
+    tw = ax.twinx()
+    tw.plot(p["time"], p["var_damping"], "k--", lw=0.9, label="variable c")
+    tw.set_ylabel("Damping c (N·s/m)")
+    lines = ax.get_lines() + tw.get_lines()
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="upper right", fontsize=7)
+    ax.set_xlim(0.0, 3.0)
+    ax.set_title("30 N on x for 1 s, then let go (ideal device)", fontsize=9)
+    fig.suptitle("Variable admittance from the operator's intent (this project's law, not in "
+                 "the paper)", fontsize=10)
+    save(fig, out, "variable_admittance")
+
+
 FIGURES = [
     (fig2, ()),
     (fig3, ()),
@@ -345,6 +389,7 @@ FIGURES = [
     (fig11, ()),
     (fig12, ()),
     (safety, ()),
+    (variable_admittance, ()),
 ]
 
 

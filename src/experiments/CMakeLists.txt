@@ -12,6 +12,8 @@ add_library(iad_experiments
   fig9.cpp
   fig10.cpp
   fig12.cpp
+  tasks.cpp
+  variable_admittance.cpp
   safety.cpp
 )
 add_library(iad::experiments ALIAS iad_experiments)

@@ -1,77 +1,19 @@
 // Paper Figs 10 and 11: the maze drawing task with six simulated subjects, PID against computed
 // torque: completion time and overshoot distance outside the corridor (ALGORITHMS §12.4).
-#include <algorithm>
 #include <cmath>
-#include <span>
 
 #include "experiments_internal.hpp"
-#include "sim_support.hpp"
+#include "tasks.hpp"
 
 namespace iad::experiments {
 namespace {
 
-/// Distance from p to the polyline.
-double distance_to(const std::vector<sim::Point2>& line, const sim::Point2& p) {
-  double best = INFINITY;
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const sim::Point2 d = line[i + 1] - line[i];
-    const double l2 = d.squaredNorm();
-    const double s = l2 > 0.0 ? std::clamp((p - line[i]).dot(d) / l2, 0.0, 1.0) : 0.0;
-    best = std::min(best, (p - (line[i] + s * d)).norm());
-  }
-  return best;
-}
-
-struct MazeRun {
-  std::vector<double> time, x, y;  ///< pen (handle) path relative to its start [m]
-  double completion{0.0};          ///< [s]
-  double overshoot{0.0};           ///< [m]
-  double deviation_max{0.0};       ///< largest distance from the centreline [m]
-};
-
 Expected<MazeRun> maze(const Context& ctx, ControllerType type, int subject) {
   SimRun run;
-  run.scenario = "maze";
   run.controller = type;
   run.subject = subject;
   run.seed = ctx.seed + static_cast<std::uint64_t>(subject);
-  auto rec = simulate(ctx, "fig10", run);
-  if (!rec) return unexpected(rec.error());
-  auto t = column(*rec, "time");
-  auto px = column(*rec, "x_structure_position");
-  auto py = column(*rec, "y_structure_position");
-  if (!t || !px || !py) return unexpected(ErrorCode::RunFailed, "fig10: maze columns");
-  const auto line = sim::maze_centreline();
-  const double half = 0.5 * sim::kMazeCorridorWidth;
-  MazeRun m;
-  const std::size_t n = t->size();
-  m.time.assign(t->begin(), t->end());
-  m.x.resize(n);
-  m.y.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    m.x[k] = (*px)[k] - (*px)[0];
-    m.y[k] = (*py)[k] - (*py)[0];
-  }
-  // completion: the pen first within half a corridor of the end of the maze
-  m.completion = m.time.back();
-  const sim::Point2 end = line.back();
-  for (std::size_t k = 0; k < n; ++k) {
-    if ((sim::Point2(m.x[k], m.y[k]) - end).norm() <= half) {
-      m.completion = m.time[k];
-      break;
-    }
-  }
-  // overshoot: the paper's, the length of the path outside the corridor, up to completion
-  std::size_t done = 0;
-  while (done < n && m.time[done] <= m.completion)
-    ++done;
-  m.overshoot = sim::length_outside_corridor(
-      line, sim::kMazeCorridorWidth, std::span(m.x).first(done), std::span(m.y).first(done));
-  for (std::size_t k = 1; k < done; ++k) {
-    const sim::Point2 a(m.x[k - 1], m.y[k - 1]), b(m.x[k], m.y[k]);
-    m.deviation_max = std::max(m.deviation_max, distance_to(line, 0.5 * (a + b)));
-  }
-  return m;
+  return maze_run(ctx, "fig10", run);
 }
 
 }  // namespace

@@ -3,32 +3,13 @@
 #include <cmath>
 
 #include "experiments_internal.hpp"
-#include "sim_support.hpp"
+#include "tasks.hpp"
 
 namespace iad::experiments {
 namespace {
 
-struct Circles {
-  std::vector<double> time, x, y;
-  double ratio{0.0};
-};
-
-/// The axis ratio over [t0, t1) of the measured x-y position.
-Expected<Circles> circles(const Context& ctx, const SimRun& run, double t0, double t1) {
-  auto rec = simulate(ctx, "fig12", run);
-  if (!rec) return unexpected(rec.error());
-  auto t = column(*rec, "time");
-  auto px = column(*rec, "x_position");
-  auto py = column(*rec, "y_position");
-  if (!t || !px || !py) return unexpected(ErrorCode::RunFailed, "fig12: columns");
-  Circles c;
-  c.time.assign(t->begin(), t->end());
-  c.x.assign(px->begin(), px->end());
-  c.y.assign(py->begin(), py->end());
-  const auto b = static_cast<std::size_t>(std::lround(t0 / rec->period));
-  const auto e = static_cast<std::size_t>(std::lround(t1 / rec->period));
-  c.ratio = axis_ratio(c.x, c.y, b, e);
-  return c;
+Expected<CirclesRun> circles(const Context& ctx, const SimRun& run, double t0, double t1) {
+  return circles_run(ctx, "fig12", run, t0, t1);
 }
 
 }  // namespace
@@ -44,7 +25,7 @@ Expected<Result> run_fig12(const Context& ctx) {
   const int subjects = 6;
   double pid_mean = 0.0, ct_mean = 0.0;
   io::LogTable t12("fig12", {"subject", "pid_ratio", "ct_ratio"});
-  std::vector<Circles> example;
+  std::vector<CirclesRun> example;
   for (int subject = 0; subject < subjects; ++subject) {
     SimRun run;
     run.scenario = "circles";

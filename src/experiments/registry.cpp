@@ -33,6 +33,10 @@ const std::vector<Experiment>& all_experiments() {
        "not in the paper: one stop of each kind, its distance and time beside the config's "
        "(docs/safety.md)",
        run_safety},
+      {"variable_admittance",
+       "not in the paper: constant against variable admittance damping (the operator's "
+       "intent) on the maze and the circles: effort, overshoot, time, axis ratio",
+       run_variable_admittance},
   };
   return list;
 }

@@ -36,6 +36,8 @@ struct SimRun {
   bool virtual_limits{true};
   /// Overrides controller.computed_torque.force_feedforward.
   std::optional<bool> force_feedforward;
+  /// Overrides controller.variable_admittance.enabled (its settings stay the config's).
+  std::optional<bool> variable_admittance;
 };
 
 /// Runs a scenario on the config's simulated device with the config's controller (the type
