@@ -39,9 +39,9 @@ struct VariableAdmittanceParams {
   Vec<N> speed_deadband{Vec<N>::Constant(0.005)};  ///< v_db [m/s], >= 0: below, c -> c_0
   Vec<N> damping_rate{Vec<N>::Constant(500.0)};    ///< ċ_max [N·s/m/s], > 0
 
-  /// The stage's own bounds (c_0 is checked by create() and ControllerParams::validate).
+  /// The stage's own bounds, when enabled (c_0 is checked by validate_nominal()).
   void validate(Validator& v) const;
-  /// The bounds that involve the admittance's nominal damping c_0: c_min <= c_0 <= c_max.
+  /// When enabled, the bounds that involve the admittance's c_0: c_min <= c_0 <= c_max.
   void validate_nominal(Validator& v, const Vec<N>& nominal_damping) const;
 };
 
