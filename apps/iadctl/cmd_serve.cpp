@@ -598,7 +598,8 @@ int serve(const Options& o) {
         ",\"safety_mode\":" + quote(iad::to_string(r.safety_mode)) +
         ",\"faults\":" + faults_json(r.faults_latched) +
         ",\"faults_active\":" + faults_json(r.faults_active) +
-        ",\"payload\":" + iad::io::json_number(live.payload()) + ",\"last_reset\":" +
+        ",\"payload\":" + iad::io::json_number(live.payload()) +
+        ",\"payload_estimate\":" + iad::io::json_number(r.payload_estimate) + ",\"last_reset\":" +
         quote(rr == ResetResult::Granted   ? "granted"
               : rr == ResetResult::Refused ? "refused"
                                            : "none") +

@@ -250,6 +250,7 @@ Controller<N>::Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> mod
     if (p.model.gravity[i] != 0.0) gravity_axes_.set(i);
     if (p.model.gravity[i] != 0.0 && payload_axis_ < 0) payload_axis_ = i;
   }
+  model_payload_ = p.model.payload;
 }
 
 template <int N>
@@ -269,6 +270,8 @@ Controller<N>::Controller(const Controller& other)
       payload_velocity_(other.payload_velocity_),
       payload_sigma_peak_(other.payload_sigma_peak_),
       payload_residual_(other.payload_residual_),
+      payload_moving_(other.payload_moving_),
+      model_payload_(other.model_payload_),
       enabled_(other.enabled_),
       sequence_(other.sequence_),
       last_(other.last_) {}
@@ -524,7 +527,7 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   payload_velocity_ = std::isfinite(v) ? v : 0.0;
   // what cannot support it: an unmeasured axis, a saturated current, a brake holding the load,
   // an axis not yet powered, a latched fault (the device is being stopped)
-  const bool usable = m.measured.test(a) && std::isfinite(v) &&
+  const bool usable = m.accepted.test(a) && !m.repeated.test(a) && std::isfinite(v) &&
                       std::fabs(last_.current[a]) < 0.95 * params_.drive.current_max[a] &&
                       !brakes_holding_.test(a) && !power_ramp_.test(a) &&
                       s_.monitor.latched().empty();
@@ -551,16 +554,29 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   if (std::isfinite(residual)) {
     payload_residual_ += dt / (kRestResidualTime + dt) * (residual - payload_residual_);
   }
+  // leaving rest, the breakaway (stiction to sliding, the structure's jolt) stays in the
+  // regression's low-pass for its settling time 1/f: motion counts once it has lasted that long
   const bool at_rest = std::fabs(v) < 3.0 / params_.model.friction_alpha[a];
-  const bool informative = !at_rest || !(std::fabs(payload_residual_) <= params_.model.coulomb[a]);
+  payload_moving_ = at_rest ? 0.0 : payload_moving_ + dt;
+  const bool moving = payload_moving_ >= 1.0 / params_.payload_estimation.estimator.lowpass_hz;
+  const bool informative = moving || !(std::fabs(payload_residual_) <= params_.model.coulomb[a]);
   s_.payload.step(ps, usable && informative);
-  if (!s_.payload.frozen()) model_->set_payload(s_.payload.estimate());
+  // the model follows at a bounded rate: the weight bypasses the CT low-pass, so this bounds
+  // the command's step
+  const double step = params_.payload_estimation.rate_max * dt;
+  model_payload_ += std::clamp(s_.payload.estimate() - model_payload_, -step, step);
+  model_->set_payload(model_payload_);
 
   // the standstill window follows the estimate's confidence: wider while it is uncertain, the
   // safety section's again once it has settled, from where the axis then is
   const PayloadEstimationParams& pp = params_.payload_estimation;
   const double sigma = s_.payload.stddev();
-  if (sigma < pp.settled_stddev) {
+  const double range = params_.model.payload_max;
+  const double unclamped = s_.payload.unclamped();
+  if (!(unclamped > -0.5 * range && unclamped < 1.5 * range)) {
+    // no payload the device can carry explains the balance: the window is not widened
+    payload_sigma_peak_ = 0.0;
+  } else if (sigma < pp.settled_stddev) {
     if (payload_sigma_peak_ > 0.0) s_.detectors.rearm_standstill(a);
     payload_sigma_peak_ = 0.0;
   } else {

@@ -116,6 +116,10 @@ ControllerParams<4> paper_controller_params() {
     f = kHoldOrBrake;
   s.functions[static_cast<std::size_t>(Fault::StopRamp)].fill(StopFunction::Warn);
   s.functions[static_cast<std::size_t>(Fault::EmergencyStop)].fill(StopFunction::SS1);
+
+  // not in the paper: the payload online, on (its other settings are the struct's defaults;
+  // docs/control_law.md "The payload online")
+  p.payload_estimation.enabled = true;
   return p;
 }
 

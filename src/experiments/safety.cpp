@@ -15,10 +15,11 @@ namespace iad::experiments {
 namespace {
 
 struct Case {
-  const char* name;   ///< metrics key
-  const char* fault;  ///< --fault spec ("" none)
-  double push;        ///< x push [N]
-  const char* what;   ///< the function that acts, for the report
+  const char* name;          ///< metrics key
+  const char* fault;         ///< --fault spec ("" none)
+  double push;               ///< x push [N]
+  const char* what;          ///< the function that acts, for the report
+  bool estimate_off{false};  ///< the payload estimate off (it carries an added payload)
 };
 
 constexpr double kFaultAt = 1.5;
@@ -32,7 +33,8 @@ constexpr Case kCases[] = {
     {"time_jump", "time-jump@1.5", 150.0, "one frame 1 s ahead: SS2"},
     {"overrun", "overrun@1.5", 150.0, "25 missed periods: SS2"},
     {"weak_drive", "current-limit@1.5", 150.0, "30 % of the current: following error, SS2"},
-    {"payload", "payload-add@1.5", 150.0, "113 kg unmodelled: z standstill, SS1 with the brake"},
+    {"payload", "payload-add@1.5", 150.0,
+     "113 kg unmodelled (the payload estimate off): z standstill, SS1 with the brake", true},
     {"estop", "estop@1.5", 150.0, "the emergency stop: SS1, STO once at rest"},
     {"enabling", "enabling-release@1.5", 150.0, "the enabling input let go: SS2, not latched"},
     {"hands_off", "release@1.5", 150.0, "the operator lets go: hands-off ramp, not latched"},
@@ -71,7 +73,9 @@ Expected<Result> run_safety(const Context& ctx) {
       if (!e) return unexpected(e.error());
       o.faults.push_back(*e);
     }
-    auto rec = sim::run_scenario(*ctx.config.simulation, cp, o);
+    ControllerParams<4> cc = cp;
+    if (c.estimate_off) cc.payload_estimation.enabled = false;
+    auto rec = sim::run_scenario(*ctx.config.simulation, cc, o);
     if (!rec) return unexpected(rec.error());
     const auto& time = *rec->column("time");
     const auto& v = *rec->column("x_drive_velocity");

@@ -284,6 +284,10 @@ void visit_controller(V& v, P& p) {
                        "below it the estimate has settled: the window is the safety section's "
                        "again, and the travel is measured from where the axis is"},
                       e.settled_stddev);
+              v.field({"rate_max", "kg/s", "> 0",
+                       "how fast the model's payload follows the estimate (the weight acts on the "
+                       "command at once: this bounds its step)"},
+                      e.rate_max);
             });
 }
 

@@ -85,9 +85,17 @@ TEST(PayloadEstimator, FindsThePayloadAndFollowsAStep) {
 TEST(PayloadEstimator, AtRestItHasOnlyTheWeight) {
   auto e = make(0.0);
   std::mt19937 rng(3);
-  for (double t = 0.0; t < 3.0; t += kT)
+  double sum = 0.0;
+  int n = 0;
+  for (double t = 0.0; t < 3.0; t += kT) {
     e.step(sample(20.0, t, 0.0, rng), true);
-  EXPECT_NEAR(e.estimate(), 20.0, 0.2);
+    if (t >= 2.0) {
+      sum += (e.estimate() - 20.0) * (e.estimate() - 20.0);
+      ++n;
+    }
+  }
+  // the noise is 10 N a sample (1 kg); a 40 ms memory averages about 20 of them
+  EXPECT_LT(std::sqrt(sum / n), 0.3) << "RMS error over the last second";
 }
 
 // a sample that cannot support it freezes the estimate (and the filters restart after it)

@@ -569,17 +569,21 @@ TEST(Serve, TheControllingClientSetsFaultsAndResetsAndTheLogDownloads) {
   Process replay({"replay", path, "--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--out",
                   s.log + ".replayed.csv"});
   EXPECT_EQ(replay.wait_exit(60.0), 0) << "replay reads the page's log\n" << replay.output();
-  // 60 kg on the plant that the model does not know: z sinks, and the standstill function
-  // stops it (measured z; issue 16 estimates the payload instead)
+  // 60 kg on the plant that the model is not told: z sinks a little while the estimate finds
+  // it (issue 16), and the device carries on, no fault (measured z)
   const double z0 = numbers(a.state(), "position").at(2);
   t = now_s();
   a.send("{\"type\":\"set\",\"key\":\"payload\",\"value\":60}");
   EXPECT_NE(a.next("reply", t).find("\"ok\":true"), std::string::npos);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const std::string heavy = a.state();
   EXPECT_EQ(number(heavy, "payload"), 60.0);
-  EXPECT_LT(numbers(heavy, "position").at(2), z0 - 0.005) << "z sank under the payload";
-  EXPECT_NE(heavy.find("\"standstill\""), std::string::npos) << heavy;
+  const double sink = z0 - numbers(heavy, "position").at(2);
+  EXPECT_GT(sink, 0.0005) << "z sank under the payload";
+  EXPECT_LT(sink, 0.015) << "issue 16: at most 15 mm for 60 kg";
+  EXPECT_NEAR(number(heavy, "payload_estimate"), 60.0, 6.1) << "within z's stiction at rest";
+  EXPECT_EQ(heavy.find("\"standstill\""), std::string::npos) << heavy;
+  EXPECT_LE(std::fabs(numbers(heavy, "velocity").at(2)), 0.0051) << "z at rest: one count";
   // no file beyond the assets
   EXPECT_NE(http_get(s.port, "/../configs/iad4.yaml").find(" 404 "), std::string::npos);
   EXPECT_NE(http_get(s.port, "/CMakeLists.txt").find(" 404 "), std::string::npos);

@@ -99,6 +99,9 @@
   // ---- status -------------------------------------------------------------------------------
   let shownFaults = '';
   function showStatus(s) {
+    if (typeof s.payload_estimate === 'number') {
+      setText($('payloadEst'), `${s.payload_estimate.toFixed(1)} kg`);
+    }
     const mode = s.safety_mode || '?';
     const badge = $('mode');
     setText(badge, mode);

@@ -147,13 +147,14 @@ controller:
       drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
 
   payload_estimation:           # issue 16: the payload online (include/iad/core/payload_estimator.hpp)
-    enabled: false              # off until proven: 20 kg holds, 60 and 113 kg still latch standstill
+    enabled: true               # on: 20, 60, 113 kg attached sink z 2.0, 9.4, 23.3 mm, no fault (docs/control_law.md)
     forgetting: 0.95            # memory 40 ms at 2 ms
-    lowpass_hz: 20              # Hz, on the current and the acceleration alike
+    lowpass_hz: 15              # Hz, on the current and the acceleration alike
     initial_stddev: 60          # kg: half the payload range
     standstill_window_per_kg: 0.001  # m per kg of σ: z's standstill window widens while uncertain
     standstill_window_max: 0.035     # m: never wider (the 113 kg sink is at most 30 mm)
     settled_stddev: 1           # kg: settled, z's window is safety.standstill_window again
+    rate_max: 3000              # kg/s: the model follows 113 kg in 38 ms, 0.3 A per period on z
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),

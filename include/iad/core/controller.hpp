@@ -223,6 +223,8 @@ class Controller {
   double payload_velocity_{0.0};    // its v̂ last period [m/s]
   double payload_sigma_peak_{0.0};  // the estimate's largest σ since it settled [kg]
   double payload_residual_{0.0};    // the force balance's residual, averaged over 50 ms [N]
+  double payload_moving_{0.0};      // how long z has moved beyond the friction's transition [s]
+  double model_payload_{0.0};       // the payload the model carries [kg]
   bool enabled_{false};
   std::uint32_t sequence_{0};
   CommandFrame<N> last_;

@@ -31,7 +31,7 @@ namespace iad {
 
 struct PayloadEstimatorParams {
   double forgetting{0.95};  ///< λ per period, in [0.9, 1): memory T / (1 − λ) (40 ms at 2 ms)
-  double lowpass_hz{20.0};  ///< the regression's low-pass [Hz], > 0 and below Nyquist
+  double lowpass_hz{15.0};  ///< the regression's low-pass [Hz], > 0 and below Nyquist
   double initial_stddev{60.0};  ///< √P₀ [kg], > 0: the prior's spread, and P's bound
   double payload_max{113.0};    ///< the estimate's range is [0, payload_max] [kg], > 0
 
@@ -48,18 +48,22 @@ struct PayloadEstimatorParams {
 /// </pre>
 /// A payload attached makes z sink until the estimate has it; the window widens while the
 /// estimate is uncertain, never beyond w_max, and narrows again once it has settled, where z is.
+/// An unclamped estimate outside [−50 %, 150 %] of the payload range is no payload (a weak
+/// drive, a collision): the window is w_ss at once.
 struct PayloadEstimationParams {
   bool enabled{false};  ///< off until proven on the device
   PayloadEstimatorParams estimator;
   double standstill_window_per_kg{0.001};  ///< κ [m/kg], >= 0: widening per kg of σ_peak
   double standstill_window_max{0.035};     ///< w_max [m], >= the axis's standstill window
   double settled_stddev{1.0};              ///< σ_settled [kg], > 0
+  double rate_max{3000.0};  ///< [kg/s], > 0: how fast the model's payload follows the estimate
 
   void validate(Validator& v, double period) const {
     estimator.validate(v, period);
     v.non_negative("standstill_window_per_kg", standstill_window_per_kg);
     v.non_negative("standstill_window_max", standstill_window_max);
     v.positive("settled_stddev", settled_stddev);
+    v.positive("rate_max", rate_max);
   }
 };
 
@@ -91,6 +95,9 @@ class PayloadEstimator {
 
   /// m̂ in [0, payload_max] [kg].
   double estimate() const noexcept;
+  /// m̂ before the clamp to [0, payload_max] [kg]: far outside it, the balance has a cause no
+  /// payload explains (a weak drive, a collision).
+  double unclamped() const noexcept { return m_; }
   /// The estimate's standard deviation [kg].
   double stddev() const noexcept;
   /// The last sample did not update the estimate.
