@@ -531,6 +531,12 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
                       std::fabs(last_.current[a]) < 0.95 * params_.drive.current_max[a] &&
                       !brakes_holding_.test(a) && !power_ramp_.test(a) &&
                       s_.monitor.latched().empty();
+  // a brake that holds or a drive not yet powered is a force the balance lacks: the filters
+  // start again once it is gone (a frame not renewed or a residual at rest keeps them running)
+  if (brakes_holding_.test(a) || power_ramp_.test(a)) {
+    s_.payload.restart();
+    payload_residual_ = 0.0;
+  }
   PayloadSample ps;
   ps.current = last_.current[a];
   ps.velocity = v;

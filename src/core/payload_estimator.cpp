@@ -58,7 +58,9 @@ void PayloadEstimator::step(const PayloadSample& s, bool usable) noexcept {
   // state, not from one sample's quantised acceleration
   const Vec<2> raw(y, phi);
   if (restart_) {
-    lowpass_.reset(raw);
+    // from the sample at rest's balance: one period's difference of a quantised velocity is
+    // no acceleration to start a filter from
+    lowpass_.reset(Vec<2>(y + s.mass * s.acceleration, s.payload_inertia * s.gravity));
     restart_ = false;
   }
   const Vec<2> f = lowpass_.step(raw);

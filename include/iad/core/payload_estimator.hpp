@@ -15,7 +15,9 @@
 /// has moved. A sample that cannot support it (the caller's `usable`: a saturated current, an
 /// unmeasured period, a latched fault, a brake holding, a residual at rest within the stiction)
 /// freezes the estimate; the filters still run on it, so the update resumes from a settled
-/// state. A non-finite sample freezes it too, and the filters restart from the next one.
+/// state. A non-finite sample freezes it too, and the filters restart from the next one, as
+/// after restart() (a force the balance lacks, a brake, acted): from that sample's balance at
+/// rest (one period's difference of a quantised velocity is no acceleration to start from).
 ///
 /// stddev() is the estimate's standard deviation, √(P σ²), σ² the innovation's variance
 /// (forgotten at the same rate, bias-corrected), at most the prior's √P₀: large after a payload
@@ -90,6 +92,9 @@ class PayloadEstimator {
   /// One period: a usable sample updates the estimate; any other freezes it.
   void step(const PayloadSample& s, bool usable) noexcept;
 
+  /// The filters start again from the next finite sample (a force the balance lacks acted).
+  void restart() noexcept { restart_ = true; }
+
   /// Back to `payload` with P = P₀ (a known payload change, a re-enable).
   void reset(double payload) noexcept;
 
@@ -114,7 +119,7 @@ class PayloadEstimator {
   double variance_{0.0};  // λ-weighted sum of e² [N²]
   double weight_{0.0};    // λ-weighted count: σ² = variance_ / weight_
   bool frozen_{true};
-  bool restart_{true};  // the filters start from the next usable sample
+  bool restart_{true};  // the filters start from the next finite sample
 };
 
 }  // namespace iad
