@@ -371,6 +371,42 @@ def variable_admittance(out):
     save(fig, out, "variable_admittance")
 
 
+def payload(out):
+    """Not in the paper: the payload online on the pick and place."""
+    d = load(out, "payload")
+    if d is None:
+        return
+    fig, axes = plt.subplots(1, 3, figsize=(15, 3.9))
+    t = d["time"]
+    ax = axes[0]
+    for kg, c in ((20, "g"), (60, "b"), (113, "r")):
+        ax.plot(t, d["est_%d" % kg], c + "-", lw=1.2, label="estimate, %d kg attached" % kg)
+        ax.axhline(kg, color=c, ls=":", lw=0.8)
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel("Payload estimate (kg)")
+    ax.set_title("The model's payload (dotted: the truth)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    ax = axes[1]
+    for kg, c in ((20, "g"), (60, "b"), (113, "r")):
+        ax.plot(t, d["z_%d" % kg], c + "-", lw=1.2, label="z, %d kg, estimate on" % kg)
+    ax.plot(t, d["z_off_60"], "k--", lw=1.0, label="z, 60 kg, estimate off")
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel("z from its start (mm)")
+    ax.set_title("z on the pick and place (lifted, carried back, lowered)", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    ax = axes[2]
+    ax.plot(t, d["hand_z_60"], "b-", lw=1.0, label="60 kg, estimate on")
+    ax.plot(t, d["hand_z_off_60"], "k--", lw=1.0, label="60 kg, estimate off")
+    ax.set_xlabel("Time (s)")
+    ax.set_ylabel("Operator's force on z (N)")
+    ax.set_title("What the hand pushes on z", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    save(fig, out, "payload")
+
+
 FIGURES = [
     (fig2, ()),
     (fig3, ()),
@@ -390,6 +426,7 @@ FIGURES = [
     (fig12, ()),
     (safety, ()),
     (variable_admittance, ()),
+    (payload, ()),
 ]
 
 

@@ -14,6 +14,7 @@ add_library(iad_experiments
   fig12.cpp
   tasks.cpp
   variable_admittance.cpp
+  payload.cpp
   safety.cpp
 )
 add_library(iad::experiments ALIAS iad_experiments)

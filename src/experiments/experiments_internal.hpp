@@ -16,4 +16,5 @@ Expected<Result> run_fig10(const Context& ctx);
 Expected<Result> run_fig12(const Context& ctx);
 Expected<Result> run_safety(const Context& ctx);
 Expected<Result> run_variable_admittance(const Context& ctx);
+Expected<Result> run_payload(const Context& ctx);
 }  // namespace iad::experiments

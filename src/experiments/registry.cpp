@@ -37,6 +37,10 @@ const std::vector<Experiment>& all_experiments() {
        "not in the paper: constant against variable admittance damping (the operator's "
        "intent) on the maze and the circles: effort, overshoot, time, axis ratio",
        run_variable_admittance},
+      {"payload",
+       "not in the paper: the payload online on the pick and place, 20, 60, 113 kg attached: z's "
+       "motion, the estimate's error and time, and 60 kg with the estimate off",
+       run_payload},
   };
   return list;
 }
