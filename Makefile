@@ -32,10 +32,10 @@ web-figure: build
 	@scripts/test-web $(BUILD) docs/figures/serve.png
 
 # the main job: every experiment of the paper on the simulated IAD (out/report.md), and the
-# two figures the README shows
+# figures the README and docs/ show
 demo: build
 	@$(IADCTL) reproduce --config configs/iad4.yaml --out out
-	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png out/safety.png docs/figures/
+	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png out/safety.png out/variable_admittance.png out/payload.png docs/figures/
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done
