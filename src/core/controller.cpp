@@ -523,20 +523,21 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   if (!params_.payload_estimation.enabled || payload_axis_ < 0) return;
   const int a = payload_axis_;
   const double v = m.velocity[a];
-  const double acc = (v - payload_velocity_) / dt;
-  payload_velocity_ = std::isfinite(v) ? v : 0.0;
-  // what cannot support it: an unmeasured axis, a saturated current, a brake holding the load,
-  // an axis not yet powered, a latched fault (the device is being stopped)
-  const bool usable = m.accepted.test(a) && !m.repeated.test(a) && std::isfinite(v) &&
-                      std::fabs(last_.current[a]) < 0.95 * params_.drive.current_max[a] &&
-                      !brakes_holding_.test(a) && !power_ramp_.test(a) &&
-                      s_.monitor.latched().empty();
-  // a brake that holds or a drive not yet powered is a force the balance lacks: the filters
-  // start again once it is gone (a frame not renewed or a residual at rest keeps them running)
+  const double acc = (v - payload_velocity_) / dt;  // NaN after a NaN: the filters restart
+  payload_velocity_ = v;
+  // a brake that holds or a drive not yet powered is a force the balance lacks: nothing of this
+  // period is used, and the filters start again from the first sample without it
   if (brakes_holding_.test(a) || power_ramp_.test(a)) {
     s_.payload.restart();
     payload_residual_ = 0.0;
+    payload_moving_ = 0.0;
+    return;
   }
+  // what cannot support it: an unmeasured axis or a frame not renewed, a saturated current, a
+  // latched fault (the device is being stopped)
+  const bool usable = m.accepted.test(a) && !m.repeated.test(a) && std::isfinite(v) &&
+                      std::fabs(last_.current[a]) < 0.95 * params_.drive.current_max[a] &&
+                      s_.monitor.latched().empty();
   PayloadSample ps;
   ps.current = last_.current[a];
   ps.velocity = v;
@@ -553,16 +554,14 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   // is known only to ±f_c: a residual within that band says nothing of the payload (it would
   // only wander inside it); a larger one (a payload attached, z sinking) is used. The residual
   // is averaged over 50 ms there: the structure's mode rings on after a stop, no payload change
-  const double residual =
-      ps.force_constant * ps.current + ps.handle_force -
-      (ps.mass + ps.payload_inertia * s_.payload.estimate()) * (acc + ps.gravity) - ps.friction;
+  const double residual = PayloadEstimator::residual(ps, s_.payload.estimate());
   constexpr double kRestResidualTime = 0.05;  // [s]
   if (std::isfinite(residual)) {
     payload_residual_ += dt / (kRestResidualTime + dt) * (residual - payload_residual_);
   }
   // leaving rest, the breakaway (stiction to sliding, the structure's jolt) stays in the
   // regression's low-pass for its settling time 1/f: motion counts once it has lasted that long
-  const bool at_rest = std::fabs(v) < 3.0 / params_.model.friction_alpha[a];
+  const bool at_rest = !(std::fabs(v) >= 3.0 / params_.model.friction_alpha[a]);  // NaN: at rest
   payload_moving_ = at_rest ? 0.0 : payload_moving_ + dt;
   const bool moving = payload_moving_ >= 1.0 / params_.payload_estimation.estimator.lowpass_hz;
   const bool informative = moving || !(std::fabs(payload_residual_) <= params_.model.coulomb[a]);
@@ -573,10 +572,14 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   model_payload_ += std::clamp(s_.payload.estimate() - model_payload_, -step, step);
   model_->set_payload(model_payload_);
 
-  // the standstill window follows the estimate's confidence: wider while it is uncertain, the
-  // safety section's again once it has settled, from where the axis then is
+  // the standstill window follows the estimate's confidence: wider while it is uncertain (once
+  // it has been updated: the prior's spread is no sign of a payload change), the safety
+  // section's again once it has settled, from where the axis then is; a window the config
+  // turned off stays off
   const PayloadEstimationParams& pp = params_.payload_estimation;
-  const double sigma = s_.payload.stddev();
+  const double base = params_.safety.standstill_window[a];
+  if (!(base > 0.0)) return;
+  const double sigma = s_.payload.updated() ? s_.payload.stddev() : 0.0;
   const double range = params_.model.payload_max;
   const double unclamped = s_.payload.unclamped();
   if (!(unclamped > -0.5 * range && unclamped < 1.5 * range)) {
@@ -588,10 +591,8 @@ void Controller<N>::estimate_payload(const Measurement<N>& m, const Vec<N>& forc
   } else {
     payload_sigma_peak_ = std::fmax(payload_sigma_peak_, sigma);
   }
-  const double base = params_.safety.standstill_window[a];
   const double widened = base + pp.standstill_window_per_kg * payload_sigma_peak_;
-  s_.detectors.set_standstill_window(a,
-                                     std::fmin(std::fmax(base, pp.standstill_window_max), widened));
+  s_.detectors.set_standstill_window(a, std::fmin(pp.standstill_window_max, widened));
 }
 
 template <int N>
@@ -825,8 +826,7 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
   }
   if (out.safety.any_latched()) out.status = Status::Fault;
   out.sequence = ++sequence_;
-  out.payload_estimate =
-      params_.payload_estimation.enabled ? s_.payload.estimate() : params_.model.payload;
+  out.payload_estimate = model_payload_;
   last_ = out;
 }
 

@@ -45,10 +45,24 @@ void PayloadEstimator::reset(double payload) noexcept {
   frozen_ = true;
 }
 
+namespace {
+// y and φ of the regression y = m_p φ
+double balance(const PayloadSample& s) noexcept {
+  return s.force_constant * s.current + s.handle_force - s.mass * (s.acceleration + s.gravity) -
+         s.friction;
+}
+double regressor(const PayloadSample& s) noexcept {
+  return s.payload_inertia * s.acceleration + s.gravity;  // the weight is m_p g whatever p
+}
+}  // namespace
+
+double PayloadEstimator::residual(const PayloadSample& s, double m) noexcept {
+  return balance(s) - m * regressor(s);
+}
+
 void PayloadEstimator::step(const PayloadSample& s, bool usable) noexcept {
-  const double load = s.acceleration + s.gravity;
-  const double y = s.force_constant * s.current + s.handle_force - s.mass * load - s.friction;
-  const double phi = s.payload_inertia * load;
+  const double y = balance(s);
+  const double phi = regressor(s);
   frozen_ = true;
   if (!std::isfinite(y) || !std::isfinite(phi)) {
     restart_ = true;
@@ -60,7 +74,7 @@ void PayloadEstimator::step(const PayloadSample& s, bool usable) noexcept {
   if (restart_) {
     // from the sample at rest's balance: one period's difference of a quantised velocity is
     // no acceleration to start a filter from
-    lowpass_.reset(Vec<2>(y + s.mass * s.acceleration, s.payload_inertia * s.gravity));
+    lowpass_.reset(Vec<2>(y + s.mass * s.acceleration, s.gravity));
     restart_ = false;
   }
   const Vec<2> f = lowpass_.step(raw);

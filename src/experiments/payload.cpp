@@ -3,10 +3,11 @@
 // point, the model not told, then z lifted, the device carried back and z lowered
 // (operators.pick_place). For each: how far z moved when it was attached, the estimate's worst
 // error from 2 s after z first moved, how long it took to come within 5 % or 3 kg once z moved,
-// the faults; and 60 kg with the estimate off, where the standstill function stops the device
-// (docs/control_law.md "The payload online").
+// the faults; and 60 kg with the estimate off, where z sinks and a safety function (following
+// error, on this scenario) stops the device (docs/control_law.md "The payload online").
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "experiments_internal.hpp"
@@ -32,6 +33,23 @@ Expected<Result> run_payload(const Context& ctx) {
   std::vector<double> time;
   double hand_60 = std::nan("");
   std::vector<double> hand60;
+  // the operator's mean |f_z| from the attach to the end: with the estimate off, the hand holds
+  // what the model does not know (or a safety function stops the device)
+  const auto hand_z = [&](const sim::Recording& rec) {
+    const auto& f = *rec.column("z_operator_force");
+    const auto k0 = static_cast<std::size_t>(std::llround(attach / rec.period));
+    double sum = 0.0;
+    for (std::size_t k = k0; k < f.size(); ++k)
+      sum += std::fabs(f[k]);
+    return f.size() > k0 ? sum / static_cast<double>(f.size() - k0) : std::nan("");
+  };
+  // the faults latched in a run: the OR of the log's bits
+  const auto faults_of = [](const sim::Recording& rec) {
+    std::uint32_t bits = 0;
+    for (double b : *rec.column("faults_latched"))
+      bits |= static_cast<std::uint32_t>(b);
+    return static_cast<double>(bits);
+  };
   const auto run = [&](double kg, bool on) -> Expected<sim::Recording> {
     sim::RunOptions o;
     o.scenario = "pick-place";
@@ -50,7 +68,6 @@ Expected<Result> run_payload(const Context& ctx) {
     const auto& t = *rec->column("time");
     const auto& zd = *rec->column("z_drive_position");
     const auto& est = *rec->column("payload_estimate");
-    const auto& latched = *rec->column("faults_latched");
     const double period = rec->period;
     const auto at = [&](double s) {
       return std::min(t.size() - 1, static_cast<std::size_t>(std::llround(s / period)));
@@ -63,14 +80,12 @@ Expected<Result> run_payload(const Context& ctx) {
     double worst = 0.0;
     for (std::size_t k = at(lift + 2.0); k < est.size(); ++k)
       worst = std::max(worst, std::fabs(est[k] - kg));
-    double within = t.back();  // from here on within the tolerance
+    double within = std::nan("");  // from here on within the tolerance (NaN: not at the end)
     for (std::size_t k = est.size(); k-- > at(lift);) {
       if (std::fabs(est[k] - kg) > tolerance) break;
       within = t[k];
     }
-    double faults = 0.0;
-    for (double b : latched)
-      faults = std::max(faults, b);
+    const double faults = faults_of(*rec);
     const std::string key = std::to_string(static_cast<int>(kg)) + "kg.";
     r.metrics.set(key + "attach_motion_mm", 1e3 * moved);
     r.metrics.set(key + "error_after_2s", worst);
@@ -78,13 +93,7 @@ Expected<Result> run_payload(const Context& ctx) {
     r.metrics.set(key + "within_after_lift_s", within - lift);
     r.metrics.set(key + "estimate_at_lift", est[at(lift)]);
     r.metrics.set(key + "faults_latched", faults);
-    if (kg == 60.0) {
-      const auto& f = *rec->column("z_operator_force");
-      double sum = 0.0;
-      for (std::size_t k = at(attach); k < f.size(); ++k)
-        sum += std::fabs(f[k]);
-      hand_60 = sum / static_cast<double>(f.size() - at(attach));
-    }
+    if (kg == 60.0) hand_60 = hand_z(*rec);
     if (time.empty()) time = t;
     if (kg == 60.0) hand60 = *rec->column("z_operator_force");
     estimate.push_back(est);
@@ -96,20 +105,7 @@ Expected<Result> run_payload(const Context& ctx) {
   // the same 60 kg with the estimate off: the standstill function's stop
   auto off = run(60.0, false);
   if (!off) return unexpected(off.error());
-  // the operator's push on z from the attach to the end: with the estimate off, the hand holds
-  // what the model does not know (or the standstill function stops the device)
-  const auto hand_z = [&](const sim::Recording& rec) {
-    const auto& f = *rec.column("z_operator_force");
-    const auto k0 = static_cast<std::size_t>(std::llround(attach / rec.period));
-    double s = 0.0;
-    for (std::size_t k = k0; k < f.size(); ++k)
-      s += std::fabs(f[k]);
-    return f.size() > k0 ? s / static_cast<double>(f.size() - k0) : std::nan("");
-  };
-  double off_faults = 0.0;
-  for (double b : *off->column("faults_latched"))
-    off_faults = std::max(off_faults, b);
-  r.metrics.set("off.60kg.faults_latched", off_faults);
+  r.metrics.set("off.60kg.faults_latched", faults_of(*off));
   r.metrics.set("off.60kg.hand_z_mean", hand_z(*off));
   r.metrics.set("60kg.hand_z_mean", hand_60);
   const auto& zoff = *off->column("z_drive_position");

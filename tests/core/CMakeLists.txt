@@ -15,6 +15,7 @@ iad_add_test(core_tests
     payload_estimator_test.cpp
     variable_admittance_test.cpp
     safety_functions_test.cpp
+    safety_detectors_test.cpp
     sample_age_test.cpp
     velocity_controllers_test.cpp
     velocity_saturation_test.cpp

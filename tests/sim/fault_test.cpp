@@ -342,6 +342,14 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
                           v_det, v_max, s_limit, s_meas, du_max / du_limit);
               ++summary().stops;
             }
+          } else if (i == 2 && (kind == FaultKind::PayloadAdd || kind == FaultKind::PayloadDrop)) {
+            // no stop: the payload estimate took the change; z moved by no more than the widest
+            // standstill window it allows (issue 16's 30 mm for 113 kg is within it)
+            double moved = 0.0;
+            for (std::size_t k = k_fault; k < n; ++k)
+              moved = std::max(moved, std::fabs(xd[k] - xd[k_fault]));
+            ASSERT_TRUE(cp.payload_estimation.enabled) << "an unmodelled payload and no stop";
+            EXPECT_LE(moved, cp.payload_estimation.standstill_window_max) << "z moved by itself";
           }
           // the push goes on: the axis resists it with power, or is braked, unless the config
           // ends its stop in STO

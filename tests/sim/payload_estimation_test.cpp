@@ -241,8 +241,29 @@ TEST(PayloadEstimation, TrackingBeforeAndAfterAnAttachIsMeasured) {
         "%.4f m/s, one after %.4f m/s (ratio %.3f)\n",
         kg, before, after, after / before);
     EXPECT_EQ(latched(r), 0.0);
-    EXPECT_TRUE(std::isfinite(after / before));
+    // x's mass grows by 60 or 113 kg on 507 (x1.12, x1.22): the 10 % of inertia left to the
+    // feedback grows with it, and no more than half again
+    EXPECT_LE(after, 1.5 * before);
   }
+}
+
+// a standstill window the config turned off stays off: the estimate never switches it on
+TEST(PayloadEstimation, AStandstillWindowTurnedOffStaysOff) {
+  iad::sim::RunOptions o;
+  o.scenario = "back-and-forth-x";
+  o.seed = 3;
+  auto e = iad::sim::parse_fault("payload-add@2=113");
+  ASSERT_TRUE(e);
+  o.faults.push_back(*e);
+#ifdef IAD_PAYLOAD_MUJOCO
+  o.engine = iad::mujoco::engine_factory();
+#endif
+  iad::ControllerParams<4> cp = config().controller;
+  cp.safety.standstill_window.setZero();
+  auto rec = iad::sim::run_scenario(*config().simulation, cp, o);
+  ASSERT_TRUE(rec) << rec.error().message;
+  for (const auto& ev : rec->safety.events())
+    EXPECT_NE(ev.fault, iad::Fault::Standstill);
 }
 
 TEST(PayloadEstimation, WithoutTheEstimateTheStandstillFunctionStopsTheDevice) {

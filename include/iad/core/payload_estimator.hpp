@@ -3,8 +3,8 @@
 /// recursive least squares with exponential forgetting on the axis's force balance
 ///
 /// <pre>
-///   K_f i + f_h = (M + p m_p)(a + g) + τ_f(v)               (the decoupled model, paper eq. 8)
-///   y = K_f i + f_h − M (a + g) − τ_f(v),   φ = p (a + g)   ⇒   y = m_p φ
+///   K_f i + f_h = (M + p m_p) a + (M + m_p) g + τ_f(v)      (the decoupled model, paper eq. 8)
+///   y = K_f i + f_h − M (a + g) − τ_f(v),   φ = p a + g     ⇒   y = m_p φ
 ///   y, φ through one second-order low-pass (the same filter keeps y = m_p φ)
 ///   k = P φ / (λ + φ P φ);  m̂ += k (y − φ m̂);  P = (1 − k φ) P / λ,  P ≤ P₀
 /// </pre>
@@ -95,11 +95,17 @@ class PayloadEstimator {
   /// The filters start again from the next finite sample (a force the balance lacks acted).
   void restart() noexcept { restart_ = true; }
 
-  /// Back to `payload` with P = P₀ (a known payload change, a re-enable).
+  /// Back to `payload` with P = P₀ (a payload the caller knows; the controller does not call
+  /// it: a re-enable keeps the estimate, the device still carries that payload).
   void reset(double payload) noexcept;
 
   /// m̂ in [0, payload_max] [kg].
   double estimate() const noexcept;
+  /// The sample's force balance less what payload m explains [N]:
+  /// K_f i + f_h − M (a + g) − τ_f − m (p a + g).
+  static double residual(const PayloadSample& s, double m) noexcept;
+  /// At least one sample has updated the estimate since create() or reset().
+  bool updated() const noexcept { return weight_ > 0.0; }
   /// m̂ before the clamp to [0, payload_max] [kg]: far outside it, the balance has a cause no
   /// payload explains (a weak drive, a collision).
   double unclamped() const noexcept { return m_; }
