@@ -48,24 +48,13 @@ void BM_PayloadEstimatorStep(benchmark::State& state) {
 void BM_ControllerStepPayloadEstimation(benchmark::State& state) {
   auto p = iad_bench::all_stages(iad::ControllerType::ComputedTorque);
   p.payload_estimation.enabled = state.range(0) != 0;
-  auto c = *iad::Controller<4>::create(p);
-  iad::SensorFrame<4> f;
-  f.position = iad::Vec<4>(1.65, 1.075, 0.26, 0.0);
-  f.has_velocity = true;
+  iad_bench::Loop loop(p);
   const auto in = iad_bench::forces(1 << 14);
-  auto step = [&](const iad::Vec<4>& force) {
-    f.time += kT;
-    f.force = force;
-    const iad::CommandFrame<4> out = c.step(f);
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired;
-    return out;
-  };
   for (std::size_t j = 0; j < 1000; ++j)
-    benchmark::DoNotOptimize(step(in[j]));  // warm up: enabled, moving
+    benchmark::DoNotOptimize(loop.step(in[j]));  // warm up: enabled, moving
   std::size_t k = 0;
   for (auto _ : state) {
-    auto out = step(in[k]);
+    auto out = loop.step(in[k]);
     benchmark::DoNotOptimize(out);
     if (++k == in.size()) k = 0;
   }

@@ -71,7 +71,8 @@ inline std::vector<iad::Vec<4>> forces(std::size_t n) {
 
 /// The ideal device around the controller: the next frame is where the command puts it.
 struct Loop {
-  explicit Loop(iad::ControllerType type) : c(*iad::Controller<4>::create(all_stages(type))) {
+  explicit Loop(iad::ControllerType type) : Loop(all_stages(type)) {}
+  explicit Loop(const iad::ControllerParams<4>& p) : c(*iad::Controller<4>::create(p)) {
     f.position = iad::Vec<4>(1.65, 1.075, 0.26, 0.0);
     f.has_velocity = true;
   }
