@@ -4,10 +4,13 @@ add_library(iad_core
   brake_control.cpp
   command_limits.cpp
   controller.cpp
+  controller_params.cpp
   dynamics_model.cpp
   filters.cpp
   input_check.cpp
   payload_estimator.cpp
+  payload_supervisor.cpp
+  power_stage.cpp
   variable_admittance.cpp
   jerk_limiter.cpp
   multisine.cpp

@@ -64,6 +64,16 @@ void SafetyDetectors<N>::observe(const Measurement<N>& m, const CommandFrame<N>&
     }
   }
   obs.standstill_moved = moved_;
+
+  // the stop ramps: an axis in a ramp whose measured speed exceeds the ramp's by more than the
+  // following-error bound
+  for (int i = 0; i < N; ++i) {
+    const double v = m.velocity[i];
+    if (last.safety.ramping.test(i) && std::isfinite(v) &&
+        std::fabs(v) > std::fabs(last.velocity_desired[i]) + p.following_error_max[i]) {
+      obs.stop_ramp.set(i);
+    }
+  }
 }
 
 template class SafetyDetectors<1>;

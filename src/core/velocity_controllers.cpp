@@ -199,7 +199,34 @@ VelocityControlOutput<N> ComputedTorqueController<N>::step(
   return out;
 }
 
+template <int N>
+Expected<VelocityController<N>> create_velocity_controller(
+    ControllerType type, const PidParams<N>& pid, const ComputedTorqueParams<N>& ct,
+    const Vec<N>& force_constant, const Vec<N>& current_max, double period) {
+  switch (type) {
+    case ControllerType::OpenLoop: {
+      auto c = OpenLoopController<N>::create(force_constant);
+      if (!c) return unexpected(c.error());
+      return VelocityController<N>(std::move(*c));
+    }
+    case ControllerType::Pid: {
+      auto c = PidController<N>::create(pid, force_constant, current_max, period);
+      if (!c) return unexpected(c.error());
+      return VelocityController<N>(std::move(*c));
+    }
+    case ControllerType::ComputedTorque: {
+      auto c = ComputedTorqueController<N>::create(ct, force_constant, period);
+      if (!c) return unexpected(c.error());
+      return VelocityController<N>(std::move(*c));
+    }
+  }
+  return unexpected(ErrorCode::InvalidArgument, "controller: unknown type");
+}
+
 #define IAD_INSTANTIATE(N)                                                                  \
+  template Expected<VelocityController<N>> create_velocity_controller<N>(                   \
+      ControllerType, const PidParams<N>&, const ComputedTorqueParams<N>&, const Vec<N>&,   \
+      const Vec<N>&, double);                                                               \
   template Vec<N> model_current<N>(const DynamicsModel<N>&, const VelocityControlInput<N>&, \
                                    const ModelWeights<N>&, const Vec<N>&) noexcept;         \
   template class OpenLoopController<N>;                                                     \

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "iad/core/jerk_limiter.hpp"
+
 namespace iad {
 
 template <int N>
@@ -31,15 +33,25 @@ void VirtualLimitsParams<N>::validate(Validator& v) const {
 
 template <int N>
 VirtualLimits<N>::VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping,
-                                double period)
+                                double period, const Vec<N>& speed_max, const Vec<N>& jerk)
     : params_(p),
       period_(period),
       braking_(p.braking_fraction * decel),
-      nominal_damping_(nominal_damping) {}
+      nominal_damping_(nominal_damping),
+      jerk_(jerk) {
+  for (int i = 0; i < N; ++i) {
+    // how far from a bound the jerk-replanned braking envelope can bind below v_sat + δ
+    const double ab = p.braking_fraction * decel[i];
+    jerk_reach_[i] = jerk[i] > 0.0 && ab > 0.0
+                         ? 1.01 * stopping_distance(speed_max[i], ab, jerk[i]) + 1e-3
+                         : 0.0;
+  }
+}
 
 template <int N>
 Expected<VirtualLimits<N>> VirtualLimits<N>::create(const Params& params, const Vec<N>& decel,
-                                                    const Vec<N>& nominal_damping, double period) {
+                                                    const Vec<N>& nominal_damping, double period,
+                                                    const Vec<N>& speed_max, const Vec<N>& jerk) {
   Validator v;
   params.validate(v);
   if (params.enabled) {
@@ -61,7 +73,29 @@ Expected<VirtualLimits<N>> VirtualLimits<N>::create(const Params& params, const 
     }
   }
   if (!v.ok()) return unexpected(v.to_error("virtual limits"));
-  return VirtualLimits(params, decel, nominal_damping, period);
+  return VirtualLimits(params, decel, nominal_damping, period, speed_max, jerk);
+}
+
+template <int N>
+typename VirtualLimits<N>::JerkEnvelope VirtualLimits<N>::jerk_envelope() const noexcept {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  JerkEnvelope out;
+  out.lo.setConstant(-inf);
+  out.hi.setConstant(inf);
+  if (!params_.enabled) return out;
+  for (int i = 0; i < N; ++i) {
+    const double j = jerk_[i];
+    if (!(j > 0.0 && std::isfinite(j))) continue;
+    const double m_up = params_.upper[i] - params_.margin[i];
+    const double m_lo = params_.lower[i] + params_.margin[i];
+    const double x = reference_[i];
+    // farther than its reach from both bounds it cannot bind below v_sat + δ
+    if (!(std::fmin(m_up - x, x - m_lo) < jerk_reach_[i])) continue;
+    out.hi[i] = stopping_speed(m_up - x, braking_[i], j);
+    out.lo[i] = -stopping_speed(x - m_lo, braking_[i], j);
+    out.active.set(i);
+  }
+  return out;
 }
 
 template <int N>

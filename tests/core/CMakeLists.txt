@@ -13,9 +13,12 @@ iad_add_test(core_tests
     jerk_limiter_test.cpp
     no_allocation_test.cpp
     payload_estimator_test.cpp
+    payload_supervisor_test.cpp
+    power_stage_test.cpp
     variable_admittance_test.cpp
     safety_functions_test.cpp
     safety_detectors_test.cpp
+    safety_stages_test.cpp
     sample_age_test.cpp
     velocity_controllers_test.cpp
     velocity_saturation_test.cpp

@@ -642,3 +642,33 @@ TEST(JerkLimiter, PropertyJerkNeverExceededBoundsHeldOutputFinite) {
 
 }  // namespace
 }  // namespace iad
+
+// restart: the named axes start again from the given velocity with no acceleration, the others
+// keep theirs; every previous target becomes the velocity (as reset); no axis named: no change.
+TEST(JerkLimiter, RestartTakesTheNamedAxesFromTheirVelocityAtRest) {
+  iad::JerkLimiterParams<2> p;
+  p.jerk_limit.setConstant(100.0);
+  auto lim = *iad::JerkLimiter<2>::create(p, 0.002);
+  lim.reset(iad::Vec<2>(0.3, -0.2), iad::Vec<2>(1.0, -1.0));
+  lim.restart(iad::AxisMask{}, iad::Vec<2>(9.0, 9.0));
+  EXPECT_EQ(lim.velocity(), iad::Vec<2>(0.3, -0.2));
+  EXPECT_EQ(lim.acceleration(), iad::Vec<2>(1.0, -1.0));
+  iad::AxisMask one;
+  one.set(1);
+  lim.restart(one, iad::Vec<2>(9.0, 0.5));
+  EXPECT_EQ(lim.velocity(), iad::Vec<2>(0.3, 0.5));
+  EXPECT_EQ(lim.acceleration(), iad::Vec<2>(1.0, 0.0));
+  // to_rest: target 0 within ±a under the given jerk
+  auto in = lim.make_input(iad::Vec<2>(0.3, 0.5));
+  EXPECT_TRUE(in.capped(0));
+  in.to_rest(1, 2.5, 50.0);
+  EXPECT_EQ(in.target[1], 0.0);
+  EXPECT_EQ(in.accel_lo[1], -2.5);
+  EXPECT_EQ(in.accel_hi[1], 2.5);
+  EXPECT_EQ(in.jerk[1], 50.0);
+  EXPECT_EQ(in.target[0], 0.3);
+  in.jerk[0] = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(in.capped(0));
+  in.jerk[0] = 0.0;
+  EXPECT_FALSE(in.capped(0));
+}

@@ -135,3 +135,51 @@ TEST(VirtualLimits, EnabledBeyondALimitBlocksMotionTowardIt) {
   const LimitRun r = drive(p, 3.4, 3000, [](int) { return 200.0; });
   EXPECT_LE(r.x_max, 3.4 + 1e-12);
 }
+
+// The envelope replanned with the jerk limiter's cap: a_b = 0.8 x 3 = 2.4 m/s², J = 100 m/s³,
+// v_sat + δ = 0.93 m/s, so its reach is 1.01 S(0.93) + 1 mm with S(v) = v²/(2 a_b) + v a_b/(2 J)
+// = 0.1913475 m: 0.1942610 m. Within it the bound is the speed that stops at the margin,
+// S(v_+) = D (checked against the closed form, not the inverse the stage uses).
+TEST(VirtualLimits, TheJerkEnvelopeBindsOnlyWithinItsReachAndStopsAtTheMargin) {
+  iad::VirtualLimitsParams<1> p;
+  p.enabled = true;
+  p.lower.setConstant(0.0);
+  p.upper.setConstant(3.3);
+  auto vl = *iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0), 0.002,
+                                           Vec<1>::Constant(0.93), Vec<1>::Constant(100.0));
+  const double ab = 2.4, j = 100.0;
+  const auto s = [&](double v) { return v * v / (2.0 * ab) + v * ab / (2.0 * j); };
+  const double reach = 1.01 * s(0.93) + 1e-3;
+  EXPECT_NEAR(reach, 0.194261, 1e-6);
+  vl.reset(Vec<1>::Constant(1.65));  // mid-stroke: far from both bounds
+  EXPECT_FALSE(vl.jerk_envelope().active.any());
+  vl.reset(Vec<1>::Constant(3.24 - reach + 1e-6));  // just inside the reach of x_max - d_0
+  auto e = vl.jerk_envelope();
+  ASSERT_TRUE(e.active.test(0));
+  EXPECT_NEAR(s(e.hi[0]), reach - 1e-6, 1e-12);
+  EXPECT_LT(e.lo[0], -0.93);  // toward the far bound it does not bind below v_sat + δ
+  vl.reset(Vec<1>::Constant(3.24 - reach - 1e-6));  // just outside
+  EXPECT_FALSE(vl.jerk_envelope().active.any());
+  vl.reset(Vec<1>::Constant(0.06 + 0.1));  // near x_min + d_0
+  e = vl.jerk_envelope();
+  ASSERT_TRUE(e.active.test(0));
+  EXPECT_NEAR(s(-e.lo[0]), 0.1, 1e-12);
+  vl.reset(Vec<1>::Constant(3.25));  // beyond the margin: no speed toward it
+  EXPECT_EQ(vl.jerk_envelope().hi[0], 0.0);
+}
+
+TEST(VirtualLimits, NoJerkEnvelopeWithoutACapOrWithTheLimitsOff) {
+  iad::VirtualLimitsParams<1> p;
+  p.enabled = true;
+  p.lower.setConstant(0.0);
+  p.upper.setConstant(3.3);
+  auto uncapped = *iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0),
+                                                 0.002, Vec<1>::Constant(0.93), Vec<1>::Zero());
+  uncapped.reset(Vec<1>::Constant(3.2));
+  EXPECT_FALSE(uncapped.jerk_envelope().active.any());
+  p.enabled = false;
+  auto off = *iad::VirtualLimits<1>::create(p, Vec<1>::Constant(3.0), Vec<1>::Constant(60.0), 0.002,
+                                            Vec<1>::Constant(0.93), Vec<1>::Constant(100.0));
+  off.reset(Vec<1>::Constant(3.2));
+  EXPECT_FALSE(off.jerk_envelope().active.any());
+}

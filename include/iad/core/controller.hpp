@@ -1,97 +1,47 @@
 #pragma once
-/// Controller<N>: one control period of the admittance controller, as one explicit chain
-/// (ARCHITECTURE.md "One control period, as data"; ALGORITHMS §10; docs/safety.md):
+/// Controller<N>: one control period of the admittance controller, as one explicit chain of
+/// stages (docs/design.md#one-period-as-data; the equations: docs/control_law.md; the safety
+/// functions: docs/safety.md):
 ///
 /// <pre>
-///   input check (time, positions, velocity estimate)         → Measurement
-///   safety detectors on the measured state (SLS, SLP, SDI, ...) → monitor → stop per axis
-///   the paper's chain: force conditioning → virtual limits → admittance under the
-///     acceleration interval → velocity saturation σ                → target v*[k+1]
-///   jerk limiter (normal operation, and every stop ramp from the measured state) → v_d, a_d
-///   velocity controller → command limits → power: STO, SOS, current ramps, brakes (SBC)
+///   InputCheck                    the time, the accepted positions, v̂         → Measurement
+///   SafetyDetectors, SafeSpeed (SLS), SafePosition (SLP, SDI) → SafetyMonitor → SafeStop
+///                                 the faults and the stop of each axis
+///   ForceConditioning → VirtualLimits → VariableAdmittance → Admittance under the
+///     AccelerationLimits → VelocitySaturation                   the target v*[k+1]
+///   JerkLimiter                   the target on a free axis, a ramp to rest on a stopped one
+///                                                                              → v_d, a_d
+///   PayloadSupervisor             the model's payload, the standstill window on z
+///   velocity controller (open loop, PID, computed torque) → CommandLimits      → the current
+///   PowerStage                    STO, unmeasured axes, the current ramps, the brakes (SBC)
 /// </pre>
-/// Every period it reports, per axis, which stage limited and which saw invalid input. A frame
-/// that cannot be trusted (not finite, frozen, backward, far ahead) measures nothing: the
-/// command ramps to the safe state (zero current; the model's gravity and the brake on a
-/// weight-carrying axis) within safety.invalid_frame_ramp_time, and never repeats. Nothing is
-/// enabled before every axis has a valid position. RT-safe: step() is noexcept and never
-/// allocates, locks, throws or does I/O.
+/// Each stage owns its parameters and its state; what the chain carries from one period to
+/// the next that no stage owns is ControllerState<N>. Every period it reports, per axis, which
+/// stage limited and which saw invalid input. A frame that cannot be trusted (not finite,
+/// frozen, backward, far ahead) measures nothing: the command ramps to the safe state (zero
+/// current; the model's gravity and the brake on a weight-carrying axis) within
+/// safety.invalid_frame_ramp_time, and never repeats. Nothing is enabled before every axis has
+/// a valid position. RT-safe: step() is noexcept and never allocates, locks, throws or does I/O.
 
 #include <cstdint>
-#include <limits>
 #include <memory>
-#include <string>
 #include <variant>
-#include <vector>
 
-#include "iad/core/acceleration_limits.hpp"
-#include "iad/core/admittance.hpp"
-#include "iad/core/brake_control.hpp"
-#include "iad/core/command_limits.hpp"
-#include "iad/core/dynamics_model.hpp"
+#include "iad/core/clone_ptr.hpp"
+#include "iad/core/controller_params.hpp"
 #include "iad/core/expected.hpp"
-#include "iad/core/force_conditioning.hpp"
 #include "iad/core/frames.hpp"
-#include "iad/core/input_check.hpp"
-#include "iad/core/jerk_limiter.hpp"
-#include "iad/core/payload_estimator.hpp"
-#include "iad/core/safe_limits.hpp"
-#include "iad/core/safe_stop.hpp"
 #include "iad/core/safety_detectors.hpp"
-#include "iad/core/safety_monitor.hpp"
-#include "iad/core/variable_admittance.hpp"
-#include "iad/core/velocity_controllers.hpp"
-#include "iad/core/velocity_saturation.hpp"
-#include "iad/core/virtual_limits.hpp"
 
 namespace iad {
 
+/// What the controller carries from one period to the next beside its stages.
 template <int N>
-struct ControllerParams {
-  double period{0.002};  ///< T [s], > 0 (paper §6: 2 ms)
-  ControllerType type{ControllerType::ComputedTorque};
-  InputLimitsParams<N> input;
-  ForceConditioningParams<N> force;
-  AdmittanceParams<N> admittance;
-  VariableAdmittanceParams<N> variable_admittance;  ///< damping from the intent (issue 16)
-  VelocitySaturationParams<N> saturation;
-  AccelerationLimitsParams<N> acceleration;
-  JerkLimiterParams<N> jerk;  ///< the config's acceleration.jerk_limit
-  VirtualLimitsParams<N> virtual_limits;
-  PidParams<N> pid;
-  ComputedTorqueParams<N> computed_torque;
-  DecoupledAxesParams<N> model;  ///< the controller's (identified) model
-  DriveParams<N> drive;
-  SafetyParams<N> safety;
-  PayloadEstimationParams payload_estimation;  ///< the payload online (issue 16)
-
-  /// Every section, plus the checks that span sections.
-  void validate(Validator& v) const;
-  /// What holds but deserves a word (a limit met only for lighter payloads): key and text.
-  std::vector<Violation> advisories() const;
-
-  /// The deceleration axis i's drive can give at the full payload (model.payload_max):
-  /// (K_f I_max + f_c - |g| (M + m_p)) / (M + p m_p) [m/s²]; <= 0 when it cannot hold.
-  double drive_deceleration(int i) const noexcept;
-  /// The same for speeding up, against friction: (K_f I_max - f_c - |g| (M + m_p)) / ...
-  double drive_acceleration(int i) const noexcept;
-  /// The deceleration every stop and SLP plan with: min(a⁻, drive_deceleration).
-  double stop_deceleration(int i) const noexcept;
-  /// How far the device lags a velocity ramp, as a time: the mass the velocity controller's
-  /// model leaves to its feedback over the feedback's damping, at the full payload,
-  /// τ = M_fb / (K_f K + f_v) with M_fb = M + m_p (PID) or (1 - β_m) M + m_p (computed torque);
-  /// open loop: 0, the model feeds the whole ramp forward [s].
-  double loop_lag(int i) const noexcept;
-  /// The distance axis i travels once a stop at speed v >= 0 and acceleration a (along v) is
-  /// detected: the jerk J = safety.stop_jerk first takes a > 0 to zero (t_1 = a/J, the speed
-  /// grows to v_1 = v + a t_1/2, the way is v t_1 + a t_1²/2 - J t_1³/6), then the reaction
-  /// (three periods and loop_lag) at v_1 and the S-curve from v_1 at ramp_deceleration(push)
-  /// [m].
-  double stopping_distance(int i, double v, double a = 0.0, double push = 0.0) const noexcept;
-  /// The deceleration of a stop ramp under a measured push along the motion, push >= 0 [N]:
-  /// stop_deceleration less push / (M + p m_p), never below a quarter of it (the feedback then
-  /// gives what the drive can) [m/s²].
-  double ramp_deceleration(int i, double push) const noexcept;
+struct ControllerState {
+  bool enabled{false};        ///< enabled at the measured state (the first fully measured frame)
+  std::uint32_t sequence{0};  ///< the last command frame's sequence number
+  CommandFrame<N> last;       ///< the frame sent last period: v_d[k-1], a_d[k-1], u[k-1], safety
+  AxisMask sos_violation;     ///< SafeStop's SOS violations last period, seen by the monitor
 };
 
 template <int N>
@@ -105,10 +55,11 @@ class Controller {
   /// payload range and friction that the stop planning uses).
   static Expected<Controller> create(const Params& params, std::unique_ptr<DynamicsModel<N>> model);
 
+  /// Copies clone the model: off the loop.
+  Controller(const Controller&) = default;
+  Controller& operator=(const Controller&) = default;
   Controller(Controller&&) noexcept = default;
   Controller& operator=(Controller&&) noexcept = default;
-  Controller(const Controller& other);
-  Controller& operator=(const Controller&) = delete;
 
   /// Runs one control period. The first fresh frame with every position valid (and the first
   /// after reset()) enables the controller at the measured state: v_s = 0, filters at rest,
@@ -116,7 +67,7 @@ class Controller {
   [[nodiscard]] CommandFrame<N> step(const SensorFrame<N>& frame) noexcept;
 
   /// The next measured frame re-enables the controller (latched faults and brakes stay).
-  void reset() noexcept { enabled_ = false; }
+  void reset() noexcept { st_.enabled = false; }
 
   /// The caller (the real-time loop) missed `missed` periods; the safety monitor counts them.
   void notify_overrun(int missed) noexcept { s_.monitor.notify_overrun(missed); }
@@ -131,20 +82,18 @@ class Controller {
   /// RT-safe: swaps, no allocation.
   void adopt_tuning(Controller& tuned, const Vec<N>& position) noexcept;
   /// The safety part of the last command frame.
-  const SafetyReport& safety() const noexcept { return last_.safety; }
+  const SafetyReport& safety() const noexcept { return st_.last.safety; }
 
   const Params& params() const noexcept { return params_; }
   const DynamicsModel<N>& model() const noexcept { return *model_; }
+  const ControllerState<N>& state() const noexcept { return st_; }
   /// v_s, the admittance state.
   const Vec<N>& admittance_velocity() const noexcept { return s_.admittance.velocity(); }
   /// The variable admittance's damping c[k] of the last period (c_0 when it is off) [N·s/m].
   const Vec<N>& variable_damping() const noexcept { return s_.variable.damping(); }
-  bool enabled() const noexcept { return enabled_; }
+  bool enabled() const noexcept { return st_.enabled; }
 
  private:
-  using VelocityController =
-      std::variant<OpenLoopController<N>, PidController<N>, ComputedTorqueController<N>>;
-
   /// The stages, in chain order, built by create().
   struct Stages {
     InputCheck<N> input;
@@ -160,19 +109,10 @@ class Controller {
     AccelerationLimits<N> acceleration;
     VelocitySaturation<N> saturation;
     JerkLimiter<N> jerk;
-    VelocityController velocity;
+    PayloadSupervisor<N> payload;
+    VelocityController<N> velocity;
     CommandLimits<N> command;
-    BrakeControl<N> brakes;
-    PayloadEstimator payload;
-  };
-
-  /// v_d[k], a_d[k] and what shaped them.
-  struct Motion {
-    Vec<N> velocity;      // v_d[k]
-    Vec<N> acceleration;  // a_d[k]
-    Vec<N> correction;    // v_c: the virtual limits' or SOS's position hold [m/s]
-    Vec<N> force;         // the conditioned handle force [N]
-    Vec<N> force_cancel;  // (62) [N]
+    PowerStage<N> power;
   };
 
   /// What the safety functions decided this period.
@@ -182,6 +122,26 @@ class Controller {
     typename SafePosition<N>::Output limits;  // SLP, SDI
   };
 
+  /// The paper's chain: the target v*[k+1] and what shaped it.
+  struct Target {
+    Vec<N> velocity;  // v*[k+1]: the saturated admittance state
+    typename ForceConditioning<N>::Output force;
+    typename VirtualLimits<N>::Output limits;
+    typename AccelerationLimits<N>::Interval interval;
+    typename Admittance<N>::Output admittance;
+    StageFlags saturation;
+  };
+
+  /// v_d[k], a_d[k] and what the velocity controller needs beside them.
+  struct Motion {
+    Vec<N> velocity;        // v_d[k]
+    Vec<N> acceleration;    // a_d[k]
+    Vec<N> correction;      // v_c: the virtual limits' or SOS's position hold [m/s]
+    Vec<N> force;           // the conditioned handle force, 0 where invalid [N]
+    Vec<N> force_cancel;    // the gated-out force the drive cancels [N]
+    AxisMask jerk_limited;  // the jerk limiter's output is not the target
+  };
+
   Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, Stages stages);
 
   void enable(const Measurement<N>& m) noexcept;
@@ -189,45 +149,32 @@ class Controller {
   void resync(const Measurement<N>& m) noexcept;
   /// The detectors on the measured state, the faults, the stop of each axis.
   Safety safety(const Measurement<N>& m, double dt) noexcept;
+  /// The axes the operator drives: normal, measured, a hand on the handle, the brake open.
+  AxisMask free_axes(const Measurement<N>& m, const Safety& sf) const noexcept;
+  /// The paper's chain, from the handle force to the target v*[k+1].
+  Target target(const Measurement<N>& m, const typename SafePosition<N>::Output& sdi) noexcept;
+  /// The jerk limiter: v_d and a_d for this period, and the position holds.
+  Motion motion(const Measurement<N>& m, const Safety& sf, AxisMask free,
+                const Target& tg) noexcept;
+  /// What limited and what was invalid, per axis, into out.
+  void trace(const Measurement<N>& m, AxisMask free, const Target& tg, AxisMask jerk_limited,
+             CommandFrame<N>& out) const noexcept;
+  /// The payload online on the weight-carrying axis; the model and the detectors follow it.
+  void supervise_payload(const Measurement<N>& m, const Vec<N>& force, double dt) noexcept;
   /// The velocity controller and the command limits: the current, into out.
   void command(const Measurement<N>& m, const Motion& mo, CommandFrame<N>& out) noexcept;
-  /// A period that measured nothing: the command ramps to the safe state.
-  CommandFrame<N> unmeasured(const Measurement<N>& m, double dt) noexcept;
-  /// The paper's chain and the jerk limiter: v_d and a_d for this period.
-  Motion motion(const Measurement<N>& m, const SafetyDecision<N>& d,
-                const typename SafeStop<N>::Output& stop,
-                const typename SafePosition<N>::Output& sdi, CommandFrame<N>& out) noexcept;
   /// STO, the current ramps of unpowered axes, SBC and the report: the frame to send.
   void power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop, double dt,
              CommandFrame<N>& out) noexcept;
-  /// The payload estimate on the gravity axis from this period's measurement and the current
-  /// of the last; the model carries it from now on.
-  void estimate_payload(const Measurement<N>& m, const Vec<N>& force, double dt) noexcept;
+  /// A period that measured nothing: the command ramps to the safe state.
+  CommandFrame<N> unmeasured(const Measurement<N>& m, double dt) noexcept;
   /// The current each axis falls back to without measurement: the model's gravity or 0.
   Vec<N> safe_current(const Vec<N>& position) const noexcept;
-  SafetyReport report(const SafetyDecision<N>& d, const std::array<AxisStop, N>& state,
-                      bool hands_off) const noexcept;
 
   Params params_;
-  std::unique_ptr<DynamicsModel<N>> model_;
+  ClonePtr<DynamicsModel<N>> model_;
   Stages s_;
-  Vec<N> current_step_;       // I_max T / invalid_frame_ramp_time: to the safe state [A]
-  Vec<N> resume_step_;        // back from it: at least (M + m_p) J_stop T / K_f [A]
-  Vec<N> envelope_reach_;     // from a bound, where the jerk envelope can bind [m]
-  AxisMask gravity_axes_;     // the model carries a weight on the axis
-  AxisMask power_ramp_;       // axes whose current ramps to the computed one (from unpowered)
-  AxisMask brakes_holding_;   // BrakeControl, last period
-  AxisMask brakes_released_;  // BrakeControl, last period
-  AxisMask last_sos_violation_;
-  int payload_axis_{-1};            // the axis that carries the weight (z), -1: none
-  double payload_velocity_{0.0};    // its v̂ last period [m/s]
-  double payload_sigma_peak_{0.0};  // the estimate's largest σ since it settled [kg]
-  double payload_residual_{0.0};    // the force balance's residual, averaged over 50 ms [N]
-  double payload_moving_{0.0};      // how long z has moved beyond the friction's transition [s]
-  double model_payload_{0.0};       // the payload the model carries [kg]
-  bool enabled_{false};
-  std::uint32_t sequence_{0};
-  CommandFrame<N> last_;
+  ControllerState<N> st_;
 };
 
 }  // namespace iad

@@ -27,6 +27,7 @@
 /// RT-safe: step() is noexcept and allocation-free; one sqrt per axis (two or three beside a
 /// velocity bound).
 
+#include <cmath>
 #include <limits>
 
 #include "iad/core/expected.hpp"
@@ -75,6 +76,16 @@ class JerkLimiter {
     Vec<N> velocity_lo;  ///< v_- [m/s], <= velocity_hi
     Vec<N> velocity_hi;  ///< v_+ [m/s]
     Vec<N> jerk;         ///< this period's cap J [m/s³], >= 0; 0 or +inf: pass-through
+
+    /// Axis i is capped by a finite jerk this period (the bounds then act on its approach).
+    bool capped(int i) const noexcept { return jerk[i] > 0.0 && std::isfinite(jerk[i]); }
+    /// Axis i comes to rest: target 0, within ±decel, under the jerk cap j.
+    void to_rest(int i, double decel, double j) noexcept {
+      target[i] = 0.0;
+      accel_lo[i] = -decel;
+      accel_hi[i] = decel;
+      jerk[i] = j;
+    }
   };
 
   struct Output {
@@ -110,6 +121,19 @@ class JerkLimiter {
     velocity_ = velocity;
     acceleration_ = acceleration;
     target_prev_ = velocity;
+  }
+  /// The axes of `axes` start again from `velocity` with a[k-1] = 0 (they were unpowered: the
+  /// device coasted); the others keep v[k] and a[k-1]. As reset(), every axis's previous target
+  /// becomes its velocity. Nothing changes when `axes` is empty.
+  void restart(AxisMask axes, const Vec<N>& velocity) noexcept {
+    if (!axes.any()) return;
+    Vec<N> v = velocity_, a = acceleration_;
+    for (int i = 0; i < N; ++i) {
+      if (!axes.test(i)) continue;
+      v[i] = velocity[i];
+      a[i] = 0.0;
+    }
+    reset(v, a);
   }
 
   const Vec<N>& velocity() const noexcept { return velocity_; }

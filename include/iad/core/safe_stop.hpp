@@ -22,6 +22,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "iad/core/expected.hpp"
 #include "iad/core/safety_monitor.hpp"
@@ -111,5 +112,40 @@ class SafeStop {
   AxisMask runaway_;  // moved by itself since its stop began: braked at once
   AxisMask engaged_;  // holding, and at rest for the settle time: SOS watched
 };
+
+/// The safety part of a command frame: the monitor's decision, the stop state of each axis and
+/// the mode they add up to (a ramp anywhere: stopping; else SOS anywhere: holding; else STO
+/// anywhere: stopped; else hands-off or normal).
+template <int N>
+SafetyReport safety_report(const SafetyDecision<N>& d,
+                           const std::type_identity_t<std::array<AxisStop, N>>& state, Fault first,
+                           bool hands_off) noexcept {
+  SafetyReport r;
+  r.active = d.active;
+  r.latched = d.latched;
+  r.axes = d.axes;
+  r.first = first;
+  for (int i = 0; i < N; ++i) {
+    switch (state[static_cast<std::size_t>(i)]) {
+      case AxisStop::Ramping:
+        r.ramping.set(i);
+        break;
+      case AxisStop::Holding:
+        r.holding.set(i);
+        break;
+      case AxisStop::TorqueOff:
+        r.torque_off.set(i);
+        break;
+      case AxisStop::Normal:
+        break;
+    }
+  }
+  r.mode = r.ramping.any()      ? SafetyMode::Stopping
+           : r.holding.any()    ? SafetyMode::Holding
+           : r.torque_off.any() ? SafetyMode::Stopped
+           : hands_off          ? SafetyMode::HandsOff
+                                : SafetyMode::Normal;
+  return r;
+}
 
 }  // namespace iad

@@ -10,8 +10,10 @@
 ///   standstill        while |v_d,i[k-1]| <= v_ss,i:  e_i <- e_i + dt (v̂_i - v_d,i[k-1]);
 ///                     |e_i| > w_i raises it, and it stays raised while |v̂_i - v_d,i| > v_ss,i
 ///   command saturated |u_i[k-1]| >= I_max,i (timed by the monitor)
+///   stop ramp         axis i ramping at k-1 and |v̂_i| > |v_d,i[k-1]| + e_max,i
 /// </pre>
-/// Only measured axes are watched. Units: N, m, m/s, A, s. RT-safe.
+/// Only measured axes are watched (the stop ramp: those with a finite v̂). Units: N, m, m/s, A,
+/// s. RT-safe.
 
 #include <limits>
 

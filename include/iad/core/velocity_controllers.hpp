@@ -16,6 +16,7 @@
 /// Units: v [m/s], a [m/s²], u [A]; gains in A·s/m. RT-safe: step() noexcept, no allocation.
 
 #include <cstdint>
+#include <variant>
 
 #include "iad/core/dynamics_model.hpp"
 #include "iad/core/enum_names.hpp"
@@ -157,5 +158,17 @@ class ComputedTorqueController {
   ModelWeights<N> weights_;
   Lowpass2<N> lowpass_;
 };
+
+/// One of the three laws, chosen by the config's controller.type.
+template <int N>
+using VelocityController =
+    std::variant<OpenLoopController<N>, PidController<N>, ComputedTorqueController<N>>;
+
+/// The velocity controller of `type`, from its section's parameters; K_f and I_max from the
+/// drive, T the period.
+template <int N>
+Expected<VelocityController<N>> create_velocity_controller(
+    ControllerType type, const PidParams<N>& pid, const ComputedTorqueParams<N>& ct,
+    const Vec<N>& force_constant, const Vec<N>& current_max, double period);
 
 }  // namespace iad

@@ -13,7 +13,15 @@
 /// </pre>
 /// The stage returns the shaped force, the damping, the velocity interval (the braking envelope)
 /// and the hold term as a velocity correction λ_x ρ (x_ref - x), which the velocity controller
-/// multiplies by its feedback gain. Units: m, m/s, N (or rad, rad/s, N·m). RT-safe.
+/// multiplies by its feedback gain. With a jerk cap J on v_d (the jerk limiter) the envelope is
+/// also replanned for it, as bounds on the jerk limiter's velocity:
+///
+/// <pre>
+///   v_+ = S⁻¹(x_max - d_0 - x_ref),   v_- = -S⁻¹(x_ref - x_min - d_0),   S⁻¹ = stopping_speed(·,
+///   a_b, J)
+/// </pre>
+/// on the axes nearer a bound than 1.01 S(v_sat + δ) + 1 mm (farther, it cannot bind below the
+/// fastest admittance state). Units: m, m/s, N (or rad, rad/s, N·m). RT-safe.
 
 #include "iad/core/expected.hpp"
 #include "iad/core/status.hpp"
@@ -55,9 +63,20 @@ class VirtualLimits {
     StageFlags flags;            ///< limited: inside a band; invalid: non-finite input
   };
 
-  /// decel: a⁻ per axis (a_b = braking_fraction a⁻); nominal_damping: the admittance's c.
+  /// The envelope for the jerk limiter: velocity bounds on the `active` axes.
+  struct JerkEnvelope {
+    Vec<N> lo;        ///< v_- <= 0 [m/s]
+    Vec<N> hi;        ///< v_+ >= 0 [m/s]
+    AxisMask active;  ///< the axes near enough a bound for it to bind
+  };
+
+  /// decel: a⁻ per axis (a_b = braking_fraction a⁻); nominal_damping: the admittance's c;
+  /// speed_max: the fastest admittance state, v_sat + δ; jerk: the jerk limiter's cap J (0 or
+  /// +inf: none, and no jerk envelope).
   static Expected<VirtualLimits> create(const Params& params, const Vec<N>& decel,
-                                        const Vec<N>& nominal_damping, double period);
+                                        const Vec<N>& nominal_damping, double period,
+                                        const Vec<N>& speed_max = Vec<N>::Zero(),
+                                        const Vec<N>& jerk = Vec<N>::Zero());
 
   /// Shapes force and damping from the reference at this sample and gives the envelope.
   [[nodiscard]] Output shape(const Vec<N>& force, const Vec<N>& position,
@@ -73,16 +92,21 @@ class VirtualLimits {
 
   /// Braking envelope E(D) of axis i (58).
   double envelope(int i, double distance) const noexcept;
+  /// The envelope replanned with the jerk cap, from the reference as it is (after shape()).
+  JerkEnvelope jerk_envelope() const noexcept;
 
   const Vec<N>& reference() const noexcept { return reference_; }
   const Params& params() const noexcept { return params_; }
 
  private:
-  VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping, double period);
+  VirtualLimits(const Params& p, const Vec<N>& decel, const Vec<N>& nominal_damping, double period,
+                const Vec<N>& speed_max, const Vec<N>& jerk);
   Params params_;
   double period_;
   Vec<N> braking_;          // a_b
   Vec<N> nominal_damping_;  // c
+  Vec<N> jerk_;             // J of the jerk limiter
+  Vec<N> jerk_reach_;       // from a bound, where the jerk envelope can bind [m]
   Vec<N> reference_{Vec<N>::Zero()};
   Vec<N> gate_up_{Vec<N>::Ones()};
   Vec<N> gate_lo_{Vec<N>::Ones()};

@@ -1,0 +1,78 @@
+#include "iad/core/power_stage.hpp"
+
+#include <cmath>
+
+#include "iad/core/validation.hpp"
+
+namespace iad {
+
+template <int N>
+PowerStage<N>::PowerStage(const Params& p, BrakeControl<N> brakes)
+    : params_(p), brakes_(std::move(brakes)) {
+  released_.bits = ((1u << N) - 1u) & ~p.brake.bits;
+}
+
+template <int N>
+Expected<PowerStage<N>> PowerStage<N>::create(const Params& params) {
+  Validator v;
+  v.positive("safe_step", params.safe_step);
+  for (int i = 0; i < N; ++i) {
+    if (!(params.resume_step[i] >= params.safe_step[i])) {
+      v.fail(Validator::indexed("resume_step", i),
+             "must be >= safe_step " + format_number(params.safe_step[i]) + " (got " +
+                 format_number(params.resume_step[i]) + ")");
+    }
+  }
+  if (!v.ok()) return unexpected(v.to_error("power stage"));
+  auto brakes = BrakeControl<N>::create(params.brake, params.brake_engage_time);
+  if (!brakes) return unexpected(brakes.error());
+  return PowerStage(params, std::move(*brakes));
+}
+
+template <int N>
+typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
+  Output out;
+  out.current = in.current;
+  AxisMask wanted;
+  for (int i = 0; i < N; ++i) {
+    const AxisStop st = in.stop[static_cast<std::size_t>(i)];
+    double& u = out.current[i];
+    const double last = in.last_current[i];
+    const double step = params_.safe_step[i];
+    if (st == AxisStop::TorqueOff) {
+      u = 0.0;  // STO: no current that can produce motion
+      ramping_.set(i);
+      wanted.set(i);
+    } else if (!in.measured.test(i)) {
+      u = last + clamp(in.safe_current[i] - last, -step, step);  // to the safe state
+      ramping_.set(i);
+      wanted.set(i);
+    } else if (ramping_.test(i)) {
+      // from unpowered to the computed current, at a bounded rate (and not before the
+      // feedback has a velocity to act on)
+      const double up = params_.resume_step[i];
+      if (std::fabs(u - last) > up || !std::isfinite(in.velocity[i])) {
+        u = last + clamp(u - last, -up, up);
+        wanted.set(i);  // a brake opens only once the drive holds
+      } else {
+        ramping_.bits &= ~(1u << i);
+      }
+    }
+    if (in.stop_brake.test(i)) wanted.set(i);
+  }
+  const auto b = brakes_.step(wanted, in.fresh, in.dt);
+  holds_ = b.holds;
+  released_ = b.released;
+  out.brake = b.brake;
+  out.holds = b.holds;
+  out.released = b.released;
+  return out;
+}
+
+template class PowerStage<1>;
+template class PowerStage<2>;
+template class PowerStage<3>;
+template class PowerStage<4>;
+template class PowerStage<6>;
+
+}  // namespace iad

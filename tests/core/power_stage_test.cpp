@@ -1,0 +1,156 @@
+// PowerStage alone, on hand-built inputs: STO, the command of an unmeasured axis going to its
+// safe state, the current ramp of an axis coming back to power, and the brakes that follow
+// (hand-computed periods: Δ_safe 0.5 A, Δ_up 2 A, t_b 1/8 s at dt = 1/64 s).
+#include "iad/core/power_stage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "no_alloc.hpp"
+
+using iad::AxisMask;
+using iad::AxisStop;
+using iad::Vec;
+
+namespace {
+
+constexpr double kDt = 1.0 / 64.0;
+
+struct Rig {
+  iad::PowerStage<2> power;
+  iad::PowerStage<2>::Input in;
+  Rig() : power(make()) {
+    in.measured.bits = 0b11;
+    in.dt = kDt;
+  }
+  static iad::PowerStage<2> make() {
+    iad::PowerStageParams<2> p;
+    p.safe_step.setConstant(0.5);
+    p.resume_step.setConstant(2.0);
+    p.brake.set(1);
+    p.brake_engage_time = 0.125;
+    auto s = iad::PowerStage<2>::create(p);
+    EXPECT_TRUE(s) << s.error().message;
+    return *s;
+  }
+  // one period: what was sent becomes the last current
+  iad::PowerStage<2>::Output step() {
+    const auto out = power.step(in);
+    in.last_current = out.current;
+    return out;
+  }
+};
+
+}  // namespace
+
+TEST(PowerStage, AnAxisComingBackToPowerRampsAtItsStepAndItsBrakeOpensOnlyOnceItHolds) {
+  Rig r;
+  r.power.power_up();
+  r.in.current = Vec<2>(5.0, -5.0);
+  // 0 -> 2 -> 4 A, then within one step of 5 A: the ramp is over and 5 A passes
+  auto out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(2.0, -2.0));
+  EXPECT_TRUE(out.brake.test(1));  // wanted while the current ramps
+  out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(4.0, -4.0));
+  EXPECT_EQ(r.power.ramping().bits, 0b11u);
+  out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(5.0, -5.0));
+  EXPECT_FALSE(r.power.ramping().any());
+  // the brake is released now; it is open after t_b = 8 periods more
+  for (int k = 1; k <= 9; ++k) {
+    out = r.step();
+    EXPECT_FALSE(out.brake.test(1)) << k;
+    EXPECT_EQ(out.released.test(1), k == 8) << k;
+    if (k == 8) break;
+  }
+  EXPECT_TRUE(r.power.released().test(0));  // no brake: always free
+}
+
+TEST(PowerStage, TheRampWaitsForAVelocityToFeedBack) {
+  Rig r;
+  r.power.power_up();
+  r.in.current = Vec<2>(1.0, 1.0);
+  r.in.velocity[0] = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(r.step().current[0], 1.0);
+  EXPECT_TRUE(r.power.ramping().test(0));  // within a step, but no v̂ yet
+  EXPECT_FALSE(r.power.ramping().test(1));
+  r.in.velocity[0] = 0.0;
+  (void)r.step();
+  EXPECT_FALSE(r.power.ramping().test(0));
+}
+
+TEST(PowerStage, TorqueOffIsZeroAtOnceAndPowerComesBackThroughTheRamp) {
+  Rig r;
+  r.in.current = Vec<2>(7.0, 3.0);
+  r.in.last_current = Vec<2>(7.0, 3.0);
+  r.in.stop = {AxisStop::TorqueOff, AxisStop::TorqueOff};
+  auto out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(0.0, 0.0));
+  EXPECT_TRUE(out.brake.test(1));
+  EXPECT_FALSE(out.brake.test(0));  // no brake to engage
+  r.in.stop = {AxisStop::Normal, AxisStop::Holding};
+  out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(2.0, 2.0));
+  out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(4.0, 3.0));  // axis 1 within a step of 3 A
+  out = r.step();
+  EXPECT_EQ(out.current, Vec<2>(6.0, 3.0));
+}
+
+TEST(PowerStage, AnUnmeasuredAxisGoesToItsSafeCurrentAtTheSafeStep) {
+  Rig r;
+  r.in.current = Vec<2>(9.0, 9.0);  // what the controller would give: not used
+  r.in.last_current = Vec<2>(3.0, -0.2);
+  r.in.safe_current = Vec<2>(1.0, 0.0);
+  r.in.measured.bits = 0;
+  const double want0[] = {2.5, 2.0, 1.5, 1.0, 1.0};
+  for (double w : want0) {
+    const auto out = r.step();
+    EXPECT_DOUBLE_EQ(out.current[0], w);
+    EXPECT_DOUBLE_EQ(out.current[1], 0.0);  // within a step of its safe state
+    EXPECT_TRUE(out.brake.test(1));
+  }
+  EXPECT_EQ(r.power.ramping().bits, 0b11u);  // measured again, it ramps back
+}
+
+TEST(PowerStage, SafeStopsBrakeIsCommandedAndAFrameNotMeasuredReleasesNothing) {
+  Rig r;
+  r.in.stop_brake.set(1);
+  for (int k = 0; k < 9; ++k)
+    EXPECT_TRUE(r.step().brake.test(1));
+  EXPECT_TRUE(r.power.holds().test(1));
+  r.in.stop_brake = AxisMask{};
+  r.in.fresh = false;
+  for (int k = 0; k < 20; ++k)
+    EXPECT_TRUE(r.step().brake.test(1));
+  r.in.fresh = true;
+  EXPECT_FALSE(r.step().brake.test(1));
+}
+
+TEST(PowerStage, RefusesAResumeStepBelowTheSafeStep) {
+  iad::PowerStageParams<1> p;
+  p.safe_step.setConstant(1.0);
+  p.resume_step.setConstant(0.5);
+  EXPECT_FALSE(iad::PowerStage<1>::create(p));
+  p.resume_step.setConstant(1.0);
+  p.safe_step.setConstant(0.0);
+  EXPECT_FALSE(iad::PowerStage<1>::create(p));
+  p.safe_step.setConstant(0.5);
+  p.brake_engage_time = 2.0;
+  EXPECT_FALSE(iad::PowerStage<1>::create(p));
+}
+
+TEST(PowerStage, StepDoesNotAllocate) {
+  Rig r;
+  r.power.power_up();
+  r.in.current = Vec<2>(5.0, 1.0);
+  (void)r.step();
+  iad::test::AllocationCounter c;
+  for (int k = 0; k < 100; ++k)
+    (void)r.step();
+  EXPECT_EQ(c.count(), 0u);
+}
