@@ -65,11 +65,14 @@ test-tsan: deps
 	@cmake --build $(TSAN_BUILD) -j$(JOBS) --target rt_tests
 	@TSAN_OPTIONS=halt_on_error=1 $(TSAN_BUILD)/tests/rt/rt_tests --gtest_brief=1
 
-# libFuzzer targets, each run for FUZZ_SECONDS on its committed seed corpus
+# libFuzzer targets, each run for FUZZ_SECONDS on its committed seed corpus; the config loader's
+# corpus also starts from every shipped config (configs/*.yaml), copied into the build's corpus
+# folder here rather than kept as a copy in fuzz/corpus
 FUZZ_SECONDS ?= 60
 fuzz: sanitize-build
 	@for t in controller_step:controller config_loader:config csv_reader:csv rdt_record:rdt cia402_pdo:cia402 web_message:web; do \
 	  name=$${t%%:*}; corpus=$${t##*:}; mkdir -p $(SANITIZE_BUILD)/corpus/$$corpus; \
+	  if [ $$corpus = config ]; then cp configs/*.yaml $(SANITIZE_BUILD)/corpus/config/; fi; \
 	  echo "== fuzz_$$name ($(FUZZ_SECONDS) s)"; \
 	  $(SANITIZE_BUILD)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=10 -print_final_stats=1 \
 	    $(SANITIZE_BUILD)/corpus/$$corpus fuzz/corpus/$$corpus 2>&1 | grep -E "stat::number_of_executed_units|ERROR|SUMMARY|Done" ; \
