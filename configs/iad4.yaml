@@ -3,7 +3,9 @@
 # device" (ISER 2012). Axes in this order everywhere: x, y, z (m), theta (rad).
 # Every key is required; docs/config_reference.md lists each with unit, default and bounds.
 # A per-axis value is one number for all axes or a list [x, y, z, theta].
-# Sources: "paper §n" = the paper; "ALG §n" = ALGORITHMS.md; "assumption" = not in the paper,
+# Sources: "paper §n" = the paper; "docs/<file>.md#<section>" = the section of this project's docs
+# that gives the equation or the choice; "(Cn)", "(In)", "(Sn)" = an equation of
+# docs/control_law.md, docs/identification.md, docs/simulator.md; "assumption" = not in the paper,
 # chosen from physics and said so. For theta read m as rad, N as N·m, kg as kg·m².
 
 controller:
@@ -16,14 +18,14 @@ controller:
     position_max: [3.35, 2.2, 0.57, 1.1]       #   120 deg from 0 (paper §6), the virtual bounds
                                                #   with their tolerance inside (check-config)
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
-    velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T (ALG §10, eq. 33)
+    velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T, (C30)
     force_age_max: 0.02                      # s: a force sample 10 periods old is no force (links)
 
-  force:                        # force pre-processing (ALG §1.4, §10)
+  force:                        # force pre-processing (docs/control_law.md#force-conditioning)
     tare_samples: 0             # no tare: the sensor bias below is used
     bias: 0                     # no known bias
-    deadband: [1, 1, 1, 0.1]    # f_db 1 N (ALG §10, assumption)
-    lowpass_hz: 20              # f_f 20 Hz (ALG §10, assumption)
+    deadband: [1, 1, 1, 0.1]    # f_db 1 N (assumption, docs/control_law.md#one-period)
+    lowpass_hz: 20              # f_f 20 Hz (assumption, docs/control_law.md#one-period)
     yaw_axis: -1                # forces arrive in the base frame
 
   admittance:                   # paper eqs. 1-2
@@ -43,28 +45,28 @@ controller:
     shape: cubic                # 3rd order (paper §5.1)
     limit: [0.7, 0.7, 0.35, 1.0]     # v_sat 0.7 m/s (paper §5.1); z, theta assumption
     delta: [0.23, 0.23, 0.115, 0.33] # δ 0.23 m/s (paper §5.1); z, theta scaled alike
-    anti_windup: true           # ALG §7.4
+    anti_windup: true           # (C15), docs/control_law.md#velocity-saturation
 
   acceleration:                 # paper §5.2, eq. 17
     mode: smooth                # exponential transition (eq. 17)
-    accel: [2.0, 2.0, 2.0, 3.0] # a+ 2 m/s² (fitted to paper Fig. 6, ALG §12.2)
-    decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6, ALG §12.2)
-    gamma: 25                   # γ 25 s/m (ALG §8.3)
+    accel: [2.0, 2.0, 2.0, 3.0] # a+ 2 m/s² (fitted to paper Fig. 6: docs/reproduce.md#fig-6-acceleration-limits)
+    decel: [3.0, 3.0, 3.0, 4.5] # a- 3 m/s² (fitted to paper Fig. 6: docs/reproduce.md#fig-6-acceleration-limits)
+    gamma: 25                   # γ 25 s/m (docs/control_law.md#acceleration-limits)
     jerk_limit: [40, 40, 40, 60]  # J: exact jerk cap on v_d (not in the paper; docs/control_law.md)
 
-  virtual_limits:               # paper §5.3, ALG §9
+  virtual_limits:               # paper §5.3, docs/control_law.md#virtual-limits
     enabled: true               # paper §5.3; SLP watches the same bounds (docs/safety.md)
     lower: [0, 0, 0, -1.047]       # the workspace 3.3 x 2.15 x 0.52 m, 120 deg (paper §6;
-    upper: [3.3, 2.15, 0.52, 1.047] #   ALG §9.6 defaults)
-    margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (ALG §10); z, theta scaled to the stroke
-    band: [0.3, 0.3, 0.1, 0.3]              # w (ALG §10); z scaled to the stroke; theta by the band rule (ALG §9.4)
-    damping: [360, 360, 360, 36]            # c_lim (ALG §10)
-    gain_rate: 5                            # r_g 5 1/s (ALG §10)
-    braking_fraction: 0.8                   # a_b = 0.8 a- (ALG §10)
-    approach_speed: 0.1                     # v_j 0.1 m/s (ALG §10)
-    stiffness: 0                            # k_s 0 (ALG §10)
-    hold_bandwidth: 10                      # λ_x 10 1/s (ALG §10)
-    cancel_gated_force: false               # eq. 62 off (ALG §9)
+    upper: [3.3, 2.15, 0.52, 1.047] #   docs/control_law.md#virtual-limits)
+    margin: [0.06, 0.06, 0.03, 0.05]        # d_0 (docs/control_law.md#one-period); z, theta scaled to the stroke
+    band: [0.3, 0.3, 0.1, 0.3]              # w; z scaled to the stroke; theta by the band rule
+    damping: [360, 360, 360, 36]            # c_lim (docs/control_law.md#one-period)
+    gain_rate: 5                            # r_g 5 1/s (docs/control_law.md#one-period)
+    braking_fraction: 0.8                   # a_b = 0.8 a- (docs/control_law.md#one-period)
+    approach_speed: 0.1                     # v_j 0.1 m/s (docs/control_law.md#one-period)
+    stiffness: 0                            # k_s 0 (docs/control_law.md#one-period)
+    hold_bandwidth: 10                      # λ_x 10 1/s (docs/control_law.md#one-period)
+    cancel_gated_force: false               # (C29) off (docs/control_law.md#virtual-limits)
 
   pid:                          # paper eq. 10
     kp: [50, 60, 15, 30]        # K_P 0.05 / 0.06 A per mm/s on x / y (paper §7.1); z, theta assumption
@@ -78,24 +80,24 @@ controller:
     beta_coriolis: 1            # no Coriolis terms on decoupled axes
     beta_gravity: 1             # full gravity compensation on z
     beta_friction: 0.9          # β_f 0.9 (paper §7.1)
-    model_lowpass_hz: 10        # f_ff 10 Hz (ALG §10, assumption: paper says "low-pass filtered")
+    model_lowpass_hz: 10        # f_ff 10 Hz (assumption: paper says "low-pass filtered")
     force_feedforward: false    # the paper's law: the measured push is not fed forward
 
-  model:                        # identified model (paper Table 1, ALG §2.8)
-    mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (ALG §11.1)
+  model:                        # identified model (paper Table 1: docs/identification.md#reference-values-paper-table-1)
+    mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (placeholders)
     viscous: [369, 32, 300, 20] # x, y: Table 1; z, theta: the simulated plant's (assumption)
     coulomb: [92, 71, 60, 6]    # x, y: Table 1; z, theta: the simulated plant's (assumption)
-    friction_alpha: 100         # α 100 s/m (ALG §10, eq. 16)
-    gravity: [0, 0, 9.81, 0]    # z points up and carries the weight (ALG §11.1)
-    payload_inertia: [1, 1, 1, 0.09]  # theta: payload at r_p = 0.3 m (ALG §11.1: J = 30 + m_p r_p²)
+    friction_alpha: 100         # α 100 s/m (paper eq. 16; assumption: docs/control_law.md#friction-compensation)
+    gravity: [0, 0, 9.81, 0]    # z points up and carries the weight (docs/simulator.md#the-device-and-its-units)
+    payload_inertia: [1, 1, 1, 0.09]  # theta: payload at r_p = 0.3 m (J = 30 + m_p r_p²)
     payload: 0                  # the model assumes no payload (paper's identification)
     payload_max: 113            # the device carries 0 to 113 kg (paper §6)
 
-  drive:                        # ALG §11.2
-    force_constant: [50, 50, 200, 5]   # K_f 50 N/A (ALG §11.2); z holds 263 kg at 12.9 A; theta N·m/A (assumption)
-    current_max: 30             # I_max 30 A (ALG §11.2, assumed peak)
+  drive:                        # docs/simulator.md#units-and-the-force-constant
+    force_constant: [50, 50, 200, 5]   # K_f 50 N/A; z holds 263 kg at 12.9 A; theta N·m/A (assumption)
+    current_max: 30             # I_max 30 A (assumed peak)
     current_rate_max: 0         # no rate limit
-    current_time_constant: 0.0005  # τ_i 0.5 ms, the drive's datasheet (ALG §11.2); for identification
+    current_time_constant: 0.0005  # τ_i 0.5 ms, the drive's datasheet; for identification
 
   safety:                       # the safety functions (docs/safety.md); thresholds are assumptions
     enabled: true               # on: the device is never run unwatched
@@ -108,7 +110,7 @@ controller:
     standstill_velocity: 0.005  # m/s: |v_d| at or below is a commanded standstill
     standstill_window: [0, 0, 0.02, 0]  # m: z must not sink or rise by itself (payload change)
     command_saturation_time: 1.0  # s at I_max
-    bound_tolerance: 0.03       # m beyond a virtual bound (ALG §9.5: device overshoot < 0.03 m)
+    bound_tolerance: 0.03       # m beyond a virtual bound (device overshoot < 0.03 m: docs/control_law.md#virtual-limits)
     speed_limit: [0.77, 0.77, 0.385, 1.1]  # SLS: 1.1 v_sat, on the measured speed
     stop_jerk: [100, 100, 100, 150]        # m/s³: a release stays under 150 m/s³
     sos_window: [0.05, 0.05, 0.02, 0.1]    # m (rad): SOS, how far a held axis may be pushed
@@ -116,7 +118,7 @@ controller:
     invalid_frame_ramp_time: 0.1  # s: without measurement, the current reaches the safe state
     overruns_per_second_max: 5  # a non-RT kernel misses a few
     hands_off_enabled: true     # the device comes to rest when let go
-    hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (ALG §11.3: 0.3-0.5 N)
+    hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (0.3-0.5 N: docs/simulator.md#sensors)
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s of measured standstill that ends a stop ramp (then SOS or STO)
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
@@ -146,7 +148,7 @@ controller:
       force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
       drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
 
-  payload_estimation:           # issue 16: the payload online (include/iad/core/payload_estimator.hpp)
+  payload_estimation:           # the payload online (docs/control_law.md#the-payload-online)
     enabled: true               # on: 20, 60, 113 kg attached sink z 2.0, 9.4, 23.3 mm, no fault (docs/control_law.md)
     forgetting: 0.95            # memory 40 ms at 2 ms
     lowpass_hz: 15              # Hz, on the current and the acceleration alike
@@ -159,26 +161,26 @@ controller:
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),
   # the model above its identified row, as on the real device; reproduce identifies the model
-  # on this plant before its experiments (docs/simulator.md "The plant is not the model").
+  # on this plant before its experiments (docs/simulator.md#the-plant-is-not-the-model).
   device:
     period: 0.002               # the controller period (paper §6)
-    substeps: 20                # 0.1 ms integration step (ALG §11.3)
+    substeps: 20                # 0.1 ms integration step (docs/simulator.md#integration)
     plant:
       payload: 0                # m_p, 0 to 113 kg (paper §6)
-      command_delay: 1          # one period of computation delay (ALG §11.3, eq. 66)
+      command_delay: 1          # one period of computation delay ((S4), docs/simulator.md#the-plant-per-axis)
       x:
         mass: 507                       # M (paper Table 1, measured: 507 kg)
-        drive_fraction: 0.7             # m_1 = 0.7 M (ALG §11.3)
+        drive_fraction: 0.7             # m_1 = 0.7 M (docs/simulator.md#the-plant-per-axis)
         viscous: 369                    # f_v (Table 1 identified: the paper measured none)
         coulomb: 88                     # f_c (Table 1, measured: 88 N; identified 92)
-        stiction_ratio: 1.3             # f_s = 1.3 f_c (ALG §11.3)
-        stribeck_velocity: 0.01         # v_str (ALG §11.3)
-        stick_velocity: 0.0001          # Karnopp band (ALG §11.3)
-        mode_frequency_hz: 8            # f_fl (ALG §11.3)
-        mode_damping_ratio: 0.04        # ζ (ALG §11.3)
-        force_constant: 50              # K_f (ALG §11.2)
-        current_max: 30                 # I_max (ALG §11.2)
-        current_time_constant: 0.0005   # τ_i (ALG §11.3, eq. 66)
+        stiction_ratio: 1.3             # f_s = 1.3 f_c (S3)
+        stribeck_velocity: 0.01         # v_str (S3)
+        stick_velocity: 0.0001          # Karnopp band (docs/simulator.md#the-plant-per-axis)
+        mode_frequency_hz: 8            # f_fl (docs/simulator.md#the-flexible-mode-and-the-gain-margin)
+        mode_damping_ratio: 0.04        # ζ (S1)
+        force_constant: 50              # K_f (docs/simulator.md#units-and-the-force-constant)
+        current_max: 30                 # I_max (assumed peak)
+        current_time_constant: 0.0005   # τ_i (S4)
         gravity: 0                      # horizontal
         payload_inertia: 1              # translation
         initial_position: 1.65          # mid-stroke of 3.3 m (paper §6)
@@ -186,77 +188,77 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         brake_delay: 0.03               # unused without a brake
       y:
         mass: 328                       # M (Table 1, measured: 328 kg; identified 356)
-        drive_fraction: 0.7             # ALG §11.3
+        drive_fraction: 0.7             # as x
         viscous: 32                     # f_v (Table 1 identified: the paper measured none)
         coulomb: 51                     # f_c (Table 1, measured: 51 N; identified 71)
-        stiction_ratio: 1.3             # ALG §11.3
-        stribeck_velocity: 0.01         # ALG §11.3
-        stick_velocity: 0.0001          # ALG §11.3
-        mode_frequency_hz: 10           # f_fl (ALG §11.3)
-        mode_damping_ratio: 0.04        # ALG §11.3
-        force_constant: 50              # ALG §11.2
-        current_max: 30                 # ALG §11.2
-        current_time_constant: 0.0005   # ALG §11.3
+        stiction_ratio: 1.3             # as x
+        stribeck_velocity: 0.01         # as x
+        stick_velocity: 0.0001          # as x
+        mode_frequency_hz: 10           # f_fl (docs/simulator.md#the-flexible-mode-and-the-gain-margin)
+        mode_damping_ratio: 0.04        # as x
+        force_constant: 50              # as x
+        current_max: 30                 # as x
+        current_time_constant: 0.0005   # as x
         gravity: 0                      # horizontal
         payload_inertia: 1              # translation
         initial_position: 1.075         # mid-stroke of 2.15 m (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
       z:
-        mass: 150                       # M_Z placeholder (ALG §11.1)
-        drive_fraction: 0.7             # ALG §11.3
+        mass: 150                       # M_Z placeholder (docs/simulator.md#the-device-and-its-units)
+        drive_fraction: 0.7             # as x
         viscous: 300                    # assumption: ball-screw drive
         coulomb: 60                     # assumption
-        stiction_ratio: 1.3             # ALG §11.3
-        stribeck_velocity: 0.01         # ALG §11.3
-        stick_velocity: 0.0001          # ALG §11.3
+        stiction_ratio: 1.3             # as x
+        stribeck_velocity: 0.01         # as x
+        stick_velocity: 0.0001          # as x
         mode_frequency_hz: 12           # assumption: stiffer vertical column
-        mode_damping_ratio: 0.04        # ALG §11.3
+        mode_damping_ratio: 0.04        # as x
         force_constant: 200             # assumption: holds 263 kg at 12.9 A
-        current_max: 30                 # ALG §11.2
-        current_time_constant: 0.0005   # ALG §11.3
-        gravity: 9.81                   # vertical: carries M_Z + m_p (ALG §11.1)
+        current_max: 30                 # as x
+        current_time_constant: 0.0005   # as x
+        gravity: 9.81                   # vertical: carries M_Z + m_p
         payload_inertia: 1              # translation
         initial_position: 0.26          # mid-stroke of 0.52 m (paper §6)
         brake_force: 4000               # assumption: 1.5 times the weight at full payload
         brake_delay: 0.03               # assumption: a spring-applied brake
       theta:
-        mass: 30                        # J_θ placeholder, kg·m² (ALG §11.1)
-        drive_fraction: 0.7             # ALG §11.3
+        mass: 30                        # J_θ placeholder, kg·m² (docs/simulator.md#the-device-and-its-units)
+        drive_fraction: 0.7             # as x
         viscous: 20                     # assumption, N·m·s/rad
         coulomb: 6                      # assumption, N·m
-        stiction_ratio: 1.3             # ALG §11.3
+        stiction_ratio: 1.3             # as x
         stribeck_velocity: 0.02         # assumption, rad/s
-        stick_velocity: 0.0001          # ALG §11.3
+        stick_velocity: 0.0001          # as x
         mode_frequency_hz: 6            # assumption
-        mode_damping_ratio: 0.04        # ALG §11.3
+        mode_damping_ratio: 0.04        # as x
         force_constant: 5               # assumption, N·m/A
-        current_max: 30                 # ALG §11.2
-        current_time_constant: 0.0005   # ALG §11.3
+        current_max: 30                 # as x
+        current_time_constant: 0.0005   # as x
         gravity: 0                      # rotation about the vertical
-        payload_inertia: 0.09           # payload at r_p = 0.3 m (ALG §11.1)
+        payload_inertia: 0.09           # payload at r_p = 0.3 m
         initial_position: 0             # middle of ±60° (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
     sensors:
       x:
-        encoder_resolution: 1e-05       # 10 µm encoder (ALG §11.3)
-        force_noise: 0.3                # σ_n 0.3-0.5 N (ALG §11.3)
-        force_resolution: 0.05          # resolution (ALG §11.3)
+        encoder_resolution: 1e-05       # 10 µm encoder (docs/simulator.md#sensors)
+        force_noise: 0.3                # σ_n 0.3-0.5 N (docs/simulator.md#sensors)
+        force_resolution: 0.05          # resolution (docs/simulator.md#sensors)
         force_bias: 0                   # tared sensor
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
       y:
-        encoder_resolution: 1e-05       # ALG §11.3
-        force_noise: 0.3                # ALG §11.3
-        force_resolution: 0.05          # ALG §11.3
+        encoder_resolution: 1e-05       # as x
+        force_noise: 0.3                # as x
+        force_resolution: 0.05          # as x
         force_bias: 0                   # tared sensor
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
       z:
-        encoder_resolution: 1e-05       # ALG §11.3
-        force_noise: 0.3                # ALG §11.3
-        force_resolution: 0.05          # ALG §11.3
+        encoder_resolution: 1e-05       # as x
+        force_noise: 0.3                # as x
+        force_resolution: 0.05          # as x
         force_bias: 0                   # tared sensor
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
@@ -267,15 +269,15 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         force_bias: 0                   # tared sensor
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
-  operators:                    # ALG §12
+  operators:                    # docs/simulator.md#operators
     sine:
-      amplitude: [70, 0, 0, 0]  # 70 N on x (ALG §12.1)
-      frequency_hz: 0.4         # ALG §12.1
+      amplitude: [70, 0, 0, 0]  # 70 N on x (docs/reproduce.md#fig-5-velocity-saturation)
+      frequency_hz: 0.4         # paper Fig. 5
       phase: 0                  # starts at zero force
     back_and_forth:
-      amplitude: 40             # N (ALG §12.3)
-      frequency_hz: 0.25        # Hz (ALG §12.3)
-    pick_place:                 # issue 16: carry, hold (attach the payload), lift z, carry back
+      amplitude: 40             # N (docs/reproduce.md#figs-7-and-8-error-and-command-noise)
+      frequency_hz: 0.25        # Hz (paper Figs 7 and 8)
+    pick_place:                 # carry, hold (attach the payload), lift z, carry back
       x: 0.8                    # m, from the start
       y: 0.4                    # m
       lift: 0.15                # m of z at the point
@@ -284,22 +286,22 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
       stiffness: 400            # N/m, the hand on its intended path
       damping: 60               # N·s/m
     rotating:
-      amplitude: 35             # N, 30-40 N (ALG §12.5)
-      period: 3                 # s, 2-4 s (ALG §12.5)
+      amplitude: 35             # N, 30-40 N (docs/reproduce.md#fig-12-circles)
+      period: 3                 # s, 2-4 s (paper Fig. 12)
       ramp_time: 0              # full force from the start
       clockwise: false          # counter-clockwise seen from above
-    human:                      # subjects are drawn from these ranges (docs/simulator.md §5)
-      stiffness_min: 300        # N/m, intrinsic arm stiffness, acting without delay: ALG §12.4;
-      stiffness_max: 800        #   postural hand stiffness, Mussa-Ivaldi, Hogan & Bizzi 1985
+    human:                      # subjects are drawn from these ranges (docs/simulator.md#the-simulated-person-pathfollowinghuman)
+      stiffness_min: 300        # N/m, intrinsic arm stiffness, acting without delay: the first
+      stiffness_max: 800        #   operator model's K_h; postural, Mussa-Ivaldi, Hogan & Bizzi 1985
       damping_min: 15           # N·s/m, intrinsic damping B ≈ 0.05 s × K (Selen, Franklin &
       damping_max: 40           #   Wolpert 2009, limb model) over 300-800 N/m
       mass_min: 1.0             # kg, hand and arm at the handle: of the order of the forearm and
       mass_max: 2.0             #   hand's 1.5 kg (Selen et al. 2009); Tsuji et al. 1995
-      delay_min: 0.12           # s, visuomotor delay of the voluntary correction (ALG §12.4:
-      delay_max: 0.16           #   about 0.15 s)
+      delay_min: 0.12           # s, visuomotor delay of the voluntary correction (the first
+      delay_max: 0.16           #   operator model's, about 0.15 s)
       correction_min: 0.2       # K_v/K_a, the delayed correction's stiffness (assumption): far
-      correction_max: 0.5       #   weaker than the intrinsic one (docs/simulator.md §5)
-      correction_damping_min: 40  # N·s/m, B_v: the hand damping range of ALG §12.4, on the
+      correction_max: 0.5       #   weaker than the intrinsic one
+      correction_damping_min: 40  # N·s/m, B_v: the first operator model's hand damping range, on the
       correction_damping_max: 80  #   delayed, seen velocity error
       feedforward_min: 0.6      # fraction of the admittance learned in practice (assumption;
       feedforward_max: 0.9      #   Shadmehr & Mussa-Ivaldi 1994: practice builds an internal model)
@@ -310,19 +312,19 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
       noise_bandwidth_hz: 5     # Hz (assumption)
       min_segment_time: 0.3     # s (assumption)
       circle_radius: 0.25       # m (assumption: circles in mid air, paper §7.3)
-      circle_period: 4          # s per turn (ALG §12.5: 2-4 s)
+      circle_period: 4          # s per turn (2-4 s: docs/reproduce.md#fig-12-circles)
       circle_revolutions: 4     # turns per run (assumption)
       circle_spin: 1            # s to spin up and down (assumption)
       hold: 1                   # s at rest after a task (assumption)
-  excitation:                   # identification runs (ALG §2.7)
+  excitation:                   # identification runs (docs/identification.md#excitation)
     duration: 40                # s, the length of paper Fig. 2
-    fade: 2                     # s (ALG §2.7)
-    velocity_max: [0.6, 0.6, 0.3, 1.0]       # x, y 0.6 m/s (ALG §2.7); z, theta assumption
-    acceleration_max: [1.5, 1.5, 1.0, 2.0]   # x, y 1.5 m/s² (ALG §2.7); z, theta assumption
-    stroke_max: [1.0, 0.8, 0.2, 0.8]         # x 1.0, y 0.8 m (ALG §2.7); z, theta within the stroke
-    kv: [50, 50, 12.5, 30]      # A·s/m, x, y 50 (ALG §2.7); z, theta scaled to their drives
-    kx: [250, 250, 62.5, 150]   # A/m, x, y 250 (ALG §2.7); z, theta alike
-    phase_seed: 2012            # fixed pseudo-random phases (ALG §2.7)
+    fade: 2                     # s (docs/identification.md#excitation)
+    velocity_max: [0.6, 0.6, 0.3, 1.0]       # x, y 0.6 m/s (docs/identification.md#excitation); z, theta assumption
+    acceleration_max: [1.5, 1.5, 1.0, 2.0]   # x, y 1.5 m/s²; z, theta assumption
+    stroke_max: [1.0, 0.8, 0.2, 0.8]         # x 1.0, y 0.8 m; z, theta within the stroke
+    kv: [50, 50, 12.5, 30]      # A·s/m, x, y 50; z, theta scaled to their drives
+    kx: [250, 250, 62.5, 150]   # A/m, x, y 250; z, theta alike
+    phase_seed: 2012            # fixed pseudo-random phases
 
 hardware:                       # a real device for `iadctl run --device hw` (docs/devices.md); here
                                 #   the emulators on loopback; --sensor and --drives override

@@ -1,4 +1,4 @@
-# one library per folder; dependencies flow one way (ARCHITECTURE.md)
+# one library per folder; dependencies flow one way (docs/design.md#the-parts-and-who-may-use-whom)
 foreach(part ${IAD_PARTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -1,5 +1,6 @@
 /// iadctl demo --config FILE: the shaping chain's response to a sine force, as a table
-/// (the setting of paper Fig. 5, ALGORITHMS §12.1), with the jerk of each saturation shape.
+/// (the setting of paper Fig. 5, docs/reproduce.md#fig-5-velocity-saturation), with the jerk of
+/// each saturation shape.
 #include <algorithm>
 #include <cstdio>
 #include <memory>

@@ -3,7 +3,7 @@
 /// with a static `Register`; main() builds the CLI from the registry. A command's setup adds
 /// its options to its subcommand and returns the function that runs it (its exit code).
 ///
-/// Exit codes (ARCHITECTURE.md, README.md "Exit codes"): 0 success, 1 the run failed (or, for
+/// Exit codes (docs/design.md#what-the-outside-world-sees): 0 success, 1 the run failed (or, for
 /// identify, a result with warnings), 2 bad usage, config or input.
 
 #include <CLI/CLI.hpp>

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The real-time loop's jitter and the links' latency with the emulators, beside the in-process
-device, in one run (docs/devices.md "Loop jitter and link latency").
+device, in one run (docs/devices.md#loop-jitter-and-link-latency).
 
     /usr/bin/python3 benchmarks/device/loop_latency.py build [--seconds S] [--realtime]
 

@@ -23,7 +23,8 @@ Expected<AccelerationLimits<N>> AccelerationLimits<N>::create(const Params& para
 }
 
 namespace {
-// h(z) = 1 - e^{-z}(1 + z) for z > 0, else 0: C¹ ramp from 0 to 1 (strict mode, §8.3)
+// h(z) = 1 - e^{-z}(1 + z) for z > 0, else 0: C¹ ramp from 0 to 1 (strict mode,
+// docs/control_law.md#acceleration-limits)
 double ramp(double z) noexcept {
   return z <= 0.0 ? 0.0 : 1.0 - exp_neg(z) * (1.0 + z);
 }

@@ -54,11 +54,11 @@ typename Admittance<N>::Output Admittance<N>::step(const Input& in) noexcept {
     const double m = params_.mass[i];
     const double v = velocity_[i];
 
-    // exact ZOH acceleration (4); φ recomputed only when the damping differs from nominal
+    // exact ZOH acceleration (C7); φ recomputed only when the damping differs from nominal
     const double phi = c == params_.damping[i] ? phi_nominal_[i] : zoh_factor(c * t / m);
     const double a_free = phi * (f - c * v) / m;
 
-    // acceleration interval (51); a NaN bound leaves the acceleration unconstrained
+    // acceleration interval (C18); a NaN bound leaves the acceleration unconstrained
     double a = a_free;
     if (a < in.accel_lo[i]) {
       a = in.accel_lo[i];
@@ -68,7 +68,7 @@ typename Admittance<N>::Output Admittance<N>::step(const Input& in) noexcept {
       out.accel_limited.set(i);
     }
 
-    // integrate (5) and apply the velocity interval
+    // integrate (C8) and apply the velocity interval
     double v_next = v + t * a;
     if (v_next > in.velocity_hi[i]) {
       v_next = in.velocity_hi[i];

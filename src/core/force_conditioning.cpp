@@ -73,7 +73,7 @@ typename ForceConditioning<N>::Output ForceConditioning<N>::step(const Vec<N>& f
     if (!out.flags.invalid.test(i)) f[i] -= bias_[i];
   }
 
-  // rotate the horizontal components from the sensor frame to the base frame (eq 7)
+  // rotate the horizontal components from the sensor frame to the base frame (C1)
   if constexpr (N >= 3) {
     if (params_.yaw_axis >= 0) {
       const double yaw = position[params_.yaw_axis];
@@ -91,13 +91,13 @@ typename ForceConditioning<N>::Output ForceConditioning<N>::step(const Vec<N>& f
     }
   }
 
-  // continuous dead band (eq 8)
+  // continuous dead band (C2)
   for (int i = 0; i < N; ++i) {
     const double db = params_.deadband[i];
     if (db > 0.0) f[i] = sign(f[i]) * std::fmax(std::fabs(f[i]) - db, 0.0);
   }
 
-  // low-pass (eq 9); an invalid axis restarts from rest
+  // low-pass (C3); an invalid axis restarts from rest
   out.force = lowpass_.step(f);
   for (int i = 0; i < N; ++i) {
     if (out.flags.invalid.test(i)) {

@@ -23,7 +23,7 @@ ControllerParams<4> paper_controller_params() {
   p.admittance.mass = V(36, 36, 36, 3.6);
   p.admittance.damping = V(60, 60, 60, 6);
 
-  // not in the paper: the variable admittance, off (docs/control_law.md "Variable admittance")
+  // not in the paper: the variable admittance, off (docs/control_law.md#variable-admittance)
   p.variable_admittance.enabled = false;
   p.variable_admittance.damping_min = V(20, 20, 20, 2);
   p.variable_admittance.damping_max = V(120, 120, 120, 12);
@@ -118,7 +118,7 @@ ControllerParams<4> paper_controller_params() {
   s.functions[static_cast<std::size_t>(Fault::EmergencyStop)].fill(StopFunction::SS1);
 
   // not in the paper: the payload online, on (its other settings are the struct's defaults;
-  // docs/control_law.md "The payload online")
+  // docs/control_law.md#the-payload-online)
   p.payload_estimation.enabled = true;
   return p;
 }

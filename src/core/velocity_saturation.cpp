@@ -8,10 +8,10 @@ namespace iad {
 
 namespace {
 constexpr double kSqrt2 = std::numbers::sqrt2;
-// cubic, normalised (47)
+// cubic, normalised (C13)
 constexpr double kC2 = 3.0 * kSqrt2 - 5.0;
 constexpr double kC3 = 3.0 - 2.0 * kSqrt2;
-// quintic, normalised (48)
+// quintic, normalised (C14)
 constexpr double kA5 = 10.0 * kSqrt2 - 16.0;
 constexpr double kB5 = 23.0 - 15.0 * kSqrt2;
 constexpr double kC5 = 6.0 * kSqrt2 - 9.0;

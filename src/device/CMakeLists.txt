@@ -1,4 +1,4 @@
-# the links to real devices (issue 14): protocol codecs without I/O first
+# the links to real devices (docs/devices.md): protocol codecs without I/O first
 add_library(iad_device netft_rdt.cpp netft_client.cpp cia402.cpp cia402_pdo.cpp cia402_drives.cpp can_transport.cpp udp_socket.cpp
   hardware_device.cpp)
 add_library(iad::device ALIAS iad_device)

@@ -1,5 +1,6 @@
 // Paper Figs 10 and 11: the maze drawing task with six simulated subjects, PID against computed
-// torque: completion time and overshoot distance outside the corridor (ALGORITHMS §12.4).
+// torque: completion time and overshoot distance outside the corridor
+// (docs/reproduce.md#figs-10-and-11-the-maze).
 #include <cmath>
 
 #include "experiments_internal.hpp"
@@ -79,7 +80,8 @@ Expected<Result> run_fig10(const Context& ctx) {
   r.series.emplace_back("fig11_maze", std::move(maze_t));
 
   const std::string humans =
-      "the subjects are neuromechanical arm models (docs/simulator.md §5) following the "
+      "the subjects are neuromechanical arm models "
+      "(docs/simulator.md#the-simulated-person-pathfollowinghuman) following the "
       "centreline with a minimum-jerk timing, standing in for the paper's six people";
   r.comparisons.push_back(
       {"overshoot_reduction", "maze overshoot reduction, CT vs PID", "fraction", 0.32, 0.25,

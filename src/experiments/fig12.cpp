@@ -1,5 +1,5 @@
 // Paper Fig. 12: circles traced in mid air, short-to-long axis ratio per subject, PID against
-// computed torque (ALGORITHMS §12.5).
+// computed torque (docs/reproduce.md#fig-12-circles).
 #include <cmath>
 
 #include "experiments_internal.hpp"
@@ -54,7 +54,7 @@ Expected<Result> run_fig12(const Context& ctx) {
   r.metrics.set("ratio_ct", ct_mean);
   r.metrics.set("improvement", ct_mean / pid_mean - 1.0);
 
-  // the open-loop intention of ALGORITHMS §12.5: a rotating force, no human loop
+  // the open-loop intention of docs/reproduce.md#fig-12-circles: a rotating force, no human loop
   const sim::RotatingForceParams& rot = (*s)->operators.rotating;
   const double seconds = 4.0 * rot.period;
   SimRun open;
@@ -84,8 +84,9 @@ Expected<Result> run_fig12(const Context& ctx) {
   r.series.emplace_back("fig12_paths", std::move(path));
 
   const std::string humans =
-      "the subjects are neuromechanical arm models tracing an intended circle (docs/simulator.md "
-      "§5), standing in for the paper's six people; their arm and visual correction pull the "
+      "the subjects are neuromechanical arm models tracing an intended circle "
+      "(docs/simulator.md#the-simulated-person-pathfollowinghuman), standing in for the paper's "
+      "six people; their arm and visual correction pull the "
       "pen back onto the circle, and the paper's ratios are a human-subject result the "
       "simulator cannot reproduce";
   r.comparisons.push_back(
@@ -104,7 +105,8 @@ Expected<Result> run_fig12(const Context& ctx) {
       "ratio = sqrt(λ_min/λ_max) of the covariance of the measured x-y position over whole "
       "steady revolutions (revolutions 2.." +
       std::to_string(h.circle_revolutions) +
-      " of the subjects' circles; revolutions 2-4 of the rotating force), ALGORITHMS §12.5.");
+      " of the subjects' circles; revolutions 2-4 of the rotating force), "
+      "docs/reproduce.md#fig-12-circles.");
   return r;
 }
 

@@ -1,5 +1,5 @@
 // Paper Fig. 2: the identification command, measured and reconstructed from the identified
-// model, both through the 10 Hz zero-phase FIR (ALGORITHMS §2.6).
+// model, both through the 10 Hz zero-phase FIR (docs/identification.md#fit-metric).
 #include <algorithm>
 #include <cmath>
 
@@ -44,12 +44,14 @@ Expected<Result> run_fig2(const Context& ctx) {
     t.add_row(row);
   }
   r.series.emplace_back("fig2", std::move(t));
-  r.comparisons.push_back({"x.command_peak", "X: peak filtered command", "A", 15.0, 0.2,
-                           "the excitation is the multisine of ALGORITHMS §2.7 scaled to its "
-                           "velocity and acceleration bounds, not the paper's trajectory"});
+  r.comparisons.push_back(
+      {"x.command_peak", "X: peak filtered command", "A", 15.0, 0.2,
+       "the excitation is the multisine of docs/identification.md#excitation scaled to its "
+       "velocity and acceleration bounds, not the paper's trajectory"});
   r.notes.push_back(
-      "The paper gives no fit figure for Fig. 2 (\"fairly accurate\"); fit_percent is eq. 29 of "
-      "ALGORITHMS §2.6 and the peak (≈ 15 A on X) is read from the paper's plot.");
+      "The paper gives no fit figure for Fig. 2 (\"fairly accurate\"); fit_percent is (I20) of "
+      "docs/identification.md#fit-metric and the peak (≈ 15 A on X) is read from the paper's "
+      "plot.");
   return r;
 }
 

@@ -1,5 +1,6 @@
 // Paper Figs 7 and 8: PID against computed torque, back-and-forth motion on x and on y with the
-// config's gains: velocity error and command noise (ALGORITHMS §12.3).
+// config's gains: velocity error and command noise
+// (docs/reproduce.md#figs-7-and-8-error-and-command-noise).
 #include "experiments_internal.hpp"
 #include "sim_support.hpp"
 
@@ -64,8 +65,8 @@ Expected<Result> run_fig7_8(const Context& ctx) {
                            "plant of its measured row, ") +
              "so the 90 % feed-forward leaves little to the feedback; no mass or friction "
              "mismatch within ±20/±30 % brings it to the paper's (experiment mismatch): the "
-             "real device's operator arm, payload and varying friction (ALGORITHMS §12.3) "
-             "are not simulated"});
+             "real device's operator arm, payload and varying friction are not simulated "
+             "(docs/reproduce.md#figs-7-and-8-error-and-command-noise)"});
     r.comparisons.push_back(
         {a + ".noise_reduction", A + ": command noise reduction, CT vs PID", "fraction",
          ax.paper_noise, 0.2,
@@ -86,7 +87,8 @@ Expected<Result> run_fig7_8(const Context& ctx) {
     r.series.emplace_back(ax.figure, std::move(t));
   }
   r.notes.push_back(
-      "Operator force 40 N sin(2π 0.25 t) on one axis (ALGORITHMS §12.3), " +
+      "Operator force 40 N sin(2π 0.25 t) on one axis "
+      "(docs/reproduce.md#figs-7-and-8-error-and-command-noise), " +
       std::string(ctx.quick ? "8" : "12") +
       " s, metrics after 2 s; error = RMS of v_d − v̂ low-passed at 5 Hz (zero phase), noise = "
       "RMS of the command high-passed at 20 Hz; gains from the config (K_P 50/60, K_fb 40 "

@@ -1,4 +1,5 @@
-// Paper Fig. 9: low-velocity tracking on y, PID against computed torque (ALGORITHMS §12.3).
+// Paper Fig. 9: low-velocity tracking on y, PID against computed torque
+// (docs/reproduce.md#fig-9-low-velocity).
 #include "experiments_internal.hpp"
 #include "sim_support.hpp"
 
@@ -10,7 +11,7 @@ Expected<Result> run_fig9(const Context& ctx) {
   run.scenario = "back-and-forth-y";
   run.seconds = ctx.quick ? 40.0 : 80.0;  // paper Fig. 9: 80 s
   run.seed = ctx.seed;
-  sim::BackAndForthParams slow;  // 5 N at 0.05 Hz: |v_d| <= 0.082 m/s (ALGORITHMS §12.3)
+  sim::BackAndForthParams slow;  // 5 N at 0.05 Hz: |v_d| <= 0.082 m/s
   slow.amplitude = 5.0;
   slow.frequency_hz = 0.05;
   run.back_and_forth = slow;
@@ -41,7 +42,7 @@ Expected<Result> run_fig9(const Context& ctx) {
   }
   r.series.emplace_back("fig9", std::move(t));
   r.notes.push_back(
-      "Operator force 5 N sin(2π 0.05 t) on y (ALGORITHMS §12.3), " +
+      "Operator force 5 N sin(2π 0.05 t) on y (docs/reproduce.md#fig-9-low-velocity), " +
       std::string(ctx.quick ? "40" : "80") +
       " s; the paper gives no figure, only \"much better with computed torque\"; stuck = "
       "|true drive velocity| < 2 mm/s. The CSV keeps every 5th sample.");

@@ -105,7 +105,8 @@ Expected<Result> run_mismatch(const Context& ctx) {
          "over model/plant mass 0.8-1.2 and friction 0.7-1.3 the reduction spans " + text(lowest) +
              " to " + text(highest) +
              ": a mismatch of the rigid model alone does not bring computed torque down to the "
-             "paper's figure; what the simulated device lacks (ALGORITHMS §12.3) would: the "
+             "paper's figure; what the simulated device lacks "
+             "(docs/reproduce.md#figs-7-and-8-error-and-command-noise) would: the "
              "operator's arm on the handle (mass and stiffness the model does not carry), "
              "a payload, friction that varies along the stroke and with temperature, and "
              "the drive's torque ripple and cogging"});

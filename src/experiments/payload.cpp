@@ -1,10 +1,10 @@
-// Not in the paper (issue 16, part 1): the payload online (include/iad/core/payload_estimator.hpp)
+// Not in the paper: the payload online (include/iad/core/payload_estimator.hpp)
 // on the pick and place: 20, 60 and 113 kg attached while the operator holds the device at the
 // point, the model not told, then z lifted, the device carried back and z lowered
 // (operators.pick_place). For each: how far z moved when it was attached, the estimate's worst
 // error from 2 s after z first moved, how long it took to come within 5 % or 3 kg once z moved,
 // the faults; and 60 kg with the estimate off, where z sinks and a safety function (following
-// error, on this scenario) stops the device (docs/control_law.md "The payload online").
+// error, on this scenario) stops the device (docs/control_law.md#the-payload-online).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

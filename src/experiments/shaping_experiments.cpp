@@ -1,4 +1,5 @@
-// Paper Figs 4, 5 and 6: the saturation curves and the shaping chain's jerk (ALGORITHMS §12.1-2).
+// Paper Figs 4, 5 and 6: the saturation curves and the shaping chain's jerk
+// (docs/reproduce.md#fig-5-velocity-saturation, docs/reproduce.md#fig-6-acceleration-limits).
 #include <cmath>
 #include <random>
 
@@ -67,7 +68,7 @@ Expected<Result> run_fig4(const Context& ctx) {
 namespace {
 
 /// The shaping chain of the config with the force pre-processing and anti-windup off, as in
-/// the paper's Figs 5 and 6 (ALGORITHMS §12.1-12.2).
+/// the paper's Figs 5 and 6 (docs/reproduce.md#how-each-experiment-is-reproduced).
 ControllerParams<4> shaping_params(const Context& ctx) {
   ControllerParams<4> p = ctx.config.controller;
   p.force.deadband.setZero();
@@ -119,7 +120,7 @@ Expected<double> noisy_jerk(const ControllerParams<4>& p, ShapingInput in, doubl
 Expected<Result> run_fig5(const Context& ctx) {
   ControllerParams<4> p = shaping_params(ctx);
   p.acceleration.mode = AccelerationLimitMode::Off;
-  const ShapingInput in{0, 70.0, 0.4, 2.5};  // ALGORITHMS §12.1
+  const ShapingInput in{0, 70.0, 0.4, 2.5};  // docs/reproduce.md#fig-5-velocity-saturation
   Result r;
   std::vector<ShapingSeries> runs;
   for (int s = 0; s < 4; ++s) {
@@ -140,17 +141,18 @@ Expected<Result> run_fig5(const Context& ctx) {
     r.metrics.set("jerk_cubic_noisy", *j);
   }
   r.series.emplace_back("fig5", shaping_table("fig5", runs[1], "cubic", runs[2]));
-  r.comparisons.push_back(
-      {"jerk_basic", "jerk, basic saturation", "m/s³", 270.0, 0.1,
-       "the basic figure is θ a_×/T with θ the sub-sample phase of the "
-       "crossing of v_sat, so it depends on the exact force (ALGORITHMS §12.1)"});
+  r.comparisons.push_back({"jerk_basic", "jerk, basic saturation", "m/s³", 270.0, 0.1,
+                           "the basic figure is θ a_×/T with θ the sub-sample phase of the "
+                           "crossing of v_sat, so it depends on the exact force "
+                           "(docs/reproduce.md#fig-5-velocity-saturation)"});
   r.comparisons.push_back({"jerk_cubic", "jerk, cubic saturation", "m/s³", 40.0, 0.25,
                            "far from the limit the jerk is about (df/dt)/m: the pure 0.4 Hz sine "
                            "changes at most by 176 N/s, a person's push faster (40 m/s³ needs "
                            "about 1.4 kN/s); force-sensor noise does not explain it "
                            "(jerk_cubic_noisy)"});
   r.notes.push_back(
-      "The input is f = 70 sin(2π 0.4 t) N on x (ALGORITHMS §12.1), found to match "
+      "The input is f = 70 sin(2π 0.4 t) N on x (docs/reproduce.md#fig-5-velocity-saturation), "
+      "found to match "
       "the paper's plotted velocity range; the paper does not give its force. The basic curves "
       "show on purpose what shaping prevents: the jerk cap, the virtual limits and the safety "
       "functions are off in this experiment.");
@@ -160,7 +162,7 @@ Expected<Result> run_fig5(const Context& ctx) {
 Expected<Result> run_fig6(const Context& ctx) {
   ControllerParams<4> p = shaping_params(ctx);
   p.saturation.shape = SaturationShape::None;
-  const ShapingInput in{0, 140.0, 0.4, 3.0};  // ALGORITHMS §12.2
+  const ShapingInput in{0, 140.0, 0.4, 3.0};  // docs/reproduce.md#fig-6-acceleration-limits
   const AccelerationLimitMode modes[] = {AccelerationLimitMode::Off, AccelerationLimitMode::Basic,
                                          AccelerationLimitMode::Smooth};
   const char* names[] = {"none", "basic", "smooth"};
@@ -188,12 +190,15 @@ Expected<Result> run_fig6(const Context& ctx) {
   r.series.emplace_back("fig6", shaping_table("fig6", runs[1], "smooth", runs[2]));
   r.comparisons.push_back({"jerk_basic", "jerk, basic acceleration limit", "m/s³", 500.0, 0.1,
                            "the basic jump is (a⁻ − a⁺)/T; a⁺ and a⁻ are fitted to the paper's "
-                           "plot (ALGORITHMS §12.2)"});
+                           "plot (docs/reproduce.md#fig-6-acceleration-limits)"});
   r.comparisons.push_back({"jerk_smooth", "jerk, exponential transition (eq. 17)", "m/s³", 30.0,
-                           0.15, "γ sets the transition jerk γ(a⁻² − a⁺²)/4 (ALGORITHMS (52))"});
+                           0.15,
+                           "γ sets the transition jerk γ(a⁻² − a⁺²)/4 "
+                           "(docs/control_law.md#acceleration-limits (C19))"});
   r.notes.push_back(
       "The input is f = 140 sin(2π 0.4 t) N on x with a⁺ = 2, a⁻ = 3 m/s² and "
-      "γ = 25 s/m (ALGORITHMS §12.2); the paper gives neither force nor limits. The jerk cap, "
+      "γ = 25 s/m (docs/reproduce.md#fig-6-acceleration-limits); the paper gives neither force nor "
+      "limits. The jerk cap, "
       "the virtual limits and the safety functions are off (without saturation the admittance "
       "runs at 2.3 m/s, beyond any speed limit).");
   return r;

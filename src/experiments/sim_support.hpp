@@ -31,8 +31,8 @@ struct SimRun {
   std::optional<double> excitation_duration;
   /// Overrides simulation.operators.back_and_forth (the operator, not the plant).
   std::optional<sim::BackAndForthParams> back_and_forth;
-  /// The paper's experiments ran without virtual limits (§5.3 describes them, §7 does not use
-  /// them): false turns them off for the run (and SLP with them).
+  /// The paper's experiments ran without virtual limits (its §5.3 describes them, its §7 does not
+  /// use them): false turns them off for the run (and SLP with them).
   bool virtual_limits{true};
   /// Overrides controller.computed_torque.force_feedforward.
   std::optional<bool> force_feedforward;
@@ -65,13 +65,13 @@ inline double reduction(double pid, double ct) {
 }
 
 /// Identification of one axis on the simulated device: the identify-x/-y/-theta scenario,
-/// then ident::identify_axis with AML and the config's force constant (ALGORITHMS §2).
+/// then ident::identify_axis with AML and the config's force constant (docs/identification.md).
 Expected<AxisIdentification> identify_simulated(const Context& ctx, std::string_view experiment,
                                                 int axis);
 
-/// A velocity-tracking run of one axis (ALGORITHMS §12.3): the desired and measured velocity,
-/// the velocity error v_d - v̂ low-passed at 5 Hz (zero phase: removes the encoder quantum), the
-/// command and its part above 20 Hz (the command noise).
+/// A velocity-tracking run of one axis (docs/reproduce.md#figs-7-and-8-error-and-command-noise):
+/// the desired and measured velocity, the velocity error v_d - v̂ low-passed at 5 Hz (zero phase:
+/// removes the encoder quantum), the command and its part above 20 Hz (the command noise).
 struct Tracking {
   std::vector<double> time, velocity_desired, velocity, error, command, command_noise;
   std::size_t begin{0};        ///< first sample after the transient
@@ -85,7 +85,7 @@ Expected<Tracking> track(const Context& ctx, std::string_view experiment, const 
                          int axis, double transient_s);
 
 /// Short-to-long axis ratio of a planar path: sqrt(λ_min/λ_max) of the 2x2 covariance of the
-/// points [begin, end) (ALGORITHMS §12.5).
+/// points [begin, end) (docs/reproduce.md#fig-12-circles).
 double axis_ratio(std::span<const double> x, std::span<const double> y, std::size_t begin,
                   std::size_t end);
 

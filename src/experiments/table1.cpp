@@ -1,4 +1,5 @@
-// Paper Table 1: identification of x and y on the simulated device (ALGORITHMS §2, §2.8).
+// Paper Table 1: identification of x and y on the simulated device (docs/identification.md,
+// docs/identification.md#reference-values-paper-table-1).
 #include <cmath>
 
 #include "experiments_internal.hpp"
@@ -92,16 +93,17 @@ Expected<Result> run_table1(const Context& ctx) {
                              paper[axis].coulomb, 0.03, why_coulomb});
     r.comparisons.push_back(
         {a + ".condition_number", "κ(Φ_n) " + A, "-", paper[axis].condition, 0.15,
-         "the excitation is the multisine of ALGORITHMS §2.7, not the paper's (unpublished) "
-         "trajectory, and the regressor is normalised (eq. 15)"});
+         "the excitation is the multisine of docs/identification.md#excitation, not the paper's "
+         "(unpublished) trajectory, and the regressor is normalised (I6)"});
   }
   r.notes.push_back(
-      std::string("AML (recursive extended least squares, ALGORITHMS §2.5c) on 40 s") +
-      " multisine excitations of x and y (ALGORITHMS §2.7), K_f from "
+      std::string("AML (recursive extended least squares, docs/identification.md#estimators) on ") +
+      "40 s"
+      " multisine excitations of x and y (docs/identification.md#excitation), K_f from "
       "controller.drive.force_constant; truth = simulation.device.plant.");
   r.notes.push_back(
       "Batch least squares on the same records is reported beside AML (keys *.ls.*), "
-      "for comparison; ALGORITHMS §2.8 gives the prototype's figures for both.");
+      "for comparison (docs/identification.md#estimators).");
   r.notes.push_back(
       "The paper's measured row (x: 507 kg, 88 N; y: 328 kg, 51 N) came from weighing and "
       "pushing the real device; the simulated plant's truth is that row (f_v: the identified "

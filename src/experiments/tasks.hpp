@@ -26,7 +26,7 @@ Expected<MazeRun> maze_run(const Context& ctx, std::string_view experiment, SimR
 /// One circles run: the measured x-y path, the axis ratio over [t0, t1), the effort there.
 struct CirclesRun {
   std::vector<double> time, x, y;
-  double ratio{0.0};       ///< sqrt(λ_min/λ_max), ALGORITHMS §12.5
+  double ratio{0.0};       ///< sqrt(λ_min/λ_max), docs/reproduce.md#fig-12-circles
   double effort{0.0};      ///< ∫ |f_xy| dt over [t0, t1) [N·s]
   double radius_rms{0.0};  ///< RMS of |p - p̄| - mean radius over [t0, t1) [m]
 };

@@ -1,8 +1,8 @@
-// Not in the paper (issue 16, part 2): constant against variable admittance damping
+// Not in the paper: constant against variable admittance damping
 // (include/iad/core/variable_admittance.hpp) on the maze and the circles of Figs 10 and 12,
 // with their simulated subjects and the config's controller: the operator's effort ∫|f| dt,
 // the maze's overshoot and completion time, the circles' axis ratio; and one push on x of the
-// ideal device, the law at work (docs/control_law.md "Variable admittance").
+// ideal device, the law at work (docs/control_law.md#variable-admittance).
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -184,7 +184,8 @@ Expected<Result> run_variable_admittance(const Context& ctx) {
       "0..5, seed + subject. effort = ∫ |(f_x, f_y)| dt of the operator's force on the handle, "
       "up to completion (maze) or over the steady revolutions (circles); overshoot = fig10's; "
       "ratio = fig12's. The simulated subjects' feedforward is their internal model of the "
-      "constant admittance (docs/simulator.md §5): they do not learn the variable one.");
+      "constant admittance (docs/simulator.md#the-simulated-person-pathfollowinghuman): they do "
+      "not learn the variable one.");
   r.notes.push_back(
       "push: 30 N (plus normal sensor noise of 0.2 N, 0.02 N·m on theta) on x for 1 s from 0.6 m "
       "inside "

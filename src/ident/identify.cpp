@@ -104,7 +104,7 @@ Expected<Prepared> prepare(std::span<const double> time, std::span<const double>
   auto h = fir_lowpass(o.fir_taps, o.cutoff_hz, p.period);
   if (!h) return unexpected(h.error());
 
-  // align the command (eq 12), filter both sides alike (eq 13), differentiate twice (eq 14)
+  // align the command (I3), filter both sides alike (I4), differentiate twice (I5)
   const std::size_t n = time.size();
   const int delay = o.align_command ? o.delay : 0;
   std::vector<double> u_al = o.align_command ? align_command(command, o.delay)
@@ -201,7 +201,7 @@ void run_rls(Rls<3>& est, const Regressor& phi_n, const Eigen::VectorXd& y, int 
 // AML in time order over every sample from the first to the last estimation sample: the
 // estimation samples update, the excluded ones in between only extend the residual history
 // with 0 (skip), so that the MA regressors eps[k - i L] are those of the samples i L periods
-// earlier (eq 21).
+// earlier (I12).
 // Returns theta_n and the 3x3 model block of the covariance.
 void run_aml(Aml<3, 2>& est, const Prepared& p, std::span<const std::size_t> idx, const Vec<3>& s,
              int passes, Vec<3>& theta_n, Mat<3>& cov) {
@@ -356,7 +356,7 @@ Expected<AxisFit> identify_axis(std::span<const double> time, std::span<const do
   Vec<3> theta = ls->theta;
   Vec<3> theta_std = ls->theta_std;
 
-  // recursive estimators on the normalised regressor (eq 15)
+  // recursive estimators on the normalised regressor (I6)
   if (o.method != Method::Ls) {
     const Vec<3> s = column_scales(phi);
     const Regressor phi_n = phi * s.cwiseInverse().asDiagonal();

@@ -135,7 +135,7 @@ Expected<LeastSquaresFit> least_squares(const Regressor& phi, const Eigen::Vecto
                       "least squares: " + std::to_string(n) + " samples, need at least 4");
   }
   const Eigen::Matrix4d gram = gram_matrix(phi, y);
-  const Vec<3> s = (gram.diagonal().head<3>() / static_cast<double>(n)).cwiseSqrt();  // eq 15
+  const Vec<3> s = (gram.diagonal().head<3>() / static_cast<double>(n)).cwiseSqrt();  // (I6)
   static constexpr const char* kColumn[3] = {"acceleration", "velocity", "sign(velocity)"};
   for (int j = 0; j < 3; ++j) {
     if (!(s[j] > 0.0) || !std::isfinite(s[j])) {
@@ -145,7 +145,7 @@ Expected<LeastSquaresFit> least_squares(const Regressor& phi, const Eigen::Vecto
     }
   }
 
-  // normalise (eq 15) and reduce the augmented [Phi_n | y] to its 4x4 triangular factor R_aug
+  // normalise (I6) and reduce the augmented [Phi_n | y] to its 4x4 triangular factor R_aug
   // (Phi_n = QR; the last column holds Q^T y and the residual norm)
   const Vec<3> s_inv = s.cwiseInverse();
   Eigen::Matrix4d r_aug;
@@ -154,7 +154,7 @@ Expected<LeastSquaresFit> least_squares(const Regressor& phi, const Eigen::Vecto
   const Mat<3> r = r_aug.topLeftCorner<3, 3>();
   const Vec<3> qty = r_aug.topRightCorner<3, 1>();
 
-  // condition numbers of Phi_n = QR and Phi = QRS (eq 16)
+  // condition numbers of Phi_n = QR and Phi = QRS (I7)
   LeastSquaresFit fit;
   fit.condition_number = condition_of_square(r);
   fit.condition_number_raw = condition_of_square(r * s.asDiagonal());

@@ -35,14 +35,14 @@ void Rls<N>::reset_covariance() noexcept {
 template <int N>
 RecursiveUpdate Rls<N>::update(const Vec<N>& phi, double y) noexcept {
   if (!phi.allFinite() || !std::isfinite(y)) return {0.0, false, Status::InvalidInput};
-  // a-priori error and gain (eq 17-18)
+  // a-priori error and gain (I8)-(I9)
   const double e0 = y - phi.dot(theta_);
   const Vec<N> p_phi = p_ * phi;
   const double g = phi.dot(p_phi);
   if (!(g > params_.min_gain)) return {e0, false, Status::Ok};
   const double lambda = params_.forgetting;
   const Vec<N> k = p_phi / (lambda + g);
-  // parameter and covariance update, symmetrised (eq 19-20)
+  // parameter and covariance update, symmetrised (I10)-(I11)
   theta_ += k * e0;
   const Mat<N> p_new = (p_ - k * p_phi.transpose()) / lambda;
   p_ = 0.5 * (p_new + p_new.transpose());
@@ -98,7 +98,7 @@ void Aml<N, NC>::skip() noexcept {
 template <int N, int NC>
 RecursiveUpdate Aml<N, NC>::update(const Vec<N>& phi, double y) noexcept {
   if (!phi.allFinite() || !std::isfinite(y)) return {0.0, false, Status::InvalidInput};
-  // extended regressor with past residuals (eq 21), a-priori error (eq 22)
+  // extended regressor with past residuals (I12), a-priori error (I13)
   const Ext psi = regressor(phi);
   const double e0 = y - psi.dot(big_theta_);
   const Ext p_psi = p_ * psi;
@@ -107,13 +107,13 @@ RecursiveUpdate Aml<N, NC>::update(const Vec<N>& phi, double y) noexcept {
     push_residual(e0);  // frozen: the residual with Theta unchanged keeps the history in time
     return {e0, false, Status::Ok};
   }
-  // gain, parameter and covariance update (eq 23-26)
+  // gain, parameter and covariance update (I14)-(I17)
   const double lambda = params_.forgetting;
   const Ext k = p_psi / (lambda + g);
   big_theta_ += k * e0;
   const ExtMat p_new = (p_ - k * p_psi.transpose()) / lambda;
   p_ = 0.5 * (p_new + p_new.transpose());
-  // a-posteriori residual, stored for the next regressors (eq 27)
+  // a-posteriori residual, stored for the next regressors (I18)
   push_residual(y - psi.dot(big_theta_));
   return {e0, true, Status::Ok};
 }

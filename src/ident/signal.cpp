@@ -88,7 +88,7 @@ Expected<std::vector<double>> fir_lowpass(int taps, double cutoff_hz, double per
     v.in_range("cutoff_hz", cutoff_hz, 1e-12, 0.5 / period * (1.0 - 1e-12));
   if (!v.ok()) return unexpected(v.to_error("FIR low-pass"));
 
-  // hamming-windowed sinc, then unit DC gain (eq 13)
+  // hamming-windowed sinc, then unit DC gain (I4)
   const double fc = 2.0 * cutoff_hz * period;  // cut-off relative to Nyquist
   const double centre = 0.5 * (taps - 1);
   std::vector<double> h(static_cast<std::size_t>(taps));

@@ -510,7 +510,7 @@ class Reference {
 /// The top level: which sections a file holds.
 template <class V, class C>
 void visit_config(V& v, C& c) {
-  v.section("controller", "the admittance controller of the device (ARCHITECTURE.md)",
+  v.section("controller", "the admittance controller of the device (docs/control_law.md)",
             [&] { schema::visit_controller(v, c.controller); });
   bool present = c.simulation.has_value();
   if (!present) c.simulation.emplace();

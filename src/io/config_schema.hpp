@@ -40,15 +40,14 @@ void visit_controller(V& v, P& p) {
                  "stamps its samples' age"},
                 p.input.force_age_max);
       });
-  v.section("force", "force conditioning (ALGORITHMS §1.4): each part off unless configured", [&] {
+  v.section("force", "force conditioning (docs/control_law.md#force-conditioning)", [&] {
     v.field({"tare_samples", "samples", ">= 0; 0: off",
              "samples averaged at enable; their mean replaces the bias"},
             p.force.tare_samples);
     v.field({"bias", "N", "finite", "sensor bias subtracted first"}, p.force.bias);
-    v.field({"deadband", "N", ">= 0; 0: off", "continuous dead band f_db (eq. 8)"},
-            p.force.deadband);
+    v.field({"deadband", "N", ">= 0; 0: off", "continuous dead band f_db (C2)"}, p.force.deadband);
     v.field(
-        {"lowpass_hz", "Hz", "[0, 0.5/T); 0: off", "second-order Butterworth low-pass f_f (eq. 9)"},
+        {"lowpass_hz", "Hz", "[0, 0.5/T); 0: off", "second-order Butterworth low-pass f_f (C3)"},
         p.force.lowpass_hz);
     v.field({"yaw_axis", "", "-1 or an axis index",
              "axis whose angle rotates the sensor's (x, y) force into the base frame; "
@@ -62,7 +61,7 @@ void visit_controller(V& v, P& p) {
   });
   v.section("variable_admittance",
             "the damping from the operator's intent: lower while speeding up, higher while slowing "
-            "down (docs/control_law.md \"Variable admittance\"; this project's law)",
+            "down (docs/control_law.md#variable-admittance; this project's law)",
             [&] {
               auto& a = p.variable_admittance;
               v.field({"enabled", "", "true, false", "off: the admittance's constant damping"},
@@ -86,18 +85,17 @@ void visit_controller(V& v, P& p) {
                        "ċ_max: the damping changes by at most ċ_max T per period"},
                       a.damping_rate);
             });
-  v.section("saturation", "velocity saturation (paper §5.1, Fig. 4; ALGORITHMS §7)", [&] {
+  v.section("saturation", "velocity saturation (docs/control_law.md#velocity-saturation)", [&] {
     v.field({"shape", "", "none, clamp, cubic, quintic",
              "shape of the saturation: hard clamp ('basic'), 3rd or 5th order polynomial"},
             p.saturation.shape);
     v.field({"limit", "m/s", "> 0", "v_sat (paper: 0.7 m/s)"}, p.saturation.limit);
     v.field({"delta", "m/s", "[0, √2 v_sat]; 0: clamp", "width δ of the transition (paper: 0.23)"},
             p.saturation.delta);
-    v.field({"anti_windup", "", "true, false",
-             "clamp the admittance state to ±(v_sat + δ) (ALGORITHMS §7.4)"},
+    v.field({"anti_windup", "", "true, false", "clamp the admittance state to ±(v_sat + δ) (C15)"},
             p.saturation.anti_windup);
   });
-  v.section("acceleration", "acceleration limits (paper §5.2, eq. 17; ALGORITHMS §8)", [&] {
+  v.section("acceleration", "acceleration limits (docs/control_law.md#acceleration-limits)", [&] {
     v.field({"mode", "", "off, basic, smooth, strict",
              "basic: hard switch at v = 0; smooth: exponential transition (eq. 17); strict: "
              "never above a⁺ when speeding up"},
@@ -109,7 +107,7 @@ void visit_controller(V& v, P& p) {
              "J: the exact jerk cap on v_d after the acceleration limits (not in the paper)"},
             p.jerk.jerk_limit);
   });
-  v.section("virtual_limits", "workspace bounds (paper §5.3; ALGORITHMS §9)", [&] {
+  v.section("virtual_limits", "workspace bounds (docs/control_law.md#virtual-limits)", [&] {
     v.field({"enabled", "", "true, false", "off unless configured"}, p.virtual_limits.enabled);
     v.field({"lower", "m", "< upper - 2 (margin + band)", "x_min"}, p.virtual_limits.lower);
     v.field({"upper", "m", "> lower + 2 (margin + band)", "x_max"}, p.virtual_limits.upper);
@@ -129,7 +127,7 @@ void visit_controller(V& v, P& p) {
     v.field({"hold_bandwidth", "1/s", ">= 0; 0: off", "λ_x: position hold at the bound"},
             p.virtual_limits.hold_bandwidth);
     v.field({"cancel_gated_force", "", "true, false",
-             "cancel the gated-out operator force in the command (eq. 62)"},
+             "cancel the gated-out operator force in the command (C29)"},
             p.virtual_limits.cancel_gated_force);
   });
   v.section("pid", "PID velocity control (paper eq. 10)", [&] {
@@ -174,7 +172,7 @@ void visit_controller(V& v, P& p) {
             p.model.payload_max);
   });
   v.section("drive", "drive units and command limits", [&] {
-    v.field({"force_constant", "N/A", "> 0", "K_f (ALGORITHMS §11.2: 50 N/A)"},
+    v.field({"force_constant", "N/A", "> 0", "K_f (docs/simulator.md: 50 N/A)"},
             p.drive.force_constant);
     v.field({"current_max", "A", "> 0", "I_max, current clamp"}, p.drive.current_max);
     v.field({"current_rate_max", "A/s", ">= 0; 0: off", "rate limit of the command"},
@@ -335,7 +333,7 @@ void visit_simulation(V& v, sim::SimParams& p) {
   v.section("device", "the simulated IAD (docs/simulator.md)", [&] {
     v.field({"period", "s", "(0, 1]", "control period of the device"}, p.device.period);
     v.field({"substeps", "", "[1, 10000]", "integration substeps per period"}, p.device.substeps);
-    v.section("plant", "two-mass axes with friction, flexible mode, current loop (ALG §11)", [&] {
+    v.section("plant", "the two-mass axes (docs/simulator.md#the-plant-per-axis)", [&] {
       v.field({"payload", "kg", "[0, 113]", "payload m_p, on every axis (paper §6)"},
               p.device.plant.payload);
       v.field({"command_delay", "periods", "[0, 8]", "computation delay D of the command"},
@@ -352,26 +350,26 @@ void visit_simulation(V& v, sim::SimParams& p) {
       }
     });
   });
-  v.section("operators", "the simulated operators (ALG §12)", [&] {
+  v.section("operators", "the simulated operators (docs/simulator.md#operators)", [&] {
     v.section("sine", "a sine force per axis", [&] {
       v.field({"amplitude", "N", "[0, 1000]", "A"}, p.operators.sine.amplitude);
       v.field({"frequency_hz", "Hz", "[0, 50]", "f"}, p.operators.sine.frequency_hz);
       v.field({"phase", "rad", "finite", "φ"}, p.operators.sine.phase);
     });
-    v.section("back_and_forth", "back-and-forth pushes on one axis (ALG §12.3)", [&] {
+    v.section("back_and_forth", "pushes back and forth on one axis (docs/reproduce.md)", [&] {
       v.field({"amplitude", "N", "[0, 1000]", "force amplitude"},
               p.operators.back_and_forth.amplitude);
       v.field({"frequency_hz", "Hz", "(0, 50]", "frequency"},
               p.operators.back_and_forth.frequency_hz);
     });
-    v.section("rotating", "an open-loop rotating force in the xy plane (ALG §12.5)", [&] {
+    v.section("rotating", "an open-loop rotating force (docs/reproduce.md#fig-12-circles)", [&] {
       v.field({"amplitude", "N", "[0, 500]", "force magnitude"}, p.operators.rotating.amplitude);
       v.field({"period", "s", "[0.2, 60]", "one revolution"}, p.operators.rotating.period);
       v.field({"ramp_time", "s", "[0, 60]", "linear ramp-in"}, p.operators.rotating.ramp_time);
       v.field({"clockwise", "", "true, false", "direction seen from above"},
               p.operators.rotating.clockwise);
     });
-    v.section("pick_place", "a pick and place: carry, hold, lift z, carry back (issue 16)", [&] {
+    v.section("pick_place", "a pick and place: carry, hold, lift z, carry back", [&] {
       auto& q = p.operators.pick_place;
       v.field({"x", "m", "[-3, 3]", "the point on x, from the start"}, q.x);
       v.field({"y", "m", "[-3, 3]", "the point on y, from the start"}, q.y);
@@ -430,19 +428,17 @@ void visit_simulation(V& v, sim::SimParams& p) {
       v.field({"hold", "s", "[0, 60]", "rest at the end of a task"}, h.hold);
     });
   });
-  v.section(
-      "excitation", "identification runs: multisine reference, P/PD tracking (ALG §2.7)", [&] {
-        auto& e = p.excitation;
-        v.field({"duration", "s", "[5, 3600]", "length of the run"}, e.duration);
-        v.field({"fade", "s", "[0, duration/2)", "linear fade-in and fade-out"}, e.fade);
-        v.field({"velocity_max", "m/s", "> 0", "bound on the reference's speed"}, e.velocity_max);
-        v.field({"acceleration_max", "m/s²", "> 0", "bound on its acceleration"},
-                e.acceleration_max);
-        v.field({"stroke_max", "m", "> 0", "bound on its excursion"}, e.stroke_max);
-        v.field({"kv", "A·s/m", ">= 0", "velocity gain of the tracking loop"}, e.kv);
-        v.field({"kx", "A/m", ">= 0", "position gain of the tracking loop"}, e.kx);
-        v.field({"phase_seed", "", "integer", "seed of the multisine phases"}, e.phase_seed);
-      });
+  v.section("excitation", "identification runs (docs/identification.md#excitation)", [&] {
+    auto& e = p.excitation;
+    v.field({"duration", "s", "[5, 3600]", "length of the run"}, e.duration);
+    v.field({"fade", "s", "[0, duration/2)", "linear fade-in and fade-out"}, e.fade);
+    v.field({"velocity_max", "m/s", "> 0", "bound on the reference's speed"}, e.velocity_max);
+    v.field({"acceleration_max", "m/s²", "> 0", "bound on its acceleration"}, e.acceleration_max);
+    v.field({"stroke_max", "m", "> 0", "bound on its excursion"}, e.stroke_max);
+    v.field({"kv", "A·s/m", ">= 0", "velocity gain of the tracking loop"}, e.kv);
+    v.field({"kx", "A/m", ">= 0", "position gain of the tracking loop"}, e.kx);
+    v.field({"phase_seed", "", "integer", "seed of the multisine phases"}, e.phase_seed);
+  });
 }
 
 template <class V>
@@ -466,7 +462,7 @@ void visit_hardware(V& v, HardwareConfig& h) {
   v.field({"sensor_signs", "", "1 or -1", "its sign"}, h.sensor_signs);
   v.field({"sensor_angle", "rad", "[-π, π]",
            "the sensor's x axis from the device's x, about z (a sensor that turns with the "
-           "handle: controller.force.yaw_axis, eq. 7)"},
+           "handle: controller.force.yaw_axis, (C1))"},
           h.sensor_angle);
   v.field({"nodes", "", "[1, 127], distinct", "the drives' CANopen node ids"}, h.nodes);
   v.field({"drive_mode", "", "cst, csv",

@@ -135,7 +135,7 @@ class MujocoEngine final : public sim::PlantEngine {
     xf[5] = operator_force[3];
     for (int n = 0; n < substeps_; ++n) {
       for (int i = 0; i < 4; ++i) {
-        // the drive's current loop (66), exact for a constant reference over the substep: the
+        // the drive's current loop (S4), exact for a constant reference over the substep: the
         // force is the current's mean over the substep (its value at either end would lead or
         // lag it by about h/2, which biases an identified f_v by M h/2 mean(ẍ²)/mean(ẋ²))
         const double r = current_reference[static_cast<std::size_t>(i)];

@@ -200,11 +200,11 @@ struct AxisPlant::Kernel {
   }
 
   void substep() noexcept {
-    // coupling through the flexible mode (64)
+    // coupling through the flexible mode (S2)
     const double coupling = k * (x1 - x2) + d * (v1 - v2);
     const double fa = kf * i - coupling - w1;  // every force on m_1 but friction
 
-    // drive side: Karnopp stick band, else sliding friction (65)
+    // drive side: Karnopp stick band, else sliding friction (S3)
     double v1n;
     if (std::fabs(v1) < vstick) {
       if (std::fabs(fa) <= fs) {
@@ -233,7 +233,7 @@ struct AxisPlant::Kernel {
     x1 += h * v1;
     x2 += h * v2;
 
-    // current loop, exact for the constant reference (66)
+    // current loop, exact for the constant reference (S4)
     i = iref + (i - iref) * decay;
   }
 

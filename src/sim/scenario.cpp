@@ -13,11 +13,11 @@ namespace {
 
 constexpr ScenarioInfo kScenarios[] = {
     {"sine", "sine force on the axes of operators.sine (default 70 N, 0.4 Hz on x; Fig. 5)", 2.5},
-    {"back-and-forth-x", "40 N sine force at 0.25 Hz on x alone (Figs 7/8, ALGORITHMS 12.3)", 12.0},
-    {"back-and-forth-y", "40 N sine force at 0.25 Hz on y alone (Figs 7/8, ALGORITHMS 12.3)", 12.0},
-    {"maze", "path-following human draws the maze of Fig. 11 (ALGORITHMS 12.4)", 0.0},
+    {"back-and-forth-x", "40 N sine force at 0.25 Hz on x alone (Figs 7/8)", 12.0},
+    {"back-and-forth-y", "40 N sine force at 0.25 Hz on y alone (Figs 7/8)", 12.0},
+    {"maze", "path-following human draws the maze of Fig. 11", 0.0},
     {"circles", "path-following human traces circles in mid air (paper 7.3, Fig. 12)", 0.0},
-    {"rotating-force", "open-loop rotating force on x-y, 35 N, 3 s period (ALGORITHMS 12.5)", 12.0},
+    {"rotating-force", "open-loop rotating force on x-y, 35 N, 3 s period (Fig. 12)", 12.0},
     {"pick-place",
      "carry to a point, hold (attach a payload there: --fault payload-add@4=KG), lift z, carry "
      "back, lower z (operators.pick_place)",

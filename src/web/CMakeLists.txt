@@ -1,4 +1,4 @@
-# `iadctl serve`'s web side (issue 15): the page's messages, and the HTTP and WebSocket server on
+# `iadctl serve`'s web side (docs/serve.md): the page's messages, and the HTTP and WebSocket server on
 # civetweb (Debian's libcivetweb-dev). Not installed: a part of the iadctl tool.
 find_path(CIVETWEB_INCLUDE_DIR civetweb.h)
 find_library(CIVETWEB_LIBRARY civetweb)

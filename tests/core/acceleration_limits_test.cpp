@@ -18,7 +18,7 @@ AccelerationLimits<1> make(AccelerationLimitMode mode) {
 }
 
 TEST(AccelerationLimits, MatchesAlgorithmsTestVectors) {
-  // §8.3 (a⁺ = 2, a⁻ = 3, γ = 25)
+  // docs/control_law.md#acceleration-limits (a⁺ = 2, a⁻ = 3, γ = 25)
   const struct {
     double v, lo, hi;
   } cases[] = {{0.0, -2.5, 2.5}, {0.02, -2.696735, 2.303265},  {0.1, -2.958958, 2.041042},
@@ -32,7 +32,7 @@ TEST(AccelerationLimits, MatchesAlgorithmsTestVectors) {
 }
 
 TEST(AccelerationLimits, IntervalEqualsPaperEq17Reading) {
-  // (49)-(50): a_m = ā sign(a) - ((a⁻ - a⁺)/2) sign(v)(1 - e^{-γ|v|}); the interval form agrees
+  // (C16)-(C17): a_m = ā sign(a) - ((a⁻ - a⁺)/2) sign(v)(1 - e^{-γ|v|}); the interval form agrees
   const auto lim = make(AccelerationLimitMode::Smooth);
   for (double v = -1.5; v <= 1.5; v += 0.01) {
     const auto i = lim.interval(Vec<1>::Constant(v));

@@ -18,7 +18,7 @@ Admittance<1> paper_admittance() {
 }
 
 TEST(Admittance, StepResponseMatchesAlgorithmsVector) {
-  // ALGORITHMS §1.2: 60 N from rest, 500 samples -> 0.811124397 m/s
+  // docs/control_law.md#the-admittance: 60 N from rest, 500 samples -> 0.811124397 m/s
   auto adm = paper_admittance();
   Vec<1> f;
   f << 60.0;
@@ -29,7 +29,7 @@ TEST(Admittance, StepResponseMatchesAlgorithmsVector) {
 }
 
 TEST(Admittance, EqualsExactZohRecursion) {
-  // (4)-(5) reproduce v[k+1] = r v[k] + (1 - r) f/c exactly (1e-12) for a varying force
+  // (C7)-(C8) reproduce v[k+1] = r v[k] + (1 - r) f/c exactly (1e-12) for a varying force
   auto adm = paper_admittance();
   const double r = std::exp(-60.0 * kT / 36.0);
   EXPECT_NEAR(r, 0.9966722161, 1e-10);
@@ -76,7 +76,7 @@ TEST(Admittance, ZeroDampingIntegratesForceOverMass) {
 }
 
 TEST(Admittance, FreeAccelerationUsesZohFactor) {
-  // φ(cT/m) c/m = (1 - r)/T = 1.663892 1/s (ALGORITHMS §1.2)
+  // φ(cT/m) c/m = (1 - r)/T = 1.663892 1/s (docs/control_law.md#the-admittance)
   auto adm = paper_admittance();
   Vec<1> f;
   f << 60.0;

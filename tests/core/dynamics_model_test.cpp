@@ -42,7 +42,8 @@ TEST(DecoupledAxesModel, GravityOnZCarriesMovingMassAndPayload) {
 }
 
 TEST(DecoupledAxesModel, FrictionMatchesAlgorithmsVectors) {
-  // §6: f̂_c = 1.84 A, α = 100: τ_c(0.005) = 0.723984, τ_c(0.01) = 1.163102, τ_c(-0.02) = -1.590983
+  // docs/control_law.md#friction-compensation: f̂_c = 1.84 A, α = 100: τ_c(0.005) = 0.723984,
+  // τ_c(0.01) = 1.163102, τ_c(-0.02) = -1.590983
   DecoupledAxesParams<1> p;
   p.coulomb << 1.84;
   const auto m = *DecoupledAxesModel<1>::create(p);

@@ -1,4 +1,4 @@
-// Controller<N>::step allocates nothing after construction (ARCHITECTURE.md: the step is RT code).
+// Controller<N>::step allocates nothing after construction (docs/control_law.md#real-time-rules).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -41,8 +41,8 @@ iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   p.safety.brake = {false, false, true, false};
   p.safety.standstill_window = iad::Vec<4>(0, 0, 0.02, 0);
   p.safety.force_stuck_time = 0.2;
-  p.variable_admittance.enabled = true;  // the damping from the intent (issue 16)
-  p.payload_estimation.enabled = true;   // the payload online (issue 16), the model following it
+  p.variable_admittance.enabled = true;  // the damping from the intent
+  p.payload_estimation.enabled = true;   // the payload online, the model following it
   return p;
 }
 

@@ -1,5 +1,6 @@
-// VariableAdmittance<N>: the damping from the operator's intent (docs/control_law.md "Variable
-// admittance"), against hand-computed periods, its validation, and the controller with it on.
+// VariableAdmittance<N>: the damping from the operator's intent
+// (docs/control_law.md#variable-admittance), against hand-computed periods, its validation, and the
+// controller with it on.
 #include "iad/core/variable_admittance.hpp"
 
 #include <gtest/gtest.h>

@@ -29,7 +29,8 @@ const Vec<1> kKf = Vec<1>::Constant(50.0);
 
 }  // namespace
 
-// paper eq. 9 with eq. 16, ALGORITHMS (32), X axis of Table 1 in amperes (K_f = 50 N/A)
+// paper eq. 9 with eq. 16, (C32) of docs/control_law.md#velocity-control, X axis of Table 1 in
+// amperes (K_f = 50 N/A)
 TEST(OpenLoop, Eq9HandComputed) {
   const auto model = axis_model(507.0, 369.0, 92.0);
   auto ctl = *iad::OpenLoopController<1>::create(kKf);
@@ -39,7 +40,7 @@ TEST(OpenLoop, Eq9HandComputed) {
   EXPECT_NEAR(out.current[0], expected, 1e-12);
 }
 
-// ALGORITHMS §6 test vector: f_c = 1.84 A, α = 100 s/m
+// docs/control_law.md#friction-compensation test vector: f_c = 1.84 A, α = 100 s/m
 TEST(FrictionCompensation, Eq16TestVector) {
   const auto model = axis_model(1.0, 0.0, 1.84 * 50.0);
   auto ctl = *iad::OpenLoopController<1>::create(kKf);
@@ -50,7 +51,7 @@ TEST(FrictionCompensation, Eq16TestVector) {
   EXPECT_EQ(ctl.step(model, input(0.0, 0.0, 0.0)).current[0], 0.0);
 }
 
-// paper eq. 10, ALGORITHMS (34): u = K_P e + K_D Δe/T + K_I T Σe
+// paper eq. 10, docs/control_law.md#velocity-control (C34): u = K_P e + K_D Δe/T + K_I T Σe
 TEST(Pid, Eq10HandComputed) {
   iad::PidParams<1> p;
   p.kp.setConstant(50.0);
@@ -92,7 +93,8 @@ TEST(Pid, NanMeasuredVelocityGivesNoFeedbackAndInvalid) {
   EXPECT_TRUE(out.flags.invalid.test(0));
 }
 
-// paper eqs. 14-16, ALGORITHMS (40)-(41) with the low-pass off: exact value
+// paper eqs. 14-16, docs/control_law.md#velocity-control (C36)-(C37) with the low-pass off:
+// exact value
 TEST(ComputedTorque, Eq40And41HandComputed) {
   iad::ComputedTorqueParams<1> p;
   p.feedback_gain.setConstant(40.0);

@@ -13,7 +13,7 @@ struct Vector {
   double v, cubic, cubic_slope, quintic, quintic_slope;
 };
 
-// ALGORITHMS §7.4 test vectors, v_sat = 0.7, δ = 0.23
+// docs/control_law.md#velocity-saturation test vectors, v_sat = 0.7, δ = 0.23
 constexpr Vector kVectors[] = {
     {0.6, 0.592706163, 0.771464798, 0.597472169, 0.885511694},
     {0.7, 0.653767671, 0.460894757, 0.666346468, 0.475897981},
@@ -35,7 +35,8 @@ TEST(VelocitySaturation, MatchesAlgorithmsTestVectors) {
 }
 
 TEST(VelocitySaturation, MatchesExpandedPowerSeries) {
-  // §7.2: σ(v) = -0.72969247 + 4.0371889 v - 3.72308236 v² + 1.11293957 v³ on (v_1, v_2)
+  // docs/control_law.md#velocity-saturation: σ(v) = -0.72969247 + 4.0371889 v - 3.72308236 v²
+  // + 1.11293957 v³ on (v_1, v_2)
   for (double v = 0.54; v < 0.93; v += 0.01) {
     const double ref = -0.72969247 + v * (4.0371889 + v * (-3.72308236 + v * 1.11293957));
     EXPECT_NEAR(shape_velocity(SaturationShape::Cubic, v, 0.7, 0.23).value, ref, 2e-7) << v;
@@ -43,7 +44,8 @@ TEST(VelocitySaturation, MatchesExpandedPowerSeries) {
 }
 
 TEST(VelocitySaturation, SaturationLevelAtVsat) {
-  // §7.4: σ(v_sat) = v_sat - 0.2010 δ (cubic), v_sat - 0.1463 δ (quintic)
+  // docs/control_law.md#velocity-saturation: σ(v_sat) = v_sat - 0.2010 δ (cubic), v_sat - 0.1463 δ
+  // (quintic)
   EXPECT_NEAR(shape_velocity(SaturationShape::Cubic, 0.7, 0.7, 0.23).value, 0.7 - 0.2010 * 0.23,
               1e-4 * 0.23);
   EXPECT_NEAR(shape_velocity(SaturationShape::Quintic, 0.7, 0.7, 0.23).value, 0.7 - 0.1463 * 0.23,

@@ -55,7 +55,8 @@ LimitRun drive(const iad::ControllerParams<1>& p, double x0, int steps, ForceFn 
 
 }  // namespace
 
-// ALGORITHMS (58): E is linear up to v_j²/a_b, then sqrt(2 a_b D - v_j²); C¹ at the junction
+// docs/control_law.md#virtual-limits (C25): E is linear up to v_j²/a_b, then sqrt(2 a_b D - v_j²);
+// C¹ at the junction
 TEST(VirtualLimits, BrakingEnvelopeHandComputed) {
   iad::VirtualLimitsParams<1> p;
   p.enabled = true;
@@ -111,7 +112,8 @@ TEST(VirtualLimits, ReferenceNeverCrossesABoundForRandomForces) {
   }
 }
 
-// ALGORITHMS §9.5 scenarios: a sustained push toward the bound stops the reference inside it
+// docs/control_law.md#virtual-limits scenarios: a sustained push toward the bound stops the
+// reference inside it
 TEST(VirtualLimits, SustainedPushesStopInsideTheMargin) {
   const auto p = x_axis_with_limits();
   for (double push : {40.0, 60.0, 150.0, 300.0}) {

@@ -1,4 +1,5 @@
-// The RDT packets against bytes written out by hand from the protocol's layout (DEVICES.md),
+// The RDT packets against bytes written out by hand from the protocol's layout
+// (docs/devices.md#ati-net-ft-raw-data-transfer),
 // not against the encoder: big-endian, header 0x1234, 8-byte requests, 36-byte records.
 #include "iad/device/netft_rdt.hpp"
 

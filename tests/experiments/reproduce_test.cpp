@@ -144,7 +144,8 @@ TEST(Reproduce, ComputedTorqueBeatsPidWhereThePaperSaysSo) {
   EXPECT_GT(metric(m, "fig7_8.y.error_reduction"), 0.3);
   EXPECT_GT(metric(m, "fig7_8.x.noise_reduction"), 0.1);
   EXPECT_GT(metric(m, "fig7_8.y.noise_reduction"), 0.1);
-  // the noise reduction is about 1 - K_fb/K_P (ALGORITHMS §13.7)
+  // the noise reduction is about 1 - K_fb/K_P
+  // (docs/reproduce.md#figs-7-and-8-error-and-command-noise)
   EXPECT_NEAR(metric(m, "fig7_8.x.noise_reduction"), 1.0 - metric(m, "fig7_8.x.gain_ratio"), 0.1);
   EXPECT_NEAR(metric(m, "fig7_8.y.noise_reduction"), 1.0 - metric(m, "fig7_8.y.gain_ratio"), 0.1);
   EXPECT_LT(metric(m, "fig9.ct.error_rms"), 0.5 * metric(m, "fig9.pid.error_rms"));

@@ -24,7 +24,7 @@ Expected<AxisFit> run(const test::Record& r, const IdentifyOptions& o) {
 
 class IdentifyMethods : public ::testing::TestWithParam<Method> {};
 
-// ALGORITHMS 13.5: algebraic noise-free data, D not applied
+// docs/identification.md#accuracy: algebraic noise-free data, D not applied
 TEST_P(IdentifyMethods, RecoversParametersOnAlgebraicData) {
   const Truth p;
   const auto rec = test::algebraic_record(p);

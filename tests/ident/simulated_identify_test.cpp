@@ -91,8 +91,8 @@ TEST(SimulatedIdentify, YAxisAmlWithinTheBounds) {
   EXPECT_NEAR(rls.mass, ls.mass, 1e-4);
   // NOT the 5 % bound on viscous friction: with the default options the y viscous friction comes
   // out -12.6 % (28.0 for 32 N s/m). The cause is not the estimator: the drive's current loop
-  // (tau_i = 0.5 ms, ALGORITHMS eq 66) makes the force lag the command by ~tau_i beyond the
-  // D = 1 alignment of eq 12, which biases f_v by about -M tau_i mean(xdd^2)/mean(xd^2)
+  // (tau_i = 0.5 ms, docs/simulator.md (S4)) makes the force lag the command by ~tau_i beyond the
+  // D = 1 alignment of (I3), which biases f_v by about -M tau_i mean(xdd^2)/mean(xd^2)
   // = -356 * 0.0005 * 14 = -2.5 N s/m; LS shows the same -9 % on a plant whose mode is moved
   // to 60 Hz. The test after this one removes it with command_lag = tau_i.
   EXPECT_LT(std::abs(aml.viscous), 0.15);

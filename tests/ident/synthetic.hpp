@@ -18,8 +18,9 @@ struct Record {
 
 inline constexpr double kT = 0.002;
 
-// ALGORITHMS 13.5: x from the multisine (30), xd and xdd by central differences (14) of x,
-// u = m xdd + fv xd + fc sign(xd) (10), no delay
+// docs/identification.md#accuracy: x from the multisine (I21), xd and xdd by central
+// differences (I5) of x,
+// u = m xdd + fv xd + fc sign(xd) (I1), no delay
 inline Record algebraic_record(const Truth& p, const MultisineParams& ms = {}) {
   const Multisine sig = *Multisine::create(ms);
   const auto n = static_cast<std::size_t>(std::lround(ms.duration / kT)) + 1;
@@ -69,7 +70,8 @@ inline void integrate_exact(const Truth& p, double force, double dt, double& x, 
 
 // Closed-loop record: the plant integrated exactly under zero-order hold, the command computed
 // at k acting on [t_{k+1}, t_{k+2}) (D = 1), tracking the multisine with feed-forward and the
-// loop of ALGORITHMS 2.7; `disturbance[k]` (optional) is added to the plant input on period k.
+// loop of docs/identification.md#excitation; `disturbance[k]` (optional) is added to the plant
+// input on period k.
 inline Record plant_record(const Truth& p, const MultisineParams& ms = {},
                            const std::vector<double>& disturbance = {}) {
   const Multisine sig = *Multisine::create(ms);

@@ -6,6 +6,6 @@ endif()
 # the fault campaign of the safety functions, every case, on MuJoCo
 iad_add_test(mujoco_fault_tests SOURCES ../sim/fault_test.cpp LIBS iad::mujoco iad::sim iad::io
              PREFIX "mujoco." DEFINES IAD_CAMPAIGN_MUJOCO)
-# the payload estimate's closed-loop figures (issue 16), on MuJoCo
+# the payload estimate's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_payload_tests SOURCES ../sim/payload_estimation_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_PAYLOAD_MUJOCO)

@@ -67,7 +67,7 @@ double rms_from(const std::vector<double>& x, std::size_t start) {
   return std::sqrt(s / static_cast<double>(x.size() - start));
 }
 
-// ALGORITHMS §12.3 metrics after a 2 s transient
+// docs/reproduce.md#figs-7-and-8-error-and-command-noise: metrics after a 2 s transient
 struct Metrics {
   double error_rms;
   double command_noise;
@@ -220,7 +220,8 @@ TEST_P(TrackingTest, PidAndComputedTorqueFollowTheAdmittanceReference) {
   const ControllerParams<4> cp = matched_controller_params(sim.device, ControllerType::Pid);
   const Metrics pid = metrics(run(c.scenario, ControllerType::Pid), c.axis);
   const Metrics ct = metrics(run(c.scenario, ControllerType::ComputedTorque), c.axis);
-  // the admittance turns 40 N at 0.25 Hz into about ±0.5 m/s (ALGORITHMS §12.3)
+  // the admittance turns 40 N at 0.25 Hz into about ±0.5 m/s
+  // (docs/reproduce.md#figs-7-and-8-error-and-command-noise)
   EXPECT_NEAR(pid.velocity_amplitude, 0.5, 0.1);
   const double predicted = p_loop_error_rms(a.mass, a.viscous, a.force_constant, cp.pid.kp[c.index],
                                             pid.velocity_amplitude, 0.25);
@@ -289,7 +290,8 @@ double axis_ratio(const Recording& r, double from, double to) {
 }
 
 TEST(RunScenario, RotatingForceTracesRounderCirclesWithComputedTorque) {
-  // ALGORITHMS §12.5: PID distorts the path (x and y lag differently); CT keeps it round
+  // docs/reproduce.md#fig-12-circles: PID distorts the path (x and y lag differently); CT keeps it
+  // round
   const double pid = axis_ratio(run("rotating-force", ControllerType::Pid), 6.0, 12.0);
   const double ct = axis_ratio(run("rotating-force", ControllerType::ComputedTorque), 6.0, 12.0);
   EXPECT_GT(ct, 0.9);
@@ -316,8 +318,8 @@ TEST(RunScenario, IdentificationExcitationTracksTheMultisineWithinItsBounds) {
     xmax = std::max(xmax, std::fabs(x[k]));
     if (k > 0 && v[k] * v[k - 1] < 0.0) ++sign_changes;
   }
-  // ALGORITHMS §2.7: peak command ≈ 17.5 A on x, |ẋ_r| <= 0.6 m/s, |ẍ_r| <= 1.5 m/s², the
-  // scale set by the binding bound, >= 20 velocity sign changes
+  // docs/identification.md#excitation: peak command ≈ 17.5 A on x, |ẋ_r| <= 0.6 m/s, |ẍ_r| <= 1.5
+  // m/s², the scale set by the binding bound, >= 20 velocity sign changes
   EXPECT_GT(umax, 12.0);
   EXPECT_LT(umax, 25.0);
   EXPECT_LE(vmax, 0.6 + 1e-9);

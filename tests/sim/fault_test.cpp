@@ -1,4 +1,4 @@
-// The fault campaign (docs/safety.md, ../SAFETY.md "How the field tests it"): every fault kind x
+// The fault campaign (docs/safety.md#how-it-is-tested): every fault kind x
 // every phase of motion (at rest, accelerating, at the speed limit, within the braking distance of
 // a bound) x payload 0 and 113 kg x PID and computed torque, on the simulated device with the
 // shipped config, asserting on the PLANT's state (speed on the drive side, bounds on the handle
@@ -344,7 +344,7 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
             }
           } else if (i == 2 && (kind == FaultKind::PayloadAdd || kind == FaultKind::PayloadDrop)) {
             // no stop: the payload estimate took the change; z moved by no more than the widest
-            // standstill window it allows (issue 16's 30 mm for 113 kg is within it)
+            // standstill window it allows (the 30 mm asked for 113 kg are within it)
             double moved = 0.0;
             for (std::size_t k = k_fault; k < n; ++k)
               moved = std::max(moved, std::fabs(xd[k] - xd[k_fault]));

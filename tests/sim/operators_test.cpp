@@ -360,7 +360,8 @@ TEST(PathFollowingHuman, ArmIsStableOnThePapersAdmittanceOverTheConfiguredRanges
 }
 
 TEST(PathFollowingHuman, TheFullyDelayedHandImpedanceAt800NPerMIsNotStable) {
-  // the operator model before the arm (ALGORITHMS §12.4): the whole impedance delayed,
+  // the operator model before the arm (docs/reproduce.md#figs-10-and-11-the-maze): the whole
+  // impedance delayed,
   // f = K_h (p_int − p(t − τ_h)) + B_h (ṗ_int − ṗ(t − τ_h)), K_h 800 N/m, B_h 60, τ_h 0.15 s
   SubjectParams old;
   old.noise = 0.0;
@@ -448,7 +449,7 @@ TEST(Multisine, IsScaledToItsBindingBoundAndFadesInAndOut) {
   }
 }
 
-// the simulator's reference is the multisine of core (one implementation of eq 30)
+// the simulator's reference is the multisine of core (one implementation of (I21))
 TEST(Multisine, IsTheCoreMultisineWithTheAxisBoundsAndSeededPhases) {
   const ExcitationParams p;
   const auto sim = *Multisine::create(p, 1, kT);

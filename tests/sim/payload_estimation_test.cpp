@@ -1,7 +1,8 @@
-// The payload estimate in the closed loop (issue 16), on the simulated IAD and, built again in
-// tests/mujoco, on the MuJoCo device: payloads the model is not told are attached at rest,
-// while x moves and while y moves, and in a pick and place; every assertion is on the plant's
-// state (z's drive side, its speed), the faults latched and the estimate:
+// The payload estimate in the closed loop (docs/control_law.md#the-payload-online), on the
+// simulated IAD and, built again in tests/mujoco, on the MuJoCo device: payloads the model is not
+// told are attached at rest, while x moves and while y moves, and in a pick and place; every
+// assertion is on the plant's state (z's drive side, its speed), the faults latched and the
+// estimate:
 //   - 20, 60 and 113 kg cause no stop and no fault; z moves at most 5, 15 and 30 mm and comes
 //     to rest; at rest the estimate is within z's stiction (f_s / g) of the truth;
 //   - once z has moved (the pick and place lifts it), the estimate is within 5 % of the truth or
@@ -83,7 +84,7 @@ double stiction_kg() {
 struct Case {
   const char* motion;  // the scenario: at rest ("replay" of no force), x or y moving
   double kg;
-  double sink_max;  // [m], issue 16
+  double sink_max;  // [m], the bound asked for
 };
 
 class Attach : public ::testing::TestWithParam<Case> {};

@@ -1,4 +1,4 @@
-// The two-mass axis plant against closed forms (ALGORITHMS §11.3).
+// The two-mass axis plant against closed forms (docs/simulator.md#the-plant-per-axis).
 #include <gtest/gtest.h>
 
 #include <algorithm>

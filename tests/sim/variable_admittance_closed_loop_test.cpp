@@ -1,6 +1,7 @@
-// The variable admittance (issue 16, part 2) in the closed loop on the simulated IAD, measured
-// on the plant's state: the same push on x gives a higher peak speed than the constant damping,
-// and a long hard push toward a bound still ends with the structure inside the walls.
+// The variable admittance (docs/control_law.md#variable-admittance) in the closed loop on the
+// simulated IAD, measured on the plant's state: the same push on x gives a higher peak speed than
+// the constant damping, and a long hard push toward a bound still ends with the structure inside
+// the walls.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -570,7 +570,7 @@ TEST(Serve, TheControllingClientSetsFaultsAndResetsAndTheLogDownloads) {
                   s.log + ".replayed.csv"});
   EXPECT_EQ(replay.wait_exit(60.0), 0) << "replay reads the page's log\n" << replay.output();
   // 60 kg on the plant that the model is not told: z sinks a little while the estimate finds
-  // it (issue 16), and the device carries on, no fault (measured z)
+  // it, and the device carries on, no fault (measured z)
   const double z0 = numbers(a.state(), "position").at(2);
   t = now_s();
   a.send("{\"type\":\"set\",\"key\":\"payload\",\"value\":60}");
@@ -580,7 +580,7 @@ TEST(Serve, TheControllingClientSetsFaultsAndResetsAndTheLogDownloads) {
   EXPECT_EQ(number(heavy, "payload"), 60.0);
   const double sink = z0 - numbers(heavy, "position").at(2);
   EXPECT_GT(sink, 0.0005) << "z sank under the payload";
-  EXPECT_LT(sink, 0.015) << "issue 16: at most 15 mm for 60 kg";
+  EXPECT_LT(sink, 0.015) << "at most 15 mm for 60 kg";
   EXPECT_NEAR(number(heavy, "payload_estimate"), 60.0, 6.1) << "within z's stiction at rest";
   EXPECT_EQ(heavy.find("\"standstill\""), std::string::npos) << heavy;
   EXPECT_LE(std::fabs(numbers(heavy, "velocity").at(2)), 0.0051) << "z at rest: one count";

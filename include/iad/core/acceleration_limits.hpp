@@ -1,14 +1,16 @@
 #pragma once
 /// Asymmetric acceleration / deceleration limits on the admittance state (paper §5.2, eq. 17;
-/// ALGORITHMS §8), in interval form:
+/// docs/control_law.md#acceleration-limits), in interval form:
 ///
 /// <pre>
-///   ζ(v) = sign(v) (1 - e^{-γ|v|}),   ā = (a⁺ + a⁻)/2,   Δ = (a⁺ - a⁻)/2
-///   a_hi(v) = ā + Δ ζ(v),   a_lo(v) = -(ā - Δ ζ(v))                                (51)
+///   ζ(v) = sign(v) (1 - e^{-γ|v|}),   ā = (a⁺ + a⁻)/2,   Δ = (a⁻ - a⁺)/2
+///   a_hi(v) = ā - Δ ζ(v),   a_lo(v) = -(ā + Δ ζ(v))                               (C18)
 /// </pre>
+/// (the code computes it as mean ± half ζ with half = (a⁺ - a⁻)/2 = -Δ).
 /// a⁺ bounds speeding up, a⁻ bounds slowing down. Basic mode switches on sign(v) (the paper's
 /// discontinuous comparison); Strict mode never lets speeding-up exceed a⁺ and relaxes the
-/// braking limit near standstill instead (§8.3). Units: m/s², s/m (or rad). RT-safe.
+/// braking limit near standstill instead (docs/control_law.md#acceleration-limits, modes). Units:
+/// m/s², s/m (or rad). RT-safe.
 
 #include <cstdint>
 

@@ -1,15 +1,15 @@
 #pragma once
 /// The admittance model f = m a_s + c v_s (paper eqs 1-2), integrated exactly under a
-/// zero-order hold on the force (ALGORITHMS §1.2), with the constraints that the other stages
-/// put on it (acceleration interval, velocity interval).
+/// zero-order hold on the force (docs/control_law.md#the-admittance), with the constraints that the
+/// other stages put on it (acceleration interval, velocity interval).
 ///
 /// <pre>
-///   a_free[k] = φ(c T/m) (f[k] - c v_s[k]) / m,     φ(z) = -expm1(-z)/z,  φ(0) = 1     (4)
-///   a_s[k]    = clamp(a_free[k], a_lo, a_hi)                                          (51)
-///   v_s[k+1]  = clamp(v_s[k] + T a_s[k], v_lo, v_hi)                                  (5)
+///   a_free[k] = φ(c T/m) (f[k] - c v_s[k]) / m,     φ(z) = -expm1(-z)/z,  φ(0) = 1    (C7)
+///   a_s[k]    = clamp(a_free[k], a_lo, a_hi)                                         (C18)
+///   v_s[k+1]  = clamp(v_s[k] + T a_s[k], v_lo, v_hi)                                 (C8)
 /// </pre>
 /// Without constraints v_s[k+1] = r v_s[k] + (1 - r) f[k]/c, r = exp(-cT/m), the exact ZOH
-/// solution. The damping may change every sample (virtual limits, §9.3).
+/// solution (C6). The damping may change every sample (virtual limits, (C24)).
 /// Units per axis: m [kg or kg·m²], c [N·s/m or N·m·s/rad], v [m/s or rad/s].
 /// RT-safe: step() is noexcept and allocation-free.
 
@@ -50,7 +50,7 @@ class Admittance {
 
   struct Output {
     Vec<N> velocity;            ///< v_s[k+1]
-    Vec<N> accel_free;          ///< a_free[k], eq (4)
+    Vec<N> accel_free;          ///< a_free[k], (C7)
     Vec<N> accel;               ///< applied acceleration (v_s[k+1] - v_s[k]) / T
     AxisMask accel_limited;     ///< a_free was outside [accel_lo, accel_hi]
     AxisMask velocity_limited;  ///< the velocity interval was active

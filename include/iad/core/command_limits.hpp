@@ -1,5 +1,6 @@
 #pragma once
-/// Command limits: current clamp and rate limit per axis, the last stage before the drives.
+/// Command limits: current clamp and rate limit per axis, the last stage before the drives
+/// ((C38), docs/control_law.md#velocity-control).
 ///
 /// <pre>
 ///   u_c[k] = clamp(u[k], -I_max, I_max)
@@ -17,7 +18,7 @@ namespace iad {
 /// The drive side of each axis.
 template <int N>
 struct DriveParams {
-  Vec<N> force_constant{Vec<N>::Constant(50.0)};  ///< K_f [N/A or N·m/A], > 0 (ALGORITHMS §11.2)
+  Vec<N> force_constant{Vec<N>::Constant(50.0)};  ///< K_f [N/A or N·m/A], > 0 (docs/simulator.md)
   Vec<N> current_max{Vec<N>::Constant(30.0)};     ///< I_max [A], > 0 (assumed peak)
   Vec<N> current_rate_max{Vec<N>::Zero()};        ///< r [A/s], >= 0 (0: no rate limit)
   /// τ_i [s], the drive's current-loop time constant as its datasheet gives it, in [0, 0.1]:

@@ -1,5 +1,6 @@
 #pragma once
-/// Device<N>: what the controller drives, simulated or real (ARCHITECTURE.md).
+/// Device<N>: what the controller drives, simulated or real
+/// (docs/design.md#the-parts-and-who-may-use-whom).
 ///
 /// The real-time loop calls read() at the start of each period, runs Controller::step and
 /// calls write() with the command. A simulated device also implements advance(), which moves

@@ -1,6 +1,7 @@
 #pragma once
 /// Force conditioning: tare (bias removal), sensor-frame rotation, continuous dead band and
-/// second-order low-pass of the handle force (ALGORITHMS §1.4, eqs 7-9). Each part is off
+/// second-order low-pass of the handle force (docs/control_law.md#force-conditioning,
+/// (C1)-(C3)). Each part is off
 /// unless configured.
 ///
 /// <pre>

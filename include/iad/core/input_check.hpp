@@ -2,8 +2,9 @@
 /// InputCheck<N>: the first stage of a control period. It decides what of the sensor frame can
 /// be trusted and turns it into a Measurement: the real time elapsed since the last valid
 /// frame, the accepted positions, the velocity estimate, the validated force, and the operator
-/// inputs (emergency stop, enabling device). SAFETY.md: "a frame that cannot be trusted (stale,
-/// from the future, a rejected encoder sample) contributes nothing to any state or reference."
+/// inputs (emergency stop, enabling device). A frame that cannot be trusted (stale, from the
+/// future, a rejected encoder sample) contributes nothing to any state or reference
+/// (docs/safety.md#what-every-stop-ramp-obeys, docs/safety.md#frames-that-cannot-be-trusted).
 ///
 /// <pre>
 ///   time     fresh:  0 < t - t_last <= (n_max + 3/2) T         (n_max = missed_periods_max)

@@ -1,7 +1,7 @@
 #pragma once
-/// The multisine excitation of eq 30 (ALGORITHMS.md 2.7), the one implementation: the reference
-/// of the simulator's identification runs (sim::ExcitationController) and of the synthetic
-/// identification records (ident).
+/// The multisine excitation (I21) (docs/identification.md#excitation), the one implementation: the
+/// reference of the simulator's identification runs (sim::ExcitationController) and of the
+/// synthetic identification records (ident).
 ///
 /// RT-safe: at() is noexcept and allocation-free; create() is not.
 
@@ -12,12 +12,12 @@
 
 namespace iad {
 
-/// f_i [Hz] of eq 30 (ALGORITHMS.md 2.7).
+/// f_i [Hz] of (I21) (docs/identification.md#excitation).
 inline constexpr std::array<double, 7> kMultisineFrequencies{0.07, 0.13, 0.23, 0.37,
                                                              0.55, 0.80, 1.10};
 
 struct MultisineParams {
-  /// f_i [Hz], > 0 (eq 30)
+  /// f_i [Hz], > 0 (I21)
   std::array<double, 7> frequencies_hz{kMultisineFrequencies};
   /// phi_i [rad], fixed; another set gives a validation record with the same spectrum
   std::array<double, 7> phases{0.0, 2.2, 4.6, 1.1, 5.3, 3.4, 0.6};
@@ -37,7 +37,7 @@ struct ReferenceSample {
   double x{0.0}, xd{0.0}, xdd{0.0};
 };
 
-/// The multisine of eq 30:
+/// The multisine (I21):
 /// <pre>
 ///   x_r(t) = x_c + s w(t) sum_i (1/f_i) sin(2 pi f_i t + phi_i)
 /// </pre>

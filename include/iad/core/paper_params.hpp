@@ -12,7 +12,8 @@ namespace iad {
 
 /// The controller section of configs/iad4.yaml: computed torque at 2 ms, m 36 kg, c 60 N·s/m,
 /// cubic saturation at v_sat 0.7 m/s with δ 0.23, K_P 50/60 and K_fb 40 A·s/m on x/y, β 0.9,
-/// the model of Table 1 (paper §5-7; placeholders on z and theta, ALGORITHMS §10-11).
+/// the model of Table 1 (paper §5-7; placeholders on z and theta; docs/control_law.md#one-period
+/// gives each value's source).
 ControllerParams<4> paper_controller_params();
 
 }  // namespace iad

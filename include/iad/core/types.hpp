@@ -23,7 +23,7 @@ inline constexpr std::array<std::string_view, 4> kIadAxisNames{"x", "y", "z", "t
 /// Number of axes of the IAD.
 inline constexpr int kIadAxes = 4;
 
-/// sign(0) = 0 (ALGORITHMS §0).
+/// sign(0) = 0 (docs/control_law.md#notation).
 constexpr double sign(double v) noexcept {
   return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
 }

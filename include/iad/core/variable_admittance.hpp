@@ -1,9 +1,10 @@
 #pragma once
-/// Variable admittance from the operator's intent (issue 16; docs/control_law.md "Variable
-/// admittance"): per axis, the damping of the admittance falls while the operator speeds the
-/// load up and rises while they slow it down, so that large motions take less effort and
-/// stopping is firm. This project's law, in the spirit of Ikeura & Inooka (1995), Duchaine &
-/// Gosselin (2007) and Lecours, Mayer-St-Onge & Gosselin (ICRA 2012); not quoted from them.
+/// Variable admittance from the operator's intent (not in the paper;
+/// docs/control_law.md#variable-admittance): per axis, the damping of the admittance falls while
+/// the operator speeds the load up and rises while they slow it down, so that large motions take
+/// less effort and stopping is firm. This project's law, in the spirit of Ikeura & Inooka (1995),
+/// Duchaine & Gosselin (2007) and Lecours, Mayer-St-Onge & Gosselin (ICRA 2012); not quoted from
+/// them.
 ///
 /// <pre>
 ///   a_s[k-1] = (v_s[k] - v_s[k-1]) / T           the admittance's own acceleration, last period

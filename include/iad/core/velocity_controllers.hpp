@@ -1,10 +1,11 @@
 #pragma once
-/// Velocity controllers that turn (v_d, a_d) into a motor current, per axis (ALGORITHMS §3-6).
+/// Velocity controllers that turn (v_d, a_d) into a motor current, per axis
+/// (docs/control_law.md#velocity-control, docs/control_law.md#friction-compensation).
 ///
 /// <pre>
 ///   open loop (eq. 9):   u = [M(q) a_d + C(q, v̂) v_d + g(q) + τ_f(v_d)] / K_f
 ///   PID (eq. 10):        u = K_P e + K_D (e[k] - e[k-1])/T + K_I T Σ e,   e = v_d - v̂ + v_c
-///   computed torque:     u = LP2(u_ff - β_g g; f_ff) + β_g g + K_fb (v_d - v̂ + v_c)   (40)-(41)
+///   computed torque:     u = LP2(u_ff - β_g g; f_ff) + β_g g + K_fb (v_d - v̂ + v_c) (C36)-(C37)
 ///                        u_ff = [β_m M a_d + β_c C v_d + β_g g + β_f τ_f(v_d) - ρ_h f_h] / K_f
 ///                        (ρ_h = 1 with force_feedforward, else 0: the paper's law)
 /// </pre>

@@ -1,16 +1,17 @@
 #pragma once
-/// Velocity saturation σ(v) (paper §5.1, Fig. 4; ALGORITHMS §7): none, hard clamp, or a
+/// Velocity saturation σ(v) (paper §5.1, Fig. 4; docs/control_law.md#velocity-saturation): none,
+/// hard clamp, or a
 /// polynomial fillet of the clamp's corner, odd-symmetric.
 ///
 /// <pre>
 ///   v_1 = v_sat - δ/√2,  v_2 = v_sat + δ,  L = v_2 - v_1,  u = (|v| - v_1)/L
 ///   |v| <= v_1 : σ = v                           |v| >= v_2 : σ = sign(v) v_sat
-///   cubic   (C¹): σ = v_1 + L [u + (3√2 - 5) u² + (3 - 2√2) u³]                      (47)
-///   quintic (C²): σ = v_1 + L [u + (10√2 - 16) u³ + (23 - 15√2) u⁴ + (6√2 - 9) u⁵]    (48)
+///   cubic   (C¹): σ = v_1 + L [u + (3√2 - 5) u² + (3 - 2√2) u³]                     (C13)
+///   quintic (C²): σ = v_1 + L [u + (10√2 - 16) u³ + (23 - 15√2) u⁴ + (6√2 - 9) u⁵]   (C14)
 /// </pre>
 /// σ(v_1) = v_1, σ'(v_1) = 1, σ(v_2) = v_sat, σ'(v_2) = 0; monotone, |σ| <= v_sat, σ(v) <= v
 /// for v >= 0. δ = 0 is the hard clamp. With anti-wind-up the admittance state is clamped to
-/// ±(v_sat + δ) (§7.4). Units: m/s or rad/s. RT-safe: noexcept, no allocation.
+/// ±(v_sat + δ) (C15). Units: m/s or rad/s. RT-safe: noexcept, no allocation.
 
 #include <cstdint>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// CiA 402 (IEC 61800-7-201) drive profile: the state machine's words, the drive's side of the
-/// machine (for an emulated drive) and the master's enable sequence, without I/O (DEVICES.md;
-/// docs/devices.md). The PDO codec (cia402_pdo.hpp) carries the words over CAN frames.
+/// machine (for an emulated drive) and the master's enable sequence, without I/O
+/// (docs/devices.md#cia-402). The PDO codec (cia402_pdo.hpp) carries the words over CAN frames.
 ///
 /// Statusword 0x6041 (state = statusword & mask == value):
 /// <pre>

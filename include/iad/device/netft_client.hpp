@@ -42,7 +42,7 @@ struct NetftParams {
   std::string host{"127.0.0.1"};
   int port{rdt::kDefaultPort};
   rdt::Scale scale{};  ///< counts per N and per N·m (the sensor's calibration)
-  /// Device axes from the sensor's wrench (4 x 6): the axis mapping and the rotation of eq. 7.
+  /// Device axes from the sensor's wrench (4 x 6): the axis mapping and a rotation (C1).
   Eigen::Matrix<double, 4, 6> axes{(Eigen::Matrix<double, 4, 6>() << 1, 0, 0, 0, 0, 0, 0, 1, 0, 0,
                                     0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1)
                                        .finished()};

@@ -1,6 +1,7 @@
 #pragma once
-/// ATI Net F/T, Raw Data Transfer (RDT) over UDP: the packets, without I/O (DEVICES.md; ATI's
-/// Net F/T manual, "RDT interface"). The UDP client and the emulator (issue 14) sit on these.
+/// ATI Net F/T, Raw Data Transfer (RDT) over UDP: the packets, without I/O
+/// (docs/devices.md#ati-net-ft-raw-data-transfer; ATI's Net F/T manual, "RDT interface"). The UDP
+/// client and the emulator sit on these.
 ///
 /// <pre>
 ///   request (8 bytes, big-endian):  uint16 header 0x1234 | uint16 command | uint32 sample count

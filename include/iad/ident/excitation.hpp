@@ -1,5 +1,5 @@
 #pragma once
-/// Excitation for identification (ALGORITHMS.md 2.7): the multisine reference of eq 30
+/// Excitation for identification (docs/identification.md#excitation): the multisine reference (I21)
 /// (iad::Multisine) and the checks a record must pass before estimation.
 ///
 /// Offline code.
@@ -18,12 +18,12 @@ namespace iad::ident {
 /// The default bound on kappa(Phi_n) (IdentifyOptions::max_condition_number).
 inline constexpr double kMaxConditionNumber = 10.0;
 
-/// The multisine of eq 30 (core/multisine.hpp; the simulator's excitation uses the same one).
+/// The multisine (I21) (core/multisine.hpp; the simulator's excitation uses the same one).
 using iad::Multisine;
 using iad::MultisineParams;
 using iad::ReferenceSample;
 
-/// Thresholds of the excitation checks (ALGORITHMS.md 2.7).
+/// Thresholds of the excitation checks (docs/identification.md#excitation).
 struct ExcitationCriteria {
   int min_sign_changes{20};       ///< velocity reversals, >= 0
   double v_dead{0.01};            ///< [m/s], >= 0

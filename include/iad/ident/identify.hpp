@@ -1,11 +1,12 @@
 #pragma once
-/// Identification of one axis from a log (ALGORITHMS.md 2): inertia, viscous and Coulomb friction
-/// in command units, from time, position and command series.
+/// Identification of one axis from a log (docs/identification.md): inertia, viscous and Coulomb
+/// friction in command units, from time, position and command series.
 ///
-/// Pipeline: checks of the record -> command alignment (eq 12) -> zero-phase FIR of position and
-/// aligned command (eq 13) -> centred derivatives (eq 14) -> sample selection (edges, |xd| <
-/// v_dead, saturated command) -> regressor and normalisation (eq 11, 15) -> condition numbers
-/// (eq 16) -> LS, RLS or AML (2.5) -> fit (eq 29). Offline code.
+/// Pipeline (docs/identification.md#the-pipeline-and-where-each-equation-lives): checks of the
+/// record -> command alignment (I3) -> zero-phase FIR of position and aligned command (I4) ->
+/// centred derivatives (I5) -> sample selection (edges, |xd| < v_dead, saturated command) ->
+/// regressor and normalisation (I2), (I6) -> condition numbers (I7) -> LS, RLS or AML
+/// (docs/identification.md#estimators) -> fit (I20). Offline code.
 
 #include <optional>
 #include <span>
@@ -36,18 +37,18 @@ constexpr const char* to_string(Method m) noexcept {
 /// "ls", "rls" or "aml".
 Expected<Method> parse_method(std::string_view name);
 
-/// Options of identify_axis; defaults from ALGORITHMS.md 10.
+/// Options of identify_axis; defaults: docs/identification.md#options-and-defaults-identifyoptions.
 struct IdentifyOptions {
   Method method{Method::Aml};                ///< estimator (AML is the paper's)
   int fir_taps{251};                         ///< N_h, odd, >= 3
   double cutoff_hz{10.0};                    ///< f_cut [Hz], in (0, 0.5/T)
-  ZeroPhase zero_phase{ZeroPhase::Centred};  ///< centred (eq 13) or forward-backward
+  ZeroPhase zero_phase{ZeroPhase::Centred};  ///< centred (I4) or forward-backward
   int delay{1};                ///< D [samples], >= 0: command k acts on [t_{k+D}, t_{k+D+1})
   bool align_command{true};    ///< false: y = u as logged (D unused), e.g. measured current
   double command_lag{0.0};     ///< extra lag [s] of the applied force behind the aligned
                                ///< command, e.g. the drive's current-loop time constant; the
                                ///< regressand is delayed by it (linear interpolation), in
-                               ///< [0, 0.05]; 0 = eq 12 as is
+                               ///< [0, 0.05]; 0 = (I3) as is
   double v_dead{0.01};         ///< samples with |xd| < v_dead are excluded [m/s or rad/s], >= 0
   double current_max{30.0};    ///< |u| >= current_max is saturated, excluded [A]; 0 = no check
   double force_constant{0.0};  ///< K_f [N/A] for SI results; 0 = unknown
@@ -57,7 +58,7 @@ struct IdentifyOptions {
   double time_tolerance{0.01};      ///< relative tolerance on each time step, in (0, 0.5)
   /// kappa(Phi_n) above it flags ill_conditioned and warns: the excitation is too poor to trust
   /// the estimate. 10 is three times the largest value on the simulated identification logs
-  /// (3.2 to 3.6, docs/identification.md "Warnings"); a one-sine excitation gives about 7, a
+  /// (3.2 to 3.6, docs/identification.md#warnings); a one-sine excitation gives about 7, a
   /// triangle wave (constant speed, so f_v and f_c are nearly collinear) about 26.
   double max_condition_number{kMaxConditionNumber};
   double forgetting{1.0};    ///< RLS/AML lambda, in (0, 1]
@@ -81,14 +82,14 @@ struct AxisFit {
   std::optional<double> mass;          ///< K_f m_I [kg] when K_f is known
   std::optional<double> viscous;       ///< K_f f_vI [N s/m]
   std::optional<double> coulomb;       ///< K_f f_cI [N]
-  double condition_number{0.0};        ///< kappa(Phi_n) (eq 16)
+  double condition_number{0.0};        ///< kappa(Phi_n) (I7)
   double condition_number_raw{0.0};    ///< kappa(Phi)
   bool ill_conditioned{false};         ///< condition_number > max_condition_number
-  double fit_percent{0.0};             ///< eq 29 on the estimation samples
-  double fit_percent_validation{0.0};  ///< eq 29 on the validation samples (NaN without)
+  double fit_percent{0.0};             ///< (I20) on the estimation samples
+  double fit_percent_validation{0.0};  ///< (I20) on the validation samples (NaN without)
   int samples_used{0};                 ///< estimation samples
   int samples_validation{0};           ///< validation samples
-  ExcitationReport excitation;         ///< checks of ALGORITHMS.md 2.7 (reported)
+  ExcitationReport excitation;         ///< checks of docs/identification.md#excitation (reported)
   /// What makes the estimate untrustworthy (fit_warnings), one message each; empty when none.
   std::vector<std::string> warnings;
   Eigen::Matrix<double, 2, 1> noise_model{Eigen::Matrix<double, 2, 1>::Zero()};  ///< AML c_1, c_2
@@ -126,7 +127,7 @@ Expected<std::optional<std::string>> not_excited(std::span<const double> time,
 Expected<AxisFit> identify_axis(std::span<const double> time, std::span<const double> position,
                                 std::span<const double> command, const IdentifyOptions& options);
 
-/// Fit (eq 29) of an identified model on another record (same preprocessing and selection).
+/// Fit (I20) of an identified model on another record (same preprocessing and selection).
 Expected<double> validation_fit(const AxisFit& fit, std::span<const double> time,
                                 std::span<const double> position, std::span<const double> command,
                                 const IdentifyOptions& options);

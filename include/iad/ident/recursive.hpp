@@ -1,8 +1,8 @@
 #pragma once
-/// Recursive estimators, usable sample by sample in the control loop (ALGORITHMS.md 2.5b-c):
-/// recursive least squares with forgetting factor (Rls) and recursive least squares with
-/// approximate maximum likelihood, i.e. extended least squares with a moving-average noise
-/// model (Aml).
+/// Recursive estimators, usable sample by sample in the control loop
+/// (docs/identification.md#estimators, (b) and (c)): recursive least squares with forgetting factor
+/// (Rls) and recursive least squares with approximate maximum likelihood, i.e. extended least
+/// squares with a moving-average noise model (Aml).
 ///
 /// The regressor phi [any units, normalised is best] and the regressand y are supplied per
 /// sample. create() validates; update() is RT-safe: noexcept, fixed-size Eigen, no allocation.
@@ -26,12 +26,12 @@ struct RecursiveParams {
 
 /// What one update did.
 struct RecursiveUpdate {
-  double prediction_error{0.0};  ///< a-priori error y - psi^T theta[k-1] (eq 17 / 22)
+  double prediction_error{0.0};  ///< a-priori error y - psi^T theta[k-1] (I8) / (I13)
   bool updated{false};           ///< false when frozen (min_gain) or the input was invalid
   Status status{Status::Ok};     ///< InvalidInput for non-finite phi or y (state unchanged)
 };
 
-/// RLS with forgetting factor (eq 17-20):
+/// RLS with forgetting factor ((I8)-(I11)):
 /// <pre>
 ///   e0 = y - phi^T theta,   K = P phi / (lambda + phi^T P phi),   theta += K e0,
 ///   P = (P - K phi^T P) / lambda,   P = (P + P^T) / 2
@@ -62,7 +62,7 @@ class Rls {
   Mat<N> p_{Mat<N>::Identity()};
 };
 
-/// AML / extended least squares with an MA(NC) noise model (eq 21-27):
+/// AML / extended least squares with an MA(NC) noise model ((I12)-(I18)):
 /// <pre>
 ///   Theta = [theta^T, c_1..c_NC]^T,   psi[k] = [phi[k]^T, eps[k-L], ..., eps[k-NC L]]^T
 ///   e0 = y - psi^T Theta,   K = P psi / (lambda + psi^T P psi),   Theta += K e0,
@@ -70,7 +70,7 @@ class Rls {
 /// </pre>
 /// Init Theta = 0, P = p0 I, eps[k <= 0] = 0. theta() is the model part, noise() the c_i.
 ///
-/// L (`residual_lag`, default 1 = eq 21 as printed) is the spacing in samples of the MA lags:
+/// L (`residual_lag`, default 1 = (I12) as written) is the spacing in samples of the MA lags:
 /// the noise model is e[k] = eta[k] + c_1 eta[k-L] + ... + c_NC eta[k-NC L]. On data low-passed
 /// far below the sampling rate (the FIR of identification), lags of one sample see a residual
 /// that barely changes; L of about 1/(4 f_cut T) lets the MA(NC) model span the filter band
@@ -111,7 +111,7 @@ class Aml {
  private:
   static constexpr int kHistory = NC * kMaxResidualLag;
   Aml(const Params& params, int residual_lag) : params_(params), lag_(residual_lag) { reset(); }
-  Ext regressor(const Vec<N>& phi) const noexcept;  // psi[k] (eq 21)
+  Ext regressor(const Vec<N>& phi) const noexcept;  // psi[k] (I12)
   void push_residual(double eps) noexcept;
   Params params_;
   int lag_{1};

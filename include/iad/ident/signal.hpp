@@ -1,5 +1,6 @@
 #pragma once
-/// Signal processing for identification (ALGORITHMS.md 2.2-2.3): the zero-phase low-pass FIR,
+/// Signal processing for identification (docs/identification.md#command-alignment,
+/// docs/identification.md#zero-phase-fir-and-derivatives): the zero-phase low-pass FIR,
 /// the centred two-point derivative and the command alignment for the computation delay.
 ///
 /// Offline code: the functions take whole records and allocate their results. Every record is a
@@ -12,7 +13,7 @@
 
 namespace iad::ident {
 
-/// Low-pass FIR of odd length N_h, Hamming-windowed sinc, unit DC gain (eq 13):
+/// Low-pass FIR of odd length N_h, Hamming-windowed sinc, unit DC gain (I4):
 /// <pre>
 ///   h[n] = w_H[n] sinc(2 f_c T (n - (N_h-1)/2)) / sum_n(...),   w_H[n] = 0.54 - 0.46 cos(2 pi
 ///   n/(N_h-1))
@@ -24,7 +25,7 @@ Expected<std::vector<double>> fir_lowpass(int taps, double cutoff_hz, double per
 
 /// How the FIR is applied without phase shift.
 enum class ZeroPhase {
-  Centred,          ///< one pass, centred kernel: y[k] = sum_n h[n] x[k + (N_h-1)/2 - n] (eq 13)
+  Centred,          ///< one pass, centred kernel: y[k] = sum_n h[n] x[k + (N_h-1)/2 - n] (I4)
   ForwardBackward,  ///< scipy.signal.filtfilt: squares the magnitude response
 };
 
@@ -52,12 +53,12 @@ Expected<std::vector<double>> filtfilt(std::span<const double> h, std::span<cons
 Expected<std::vector<double>> zero_phase(std::span<const double> h, std::span<const double> x,
                                          ZeroPhase mode);
 
-/// Centred two-point Lagrange derivative (eq 14): d[k] = (x[k+1] - x[k-1]) / (2T) for
+/// Centred two-point Lagrange derivative (I5): d[k] = (x[k+1] - x[k-1]) / (2T) for
 /// 0 < k < n-1; the end samples use the one-sided difference (x[1]-x[0])/T and
 /// (x[n-1]-x[n-2])/T (edge estimates a caller discards). Requires x.size() >= 2, T > 0.
 std::vector<double> derivative(std::span<const double> x, double period);
 
-/// Command aligned to the acceleration stencil centred on t_k (eq 12), for a command computed at
+/// Command aligned to the acceleration stencil centred on t_k (I3), for a command computed at
 /// k and applied on [t_{k+D}, t_{k+D+1}): u_al[k] = (u[k-D-1] + u[k-D]) / 2 for k >= D+1; the
 /// first D+1 samples, which have no aligned command, repeat u_al[D+1] (edge samples a caller
 /// discards). Requires D >= 0 and u.size() >= D+2.

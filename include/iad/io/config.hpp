@@ -1,5 +1,6 @@
 #pragma once
-/// The YAML configuration of a device and its controller (ARCHITECTURE.md "Configuration").
+/// The YAML configuration of a device and its controller
+/// (docs/design.md#what-the-outside-world-sees, docs/config_reference.md).
 ///
 /// One schema (config_schema.hpp) lists every key once, with its unit, bounds and meaning; the
 /// loader, the writer of the effective configuration and the generated reference

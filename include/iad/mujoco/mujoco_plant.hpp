@@ -17,7 +17,7 @@
 /// What it does not model (the differences from the project's plant, plant.hpp): stiction
 /// above f_c and the Stribeck curve (MuJoCo's frictionloss is one level), and the drive/
 /// structure split of the whole moving mass (here only the axis's own mass is split, so the
-/// flexible mode moves a larger share of it). The drives' current loop (66), their command
+/// flexible mode moves a larger share of it). The drives' current loop (S4), their command
 /// delay and the sensors are the project's, shared with the project's device.
 ///
 /// Timestep h = T / substeps (substeps per control period, default 4: 0.5 ms at 2 ms), Euler

@@ -1,6 +1,6 @@
 #pragma once
 /// InplaceFunction<R(Args...)>: a callable stored inline, never on the heap, for hooks that run
-/// on the real-time thread (STYLE §4: no std::function in the hot path).
+/// on the real-time thread (nothing allocates in the loop: docs/control_law.md#real-time-rules).
 ///
 /// It holds any trivially copyable, trivially destructible callable up to kStorage bytes: in
 /// practice a lambda that captures references or pointers, e.g. `[&device] { device.advance(); }`.

@@ -1,9 +1,9 @@
 #pragma once
-/// Identification excitation (ALGORITHMS §2.7): a multisine position reference tracked by a
-/// PD loop on one axis, the other axes held in position, no human in the loop.
+/// Identification excitation (docs/identification.md#excitation): a multisine position reference
+/// tracked by a PD loop on one axis, the other axes held in position, no human in the loop.
 ///
 /// <pre>
-///   x_r(t) = x_c + s w(t) Σ_{i=1..7} (1/f_i) sin(2π f_i t + ϕ_i)                     (30)
+///   x_r(t) = x_c + s w(t) Σ_{i=1..7} (1/f_i) sin(2π f_i t + ϕ_i)                    (I21)
 ///   f_i = {0.07, 0.13, 0.23, 0.37, 0.55, 0.80, 1.10} Hz, w: linear fade-in/out over t_f
 ///   s = the largest scale with max|ẋ_r| <= v_max, max|ẍ_r| <= a_max, max|x_r − x_c| <= d_max
 ///   u = K_v (ẋ_r − v̂) + K_x (x_r − x) + u_hold,   v̂ = (x[k] − x[k−1]) / T
@@ -26,22 +26,22 @@
 namespace iad::sim {
 
 struct ExcitationParams {
-  double duration{40.0};                        ///< [s], in [5, 3600] (§2.7: 40 s, paper Fig. 2)
-  double fade{2.0};                             ///< t_f [s], in [0, duration / 2) (§2.7: 2 s)
-  Vec<4> velocity_max{0.6, 0.6, 0.3, 1.0};      ///< v_max [m/s, rad/s], > 0 (§2.7: 0.6 on x, y)
-  Vec<4> acceleration_max{1.5, 1.5, 1.0, 2.0};  ///< a_max [m/s², rad/s²], > 0 (§2.7: 1.5)
-  Vec<4> stroke_max{1.0, 0.8, 0.2, 0.8};        ///< d_max [m, rad], > 0 (§2.7: x 1.0, y 0.8)
-  Vec<4> kv{50.0, 50.0, 12.5, 30.0};            ///< K_v [A·s/m], >= 0 (§2.7: 50 on x, y)
-  Vec<4> kx{250.0, 250.0, 62.5, 150.0};         ///< K_x [A/m], >= 0 (§2.7: 250 on x, y)
+  double duration{40.0};                        ///< [s], in [5, 3600] (40 s, paper Fig. 2)
+  double fade{2.0};                             ///< t_f [s], in [0, duration / 2) (2 s)
+  Vec<4> velocity_max{0.6, 0.6, 0.3, 1.0};      ///< v_max [m/s, rad/s], > 0 (0.6 on x, y)
+  Vec<4> acceleration_max{1.5, 1.5, 1.0, 2.0};  ///< a_max [m/s², rad/s²], > 0 (1.5 on x, y)
+  Vec<4> stroke_max{1.0, 0.8, 0.2, 0.8};        ///< d_max [m, rad], > 0 (x 1.0, y 0.8)
+  Vec<4> kv{50.0, 50.0, 12.5, 30.0};            ///< K_v [A·s/m], >= 0 (50 on x, y)
+  Vec<4> kx{250.0, 250.0, 62.5, 150.0};         ///< K_x [A/m], >= 0 (250 on x, y)
   std::uint64_t phase_seed{2012};               ///< seed of the phases ϕ_i
 
   void validate(Validator& v) const;
 };
 
-/// f_i of eq 30 (the multisine's, core/multisine.hpp).
+/// f_i of (I21) (the multisine's, core/multisine.hpp).
 inline constexpr std::array<double, 7> kExcitationFrequencies = kMultisineFrequencies;
 
-/// The reference (30) of one axis, relative to x_c: iad::Multisine (the one implementation)
+/// The reference (I21) of one axis, relative to x_c: iad::Multisine (the one implementation)
 /// with this axis's bounds and the phases drawn from phase_seed.
 class Multisine {
  public:

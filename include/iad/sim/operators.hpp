@@ -1,21 +1,23 @@
 #pragma once
 /// Operator models: the force a person (or a test rig) applies to the handle, per period,
-/// from the device's true state (ALGORITHMS §12).
+/// from the device's true state (docs/simulator.md#operators; what each experiment uses:
+/// docs/reproduce.md#how-each-experiment-is-reproduced).
 ///
 /// <pre>
-///   sine:        f_i(t) = A_i sin(2π f_i t + φ_i)                                  (§12.1-12.3)
-///   rotating:    f = A w(t) [cos 2πt/P, sin 2πt/P, 0, 0],  w: linear ramp-in        (§12.5)
+///   sine:        f_i(t) = A_i sin(2π f_i t + φ_i)                         (paper Figs 5-9)
+///   rotating:    f = A w(t) [cos 2πt/P, sin 2πt/P, 0, 0],  w: linear ramp-in        (Fig. 12)
 ///   replay:      f(t_k) = recorded sample k (0 after the end)
 ///   human:       f = α (m_L p̈_int + c_L ṗ_int)                  learned feed-forward of the load
 ///                  + m_a (p̈_int − p̈) + B_a ė + K_a e              the arm: mass, intrinsic B, K
 ///                  + K_v e(t − τ_h) + B_v ė(t − τ_h) + n(t)        delayed voluntary correction
 ///                e = p_int − p: intended minus true handle (pen) position, structure side;
 ///                n: neuromotor noise, white noise through a 1st-order low-pass at f_n,
-///                stationary standard deviation σ_h                                    (§12.4)
+///                stationary standard deviation σ_h                             (Figs 10-12)
 /// </pre>
 /// The arm's intrinsic stiffness and damping (muscle visco-elasticity) and its mass act on the
 /// handle's true state without delay; only the brain's correction of the error it perceives is
-/// delayed (Hogan 1985; Tee et al. 2010; docs/simulator.md §5). p̈ is the backward difference of
+/// delayed (Hogan 1985; Tee et al. 2010;
+/// docs/simulator.md#the-simulated-person-pathfollowinghuman). p̈ is the backward difference of
 /// the handle velocity between successive force() calls.
 /// The intended point p_int moves along a path with minimum-jerk timing
 /// s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ per straight segment (the hand stops at each corner), or around a
@@ -49,8 +51,8 @@ class Operator {
 
 // ------------------------------------------------------------------------------------------
 struct SineForceParams {
-  Vec<4> amplitude{70.0, 0.0, 0.0, 0.0};       ///< A [N or N·m], in [0, 1000] (§12.1: 70 N on x)
-  Vec<4> frequency_hz{Vec<4>::Constant(0.4)};  ///< f [Hz], in [0, 50] (§12.1: 0.4 Hz)
+  Vec<4> amplitude{70.0, 0.0, 0.0, 0.0};       ///< A [N or N·m], in [0, 1000] (Fig. 5: 70 N on x)
+  Vec<4> frequency_hz{Vec<4>::Constant(0.4)};  ///< f [Hz], in [0, 50] (0.4 Hz)
   Vec<4> phase{Vec<4>::Zero()};                ///< φ [rad], finite
 
   void validate(Validator& v) const;
@@ -68,8 +70,8 @@ class SineForce final : public Operator {
 
 // ------------------------------------------------------------------------------------------
 struct RotatingForceParams {
-  double amplitude{35.0};  ///< A [N], in [0, 500] (§12.5: 30-40 N)
-  double period{3.0};      ///< P [s], in [0.2, 60] (§12.5: 2-4 s)
+  double amplitude{35.0};  ///< A [N], in [0, 500] (30-40 N: docs/reproduce.md#fig-12-circles)
+  double period{3.0};      ///< P [s], in [0.2, 60] (2-4 s: docs/reproduce.md#fig-12-circles)
   double ramp_time{0.0};   ///< linear ramp-in of A [s], in [0, 60]
   bool clockwise{false};   ///< direction seen from above (+z)
 
@@ -87,8 +89,8 @@ class RotatingForce final : public Operator {
 };
 
 // ------------------------------------------------------------------------------------------
-/// A pick and place (issue 16): the operator carries the device from where it starts to a point
-/// in the xy plane, holds it there (where a payload is attached: `--fault payload-add@S=KG`),
+/// A pick and place (not in the paper): the operator carries the device from where it starts to a
+/// point in the xy plane, holds it there (where a payload is attached: `--fault payload-add@S=KG`),
 /// lifts z, carries it back, lowers z, and holds. The hand follows the intended path p_int with
 /// minimum-jerk timing per leg (x and y together, then z alone), pushing
 ///
@@ -178,7 +180,7 @@ Expected<IntendedMotion> circle_motion(double radius, double revolution_period, 
 /// Centreline of the drawing maze (paper Fig. 11, redrawn): a serpentine of 1.5 cm lanes in a
 /// 7 cm × 6 cm field, corridor 0.9 cm, start at (0, 0) [m].
 std::vector<Point2> maze_centreline();
-inline constexpr double kMazeCorridorWidth = 0.009;  ///< [m] (ALGORITHMS §12.4)
+inline constexpr double kMazeCorridorWidth = 0.009;  ///< [m] (paper Fig. 11)
 
 /// The paper's overshoot distance (Fig. 10: "the total length of the curve outside the maze")
 /// of the pen path (x[k], y[k]) [m], in the centreline's coordinates. The corridor of segment i
@@ -189,8 +191,8 @@ inline constexpr double kMazeCorridorWidth = 0.009;  ///< [m] (ALGORITHMS §12.4
 double length_outside_corridor(const std::vector<Point2>& centreline, double width,
                                std::span<const double> x, std::span<const double> y);
 
-/// One virtual subject's arm (docs/simulator.md §5; the sources of the values are in
-/// configs/iad4.yaml).
+/// One virtual subject's arm (docs/simulator.md#the-simulated-person-pathfollowinghuman; the
+/// sources of the values are in configs/iad4.yaml).
 struct SubjectParams {
   double stiffness{500.0};             ///< K_a, intrinsic stiffness [N/m], in [0, 5000]
   double damping{25.0};                ///< B_a, intrinsic damping [N·s/m], in [0, 1000]
@@ -206,13 +208,14 @@ struct SubjectParams {
   void validate(Validator& v) const;
 };
 
-/// Ranges from which subjects are drawn, and the task geometry (ALGORITHMS §12.4-12.5).
+/// Ranges from which subjects are drawn, and the task geometry
+/// (docs/simulator.md#the-simulated-person-pathfollowinghuman).
 struct HumanParams {
-  double stiffness_min{300.0}, stiffness_max{800.0};  ///< K_a range [N/m] (§12.4: 300-800)
-  double damping_min{15.0}, damping_max{40.0};        ///< B_a range [N·s/m]
-  double mass_min{1.0}, mass_max{2.0};                ///< m_a range [kg]
-  double delay_min{0.12}, delay_max{0.16};            ///< τ_h range [s] (§12.4: ≈ 0.15)
-  double correction_min{0.2}, correction_max{0.5};    ///< g = K_v/K_a range
+  double stiffness_min{300.0}, stiffness_max{800.0};                  ///< K_a range [N/m] (300-800)
+  double damping_min{15.0}, damping_max{40.0};                        ///< B_a range [N·s/m]
+  double mass_min{1.0}, mass_max{2.0};                                ///< m_a range [kg]
+  double delay_min{0.12}, delay_max{0.16};                            ///< τ_h range [s] (≈ 0.15)
+  double correction_min{0.2}, correction_max{0.5};                    ///< g = K_v/K_a range
   double correction_damping_min{40.0}, correction_damping_max{80.0};  ///< B_v range [N·s/m]
   double feedforward_min{0.6}, feedforward_max{0.9};                  ///< α range
   double noise_min{0.3}, noise_max{1.0};                              ///< σ_h range [N]
@@ -220,7 +223,7 @@ struct HumanParams {
   double noise_bandwidth_hz{5.0};                                     ///< f_n [Hz]
   double min_segment_time{0.3};      ///< shortest maze segment [s], in (0, 10]
   double circle_radius{0.25};        ///< [m], in (0, 2]
-  double circle_period{4.0};         ///< one revolution [s], in [0.5, 60] (§12.5: 2-4 s)
+  double circle_period{4.0};         ///< one revolution [s], in [0.5, 60] (2-4 s, Fig. 12)
   int circle_revolutions{4};         ///< in [1, 100]
   double circle_spin{1.0};           ///< spin-up and spin-down time [s], in [0, 10]
   double hold{1.0};                  ///< rest at the end of a task [s], in [0, 60]

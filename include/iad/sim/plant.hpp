@@ -1,15 +1,16 @@
 #pragma once
-/// AxisPlant: one axis of the simulated IAD, the two-mass model of ALGORITHMS §11.3.
+/// AxisPlant: one axis of the simulated IAD, the two-mass model of
+/// docs/simulator.md#the-plant-per-axis.
 ///
 /// <pre>
-///   m_1 = ρ M,   m_2 = (1 − ρ) M + p m_p,   μ_0 = m_1 m_2⁰ / (m_1 + m_2⁰), m_2⁰ = (1 − ρ) M  (63)
+///   m_1 = ρ M,   m_2 = (1 − ρ) M + p m_p,   μ_0 = m_1 m_2⁰ / (m_1 + m_2⁰), m_2⁰ = (1 − ρ) M  (S1)
 ///   k = (2π f_fl)² μ_0,   d = 2 ζ (2π f_fl) μ_0          (spring set at zero payload)
-///   m_1 ẍ_1 = K_f i − F_fr(ẋ_1) − k (x_1 − x_2) − d (ẋ_1 − ẋ_2) − m_1 g              (64)
+///   m_1 ẍ_1 = K_f i − F_fr(ẋ_1) − k (x_1 − x_2) − d (ẋ_1 − ẋ_2) − m_1 g              (S2)
 ///   m_2 ẍ_2 = f_H + k (x_1 − x_2) + d (ẋ_1 − ẋ_2) − (m_2⁰ + m_p) g
-///   F_fr(v) = [f_c + (f_s − f_c) e^{−(v/v_str)²}] sign(v) + f_v v,   f_s = r_s f_c     (65)
+///   F_fr(v) = [f_c + (f_s − f_c) e^{−(v/v_str)²}] sign(v) + f_v v,   f_s = r_s f_c     (S3)
 ///   Karnopp: |ẋ_1| < v_stick and |F_a| <= f_s  ⇒  ẋ_1 = 0, ẍ_1 = 0  (F_a: every force on
 ///            m_1 but friction); |ẋ_1| < v_stick and |F_a| > f_s ⇒ friction = f_s sign(F_a)
-///   di/dt = (sat(i_ref, ±I_max) − i) / τ_i                                              (66)
+///   di/dt = (sat(i_ref, ±I_max) − i) / τ_i                                              (S4)
 /// </pre>
 /// x_1 is the drive side (carriage, motor, encoder, friction), x_2 the structure side (column,
 /// end effector, handle, payload, operator force f_H). ρ is the drive fraction (0.7), p the
@@ -38,20 +39,21 @@
 
 namespace iad::sim {
 
-/// Parameters of one axis [SI; θ in kg·m², N·m, rad]. Defaults: the X axis (ALGORITHMS §11).
+/// Parameters of one axis [SI; θ in kg·m², N·m, rad]. Defaults: the X axis
+/// (docs/simulator.md#truth-values-and-sources).
 struct AxisPlantParams {
   double mass{507.0};                  ///< M at zero payload [kg], in (0, 1e5] (Table 1)
-  double drive_fraction{0.7};          ///< ρ = m_1/M, in (0, 1) (§11.3)
+  double drive_fraction{0.7};          ///< ρ = m_1/M, in (0, 1) (S1)
   double viscous{369.0};               ///< f_v [N·s/m], in [0, 1e5] (Table 1)
   double coulomb{92.0};                ///< f_c [N], in [0, 1e4] (Table 1)
-  double stiction_ratio{1.3};          ///< f_s / f_c, in [1, 5] (§11.3)
-  double stribeck_velocity{0.01};      ///< v_str [m/s], in (0, 1] (§11.3)
-  double stick_velocity{1e-4};         ///< Karnopp band v_stick [m/s], in (0, 0.01] (§11.3)
-  double mode_frequency_hz{8.0};       ///< f_fl at zero payload [Hz], in (0, 200] (§11.3)
-  double mode_damping_ratio{0.04};     ///< ζ, in [0, 2] (§11.3)
-  double force_constant{50.0};         ///< K_f [N/A], in (0, 1e4] (§11.2)
-  double current_max{30.0};            ///< I_max [A], in (0, 1e3] (§11.2)
-  double current_time_constant{5e-4};  ///< τ_i [s], in [0, 0.1]; 0: ideal current loop (66)
+  double stiction_ratio{1.3};          ///< f_s / f_c, in [1, 5] (S3)
+  double stribeck_velocity{0.01};      ///< v_str [m/s], in (0, 1] (S3)
+  double stick_velocity{1e-4};         ///< Karnopp band v_stick [m/s], in (0, 0.01]
+  double mode_frequency_hz{8.0};       ///< f_fl at zero payload [Hz], in (0, 200] (S1)
+  double mode_damping_ratio{0.04};     ///< ζ, in [0, 2] (S1)
+  double force_constant{50.0};         ///< K_f [N/A], in (0, 1e4] (docs/simulator.md)
+  double current_max{30.0};            ///< I_max [A], in (0, 1e3] (assumed peak)
+  double current_time_constant{5e-4};  ///< τ_i [s], in [0, 0.1]; 0: ideal current loop (S4)
   double gravity{0.0};                 ///< g acting towards −x [m/s²], in [0, 20] (z: 9.81)
   double payload_inertia{1.0};         ///< p: inertia per kg of payload [1 or m²], in [0, 100]
   double initial_position{0.0};        ///< x_1 = x_2 at start [m], finite
@@ -62,7 +64,8 @@ struct AxisPlantParams {
 };
 
 /// Defaults per axis of the IAD: 0 x, 1 y (Table 1 identified set), 2 z, 3 θ (placeholders,
-/// §11.1: M_Z = 150 kg, J_θ = 30 kg·m² + m_p r_p², r_p = 0.3 m).
+/// docs/simulator.md#the-device-and-its-units: M_Z = 150 kg, J_θ = 30 kg·m² + m_p r_p², r_p = 0.3
+/// m).
 AxisPlantParams default_axis_plant(int axis) noexcept;
 
 /// The true state of one axis.
@@ -95,7 +98,7 @@ class AxisPlant {
                            const std::array<double, 4>& current_reference,
                            const std::array<double, 4>& operator_force, int substeps) noexcept;
 
-  /// F_fr(v) of (65) for a sliding drive (v != 0); F_fr(0) = 0.
+  /// F_fr(v) of (S3) for a sliding drive (v != 0); F_fr(0) = 0.
   double friction(double v) const noexcept;
 
   /// Kinetic + spring + gravity potential energy (reference: x = 0) [J].

@@ -2,7 +2,7 @@
 /// PlantEngine: the mechanics behind a SimulatedDevice, when they are not the project's own
 /// AxisPlant (plant.hpp): MuJoCo (iad/mujoco/mujoco_plant.hpp) is one. The device keeps what
 /// both share: the drives' delay line, the sensors and their noise; the engine integrates the
-/// four axes, with the drives' current loop (66) and the holding brakes.
+/// four axes, with the drives' current loop (S4) and the holding brakes.
 ///
 /// RT-safe: every member but the destructor is noexcept and allocation-free after creation.
 

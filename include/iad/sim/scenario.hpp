@@ -30,10 +30,11 @@
 
 namespace iad::sim {
 
-/// Back-and-forth motion of one axis by a sine force (ALGORITHMS §12.3).
+/// Back-and-forth motion of one axis by a sine force
+/// (docs/reproduce.md#figs-7-and-8-error-and-command-noise).
 struct BackAndForthParams {
-  double amplitude{40.0};     ///< [N], in [0, 1000] (§12.3: 40 N)
-  double frequency_hz{0.25};  ///< [Hz], in (0, 50] (§12.3: 0.25 Hz)
+  double amplitude{40.0};     ///< [N], in [0, 1000] (40 N)
+  double frequency_hz{0.25};  ///< [Hz], in (0, 50] (0.25 Hz)
 
   void validate(Validator& v) const;
 };
@@ -93,7 +94,7 @@ struct Recording {
   const std::vector<double>* column(std::string_view name) const noexcept;
 };
 
-/// The columns of a Recording: time, 16 per axis, 5 global.
+/// The columns of a Recording: time, 16 per axis, 6 global.
 inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 6;
 
 struct ScenarioInfo {
@@ -111,9 +112,9 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
                                  const RunOptions& options);
 
 /// A controller configuration matched to the simulated plant, for tests and examples: the
-/// paper's values on x and y (ALGORITHMS §10: m 36 kg, c 60 N·s/m, v_sat 0.7, δ 0.23, K_P
-/// 50/60, K_fb 40, β 0.9), scaled placeholders on z and θ, the model = the plant's truth at
-/// zero payload (masses, f_v, f_c, gravity), drives = the plant's K_f and I_max.
+/// paper's values on x and y (docs/control_law.md#one-period: m 36 kg, c 60 N·s/m, v_sat 0.7, δ
+/// 0.23, K_P 50/60, K_fb 40, β 0.9), scaled placeholders on z and θ, the model = the plant's truth
+/// at zero payload (masses, f_v, f_c, gravity), drives = the plant's K_f and I_max.
 ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& device,
                                               ControllerType type);
 

@@ -1,6 +1,7 @@
 #pragma once
 /// SimulatedDevice: the 4-axis IAD (x, y, z [m], θ [rad]) as an iad::Device<4>, with the
-/// plant of plant.hpp per axis, the drives' command delay and the sensors (ALGORITHMS §11.3).
+/// plant of plant.hpp per axis, the drives' command delay and the sensors
+/// (docs/simulator.md#the-plant-per-axis, docs/simulator.md#sensors).
 ///
 /// One control period k, as hardware sees it:
 /// <pre>
@@ -14,7 +15,7 @@
 /// </pre>
 /// n_k ~ N(0, σ²) white per period, β(t) = drift_rate t + random walk of drift_noise [N/√s],
 /// b a constant bias, r the resolution, q the encoder quantum. D = command_delay periods
-/// (ALGORITHMS (66): D = 1). Noise is drawn when the period starts, so read() may be called
+/// ((S4): D = 1). Noise is drawn when the period starts, so read() may be called
 /// any number of times. One seed gives one bit-identical run.
 /// RT-safe: read(), write(), apply_operator_force(), advance() are noexcept, allocation-free.
 
@@ -31,11 +32,11 @@
 
 namespace iad::sim {
 
-/// Sensors of one axis. Defaults: x (ALGORITHMS §11.3).
+/// Sensors of one axis. Defaults: x (docs/simulator.md#sensors).
 struct AxisSensorParams {
-  double encoder_resolution{1e-5};  ///< q [m or rad], in [0, 1e-2]; 0: ideal (§11.3: 10 µm)
-  double force_noise{0.3};          ///< σ_n [N or N·m], in [0, 100] (§11.3: 0.3-0.5 N)
-  double force_resolution{0.05};    ///< r [N or N·m], in [0, 10]; 0: continuous (§11.3)
+  double encoder_resolution{1e-5};  ///< q [m or rad], in [0, 1e-2]; 0: ideal (10 µm)
+  double force_noise{0.3};          ///< σ_n [N or N·m], in [0, 100] (0.3-0.5 N)
+  double force_resolution{0.05};    ///< r [N or N·m], in [0, 10]; 0: continuous
   double force_bias{0.0};           ///< b [N or N·m], in [-1000, 1000]
   double force_drift_rate{0.0};     ///< deterministic drift [N/s], in [-10, 10]
   double force_drift_noise{0.0};    ///< random-walk drift [N/√s], in [0, 10]
@@ -43,7 +44,8 @@ struct AxisSensorParams {
   void validate(Validator& v) const;
 };
 
-/// Defaults per axis: x, y, z as §11.3; θ: 1e-5 rad, 0.03 N·m noise, 0.005 N·m resolution.
+/// Defaults per axis: x, y, z as docs/simulator.md#sensors; θ: 1e-5 rad, 0.03 N·m noise, 0.005 N·m
+/// resolution.
 AxisSensorParams default_axis_sensor(int axis) noexcept;
 
 /// The mechanics of the four axes.
@@ -53,7 +55,7 @@ struct PlantParams {
   std::array<AxisPlantParams, 4> axes{default_axis_plant(0), default_axis_plant(1),
                                       default_axis_plant(2), default_axis_plant(3)};
   double payload{0.0};   ///< m_p [kg], in [0, kPayloadMax], on every axis
-  int command_delay{1};  ///< D [periods], in [0, 8] (ALGORITHMS (66): 1)
+  int command_delay{1};  ///< D [periods], in [0, 8] ((S4): 1)
 
   void validate(Validator& v) const;  // keys x, y, z, theta, payload, command_delay
 };
@@ -67,7 +69,7 @@ struct SensorParams {
 
 struct SimulatedDeviceParams {
   double period{0.002};  ///< T [s], in (0, 1] (paper §6: 2 ms)
-  int substeps{20};      ///< S per period, in [1, 10000] (§11.3: 20)
+  int substeps{20};      ///< S per period, in [1, 10000] (20: docs/simulator.md#integration)
   PlantParams plant;
   SensorParams sensors;
 

@@ -31,7 +31,7 @@ inline double monotonic_now() noexcept {
 
 // the hand force: held for kHold after the last message, then decaying with kTau
 constexpr double kHold = 0.1;  // [s]: two messages at 20 Hz
-constexpr double kTau = 0.2;   // [s] (issue 15)
+constexpr double kTau = 0.2;   // [s]
 constexpr int kLiveFaultsMax = 8;
 
 /// The newest hand force and the monotonic time it came: one writer (the web side, under its
