@@ -29,6 +29,9 @@ foreach(part ${IAD_PARTS} apps)
   endif()
 endforeach()
 
+# the sections of docs/ that the sources, the config and the docs cite
+add_subdirectory(docs)
+
 # the installed package: examples/ built against a temporary prefix with find_package, and run;
 # pkg-config; the installed tool and Python module (scripts/check-install). Not in the sanitizer
 # builds: the examples are built without the sanitizers.
