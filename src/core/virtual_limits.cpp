@@ -142,7 +142,7 @@ typename VirtualLimits<N>::Output VirtualLimits<N>::shape(
     const bool valid = std::isfinite(x) && std::isfinite(f);
     if (!valid) out.flags.invalid.set(i);
 
-    // distances to the bounds (53), re-synchronised outside the bands (54)
+    // distances to the bounds (C20), re-synchronised outside the bands (C21)
     double d_up = hi - reference_[i];
     double d_lo = reference_[i] - lo;
     double xi_up = clamp(d_up / w, 0.0, 1.0);
@@ -164,7 +164,7 @@ typename VirtualLimits<N>::Output VirtualLimits<N>::shape(
       continue;
     }
 
-    // force gate toward the near bound, rate limited (55), and the optional spring (56)
+    // force gate toward the near bound, rate limited (C22), and the optional spring (C23)
     const double s_up = xi_up * xi_up * (3.0 - 2.0 * xi_up);
     const double s_lo = xi_lo * xi_lo * (3.0 - 2.0 * xi_lo);
     gate_up_[i] += clamp(s_up - gate_up_[i], -step, step);
@@ -174,13 +174,13 @@ typename VirtualLimits<N>::Output VirtualLimits<N>::shape(
     out.force[i] = f_in * gate - params_.stiffness[i] * w * ((1.0 - xi_up) - (1.0 - xi_lo));
     if (params_.cancel_gated_force) out.force_cancel[i] = (1.0 - gate) * f_in;
 
-    // position-dependent damping (57)
+    // position-dependent damping (C24)
     const double v = admittance_velocity[i];
     const double xi_dir = v > 0.0 ? xi_up : (v < 0.0 ? xi_lo : 1.0);
     const double r = 1.0 - xi_dir;
     out.damping[i] = nominal_damping_[i] + (params_.damping[i] - nominal_damping_[i]) * r * r;
 
-    // braking envelope (58) and position hold (61)
+    // braking envelope (C25) and position hold (C28)
     out.velocity_hi[i] = envelope(i, d_up);
     out.velocity_lo[i] = -envelope(i, d_lo);
     const double rho = 1.0 - std::fmin(xi_up, xi_lo);

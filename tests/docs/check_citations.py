@@ -39,16 +39,6 @@ FORBIDDEN = [
     (re.compile(r"docs/[A-Za-z0-9_-]+\.md \u00a7"), "a section sign after a doc: cite its #anchor"),
 ]
 
-# Files that someone else is rewriting now (the Controller's refactor): their outside citations
-# go with that rewrite. Each entry must still hold a forbidden mention; once it does not, this
-# check fails until the entry is removed, so that the list only shrinks.
-PENDING = {
-    "include/iad/core/controller.hpp",
-    "include/iad/core/safety_monitor.hpp",
-    "include/iad/core/virtual_limits.hpp",
-    "tests/core/controller_test.cpp",
-}
-
 CITATION = re.compile(r"(?<![\w./-])docs/([A-Za-z0-9_-]+(?:/[A-Za-z0-9_-]+)*\.md)(#[\w-]+)?")
 LOCAL_LINK = re.compile(r"\]\(#([\w-]+)\)")
 
@@ -121,7 +111,6 @@ def main():
     root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else
                            os.path.join(os.path.dirname(__file__), "..", ".."))
     errors = []
-    pending_hit = set()
     files = [f for f in tracked_files(root) if scanned(f)]
     for rel in sorted(files):
         path = os.path.join(root, rel)
@@ -140,10 +129,7 @@ def main():
             for pattern, why in FORBIDDEN:
                 m = pattern.search(line)
                 if m:
-                    if rel in PENDING:
-                        pending_hit.add(rel)
-                    else:
-                        errors.append(f"{rel}:{n}: '{m.group(0)}': {why}")
+                    errors.append(f"{rel}:{n}: '{m.group(0)}': {why}")
             for m in CITATION.finditer(line):
                 doc = "docs/" + m.group(1)
                 target = os.path.join(root, doc)
@@ -159,9 +145,6 @@ def main():
                     if m.group(1) not in anchors(path):
                         errors.append(f"{rel}:{n}: (#{m.group(1)}): no heading of {rel} gives "
                                       f"that anchor")
-    for rel in sorted(PENDING - pending_hit):
-        errors.append(f"{rel}: no outside citation left: remove it from PENDING in "
-                      f"tests/docs/check_citations.py")
     for e in errors:
         print(e)
     print(f"{len(files)} files read, {len(errors)} problem(s)")

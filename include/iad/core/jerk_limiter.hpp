@@ -20,7 +20,7 @@
 /// regained as fast as the jerk allows. The velocity interval wins over the acceleration
 /// interval, the jerk box over both (it is applied last and never exceeded). J = 0 or +inf
 /// on an axis: pass-through, v[k+1] = clamp(v*[k+1], v_-, v_+) bit-exact,
-/// a[k] = (v[k+1] - v[k])/T. Derivation: docs/control_law.md "Jerk limiter".
+/// a[k] = (v[k+1] - v[k])/T. Derivation: docs/control_law.md#jerk-limiter.
 ///
 /// Also the S-curve stopping distance and speed used by the virtual limits and safety stops.
 /// Units per axis: v [m/s or rad/s], a [m/s² or rad/s²], J [m/s³ or rad/s³], T [s].

@@ -1,15 +1,15 @@
 #pragma once
-/// Virtual workspace limits (paper §5.3; ALGORITHMS §9): per-axis bounds that the reference
+/// Virtual workspace limits (paper §5.3; docs/control_law.md#virtual-limits): per-axis bounds that the reference
 /// position x_ref = Σ T v_d never crosses, approached smoothly.
 ///
 /// <pre>
-///   D_up = x_max - d_0 - x_ref,  D_lo = x_ref - x_min - d_0,  ξ = clamp(D / w, 0, 1)      (53)
-///   both ξ = 1: x_ref <- x (re-synchronise outside the bands)                              (54)
-///   g <- g + clamp(S(ξ) - g, ±r_g T),  S(ξ) = ξ²(3 - 2ξ);  f_g = f g (toward the bound)     (55)
-///   f_g <- f_g - k_s w [(1 - ξ_up) - (1 - ξ_lo)]                                           (56)
-///   c_k = c + (c_lim - c)(1 - ξ_dir)²                                                      (57)
+///   D_up = x_max - d_0 - x_ref,  D_lo = x_ref - x_min - d_0,  ξ = clamp(D / w, 0, 1)      (C20)
+///   both ξ = 1: x_ref <- x (re-synchronise outside the bands)                              (C21)
+///   g <- g + clamp(S(ξ) - g, ±r_g T),  S(ξ) = ξ²(3 - 2ξ);  f_g = f g (toward the bound)     (C22)
+///   f_g <- f_g - k_s w [(1 - ξ_up) - (1 - ξ_lo)]                                           (C23)
+///   c_k = c + (c_lim - c)(1 - ξ_dir)²                                                      (C24)
 ///   E(D) = (a_b/v_j) D  (D <= v_j²/a_b),  sqrt(2 a_b D - v_j²) beyond;  v_s ∈ [-E(D_lo), E(D_up)]
-///   hold: u += ρ λ_x K_fb (x_ref - x),  ρ = 1 - min(ξ_up, ξ_lo)                           (61)
+///   hold: u += ρ λ_x K_fb (x_ref - x),  ρ = 1 - min(ξ_up, ξ_lo)                           (C28)
 /// </pre>
 /// The stage returns the shaped force, the damping, the velocity interval (the braking envelope)
 /// and the hold term as a velocity correction λ_x ρ (x_ref - x), which the velocity controller
@@ -43,7 +43,7 @@ struct VirtualLimitsParams {
   Vec<N> approach_speed{Vec<N>::Constant(0.1)};   ///< v_j [m/s], > 0, with T < v_j / a_b
   Vec<N> stiffness{Vec<N>::Zero()};               ///< k_s [N/m], >= 0 (0: no spring)
   Vec<N> hold_bandwidth{Vec<N>::Constant(10.0)};  ///< λ_x [1/s], >= 0 (0: no position hold)
-  bool cancel_gated_force{false};                 ///< (62): cancel the gated-out operator force
+  bool cancel_gated_force{false};                 ///< (C29): cancel the gated-out operator force
 
   void validate(Validator& v) const;
 };
@@ -59,7 +59,7 @@ class VirtualLimits {
     Vec<N> velocity_lo;          ///< -E(D_lo) <= 0
     Vec<N> velocity_hi;          ///< E(D_up) >= 0
     Vec<N> velocity_correction;  ///< ρ λ_x (x_ref - x) [m/s], added to the feedback error
-    Vec<N> force_cancel;         ///< (1 - g_dir) f [N] to subtract from the motor force, (62)
+    Vec<N> force_cancel;         ///< (1 - g_dir) f [N] to subtract from the motor force, (C29)
     StageFlags flags;            ///< limited: inside a band; invalid: non-finite input
   };
 
@@ -82,7 +82,7 @@ class VirtualLimits {
   [[nodiscard]] Output shape(const Vec<N>& force, const Vec<N>& position,
                              const Vec<N>& admittance_velocity) noexcept;
 
-  /// Integrates the reference: x_ref <- x_ref + T v_d[k+1] (60).
+  /// Integrates the reference: x_ref <- x_ref + T v_d[k+1] (C27).
   void advance(const Vec<N>& velocity_next) noexcept { reference_ += period_ * velocity_next; }
 
   /// x_ref = x, gates open.
@@ -90,7 +90,7 @@ class VirtualLimits {
   /// x_ref_i = x_i on one axis (its measurement was re-acquired).
   void resync(int i, double position) noexcept { reference_[i] = position; }
 
-  /// Braking envelope E(D) of axis i (58).
+  /// Braking envelope E(D) of axis i (C25).
   double envelope(int i, double distance) const noexcept;
   /// The envelope replanned with the jerk cap, from the reference as it is (after shape()).
   JerkEnvelope jerk_envelope() const noexcept;
