@@ -1,5 +1,7 @@
 #include "iad/experiments/shaping.hpp"
 
+#include "iad/sim/ideal_device.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -23,31 +25,30 @@ Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const Sha
   }
   std::mt19937_64 rng(in.seed);
   std::normal_distribution<double> noise(0.0, in.noise_sigma > 0.0 ? in.noise_sigma : 1.0);
-  SensorFrame<4> frame;
-  frame.has_velocity = true;
+  // the ideal device is where the reference is, moving as the reference moves
+  sim::IdealDevice<4> device(T, Vec<4>::Zero(), sim::IdealVelocity::Planned);
   double a_prev = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) * T;
-    frame.time = t;
-    frame.force.setZero();
-    frame.force[in.axis] = in.amplitude * std::sin(2.0 * std::numbers::pi * in.frequency * t);
-    if (in.noise_sigma > 0.0) frame.force[in.axis] += noise(rng);
-    const CommandFrame<4> c = controller->step(frame);
+    const double t = device.frame().time;
+    Vec<4> force = Vec<4>::Zero();
+    force[in.axis] = in.amplitude * std::sin(2.0 * std::numbers::pi * in.frequency * t);
+    if (in.noise_sigma > 0.0) force[in.axis] += noise(rng);
+    device.apply_operator_force(force);
+    const CommandFrame<4> c = controller->step(device.read());
     const double v = c.velocity_desired[in.axis];
     const double a = c.acceleration_desired[in.axis];
     const double j = k == 0 ? 0.0 : (a - a_prev) / T;
     a_prev = a;
     s.time.push_back(t);
-    s.force.push_back(frame.force[in.axis]);
+    s.force.push_back(force[in.axis]);
     s.velocity_desired.push_back(v);
     s.acceleration_desired.push_back(a);
     s.jerk.push_back(j);
     s.jerk_max = std::max(s.jerk_max, std::fabs(j));
     s.velocity_max = std::max(s.velocity_max, std::fabs(v));
     s.acceleration_max = std::max(s.acceleration_max, std::fabs(a));
-    // the ideal device is where the reference is, moving as the reference moves
-    frame.position = c.position_reference;
-    frame.velocity = c.velocity_desired + T * c.acceleration_desired;
+    device.write(c);
+    device.advance();
   }
   return s;
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "experiments_internal.hpp"
+#include "iad/sim/ideal_device.hpp"
 #include "tasks.hpp"
 
 namespace iad::experiments {
@@ -30,21 +31,22 @@ Expected<Push> push(const Context& ctx, bool variable, double force, double push
   if (!c) return unexpected(c.error());
   std::mt19937_64 rng(ctx.seed);
   std::normal_distribution<double> noise(0.0, 0.2);  // [N] (theta 0.02 N·m): no push
-  SensorFrame<4> f;
-  f.position = Vec<4>(0.5 * (p.virtual_limits.lower + p.virtual_limits.upper));
-  f.position[0] = p.virtual_limits.lower[0] + 0.6;  // room ahead on x
-  f.has_velocity = true;
+  Vec<4> start(0.5 * (p.virtual_limits.lower + p.virtual_limits.upper));
+  start[0] = p.virtual_limits.lower[0] + 0.6;  // room ahead on x
+  sim::IdealDevice<4> device(p.period, start);
+  const SensorFrame<4>& f = device.frame();
   Push r;
   const int n = static_cast<int>(std::lround(seconds / p.period));
   double x_release = 0.0;
   bool released = false, rest = false;
   for (int k = 0; k < n; ++k) {
-    f.time = k * p.period;
     // the push, and the sensor's noise (a reading without noise is a stuck sensor)
+    Vec<4> hand;
     for (int i = 0; i < 4; ++i)
-      f.force[i] = (i == 3 ? 0.1 : 1.0) * noise(rng);
-    if (f.time < push_s) f.force[0] += force;
-    const auto out = c->step(f);
+      hand[i] = (i == 3 ? 0.1 : 1.0) * noise(rng);
+    if (f.time < push_s) hand[0] += force;
+    device.apply_operator_force(hand);
+    const auto out = c->step(device.read());
     const double v = out.velocity_desired[0];
     r.time.push_back(f.time);
     r.force.push_back(f.force[0]);
@@ -60,8 +62,8 @@ Expected<Push> push(const Context& ctx, bool variable, double force, double push
       r.release_travel = out.position_reference[0] - x_release;
       r.rest_time = f.time - push_s;
     }
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired;
+    device.write(out);
+    device.advance();
   }
   if (!rest) {
     r.rest_time = std::nan("");
