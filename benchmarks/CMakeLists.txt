@@ -2,7 +2,8 @@
 function(iad_add_benchmark name)
   cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${B_SOURCES})
-  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark iad_options)
+  target_link_libraries(${name} PRIVATE ${B_LIBS} iad_test_fixtures benchmark::benchmark
+                                        iad_options)
 endfunction()
 
 foreach(part ${IAD_PARTS})

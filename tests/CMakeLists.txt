@@ -11,8 +11,8 @@ function(iad_add_test name)
   cmake_parse_arguments(T "SERIAL" "PREFIX" "SOURCES;LIBS;DEFINES" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:iad_test_support>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock
-                                        iad_options)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} iad_test_fixtures GTest::gtest
+                                        GTest::gtest_main GTest::gmock iad_options)
   target_compile_definitions(${name} PRIVATE IAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              IAD_BINARY_DIR="${PROJECT_BINARY_DIR}" ${T_DEFINES})
   set(serial FALSE)

@@ -13,18 +13,16 @@
 #include <random>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 
 namespace {
+
+using iad::test::read_file;
 
 std::string make(const std::string& name, const std::string& content) {
   const std::string path = cli::binary("bad_" + name);
   std::ofstream(path, std::ios::binary) << content;
   return path;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 std::string binary_noise(std::size_t n) {
@@ -54,7 +52,7 @@ std::vector<std::pair<std::string, std::string>> bad_versions(const std::string&
 
 TEST(BadFiles, ConfigReaderAnswersEveryBadFileWithExitTwo) {
   for (const auto& [name, content] :
-       bad_versions(slurp(cli::source("configs/iad4.yaml")), ".yaml")) {
+       bad_versions(read_file(cli::source("configs/iad4.yaml")), ".yaml")) {
     const auto r = cli::run("check-config '" + make(name, content) + "'");
     EXPECT_EQ(r.exit_code, 2) << name << ": " << r.output.substr(0, 300);
     EXPECT_NE(r.output.find("bad_" + name), std::string::npos) << name;
@@ -101,17 +99,17 @@ Kept keep(const std::string& name, const std::string& content) {
 
 void expect_kept(const std::vector<Kept>& files) {
   for (const auto& f : files)
-    EXPECT_EQ(slurp(f.path), f.content) << f.path << " was changed";
+    EXPECT_EQ(read_file(f.path), f.content) << f.path << " was changed";
 }
 
 }  // namespace
 
 TEST(Files, AnOutputThatIsAnInputIsRefusedAndLeftAlone) {
-  const auto config = keep("same_config.yaml", slurp(cli::source("configs/iad4.yaml")));
+  const auto config = keep("same_config.yaml", read_file(cli::source("configs/iad4.yaml")));
   auto r = cli::run("simulate --config '" + config.path +
                     "' --scenario sine --seconds 0.2 --out '" + cli::binary("same_log.csv") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto log = keep("same_log_copy.csv", slurp(cli::binary("same_log.csv")));
+  const auto log = keep("same_log_copy.csv", read_file(cli::binary("same_log.csv")));
   // the same file under another name: a hard link and a path with ./ in it
   const std::string link = cli::binary("same_log_link.csv");
   std::remove(link.c_str());
@@ -285,6 +283,6 @@ TEST(Files, ASignalMidRunLeavesTheFolderAsItWas) {
     for (const auto& e : fs::directory_iterator(dir))
       left.push_back(e.path().filename().string());
     EXPECT_EQ(left, std::vector<std::string>{"log.csv"}) << "signal " << sig;
-    EXPECT_EQ(slurp(log), "time,x_force\n0,1\n");
+    EXPECT_EQ(read_file(log), "time,x_force\n0,1\n");
   }
 }

@@ -2,17 +2,12 @@
 
 #include <algorithm>
 #include <fstream>
-#include <sstream>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 
 namespace {
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }

@@ -5,10 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 #include "iad/core/log_schema.hpp"
 #include "iad/io/csv_log.hpp"
 #include "iad/io/files.hpp"
@@ -18,12 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = cli::binary("roundtrip_" + name);

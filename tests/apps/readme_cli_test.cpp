@@ -8,24 +8,19 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
 #include <string>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/core/status.hpp"
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 
 const std::string& readme() {
   static const std::string text = read_file(cli::source("README.md"));

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/io/csv_log.hpp"
 
@@ -77,8 +77,7 @@ TEST(RunCli, ASignalStopsTheDeviceThenTheLoopAndLeavesACompleteLog) {
     if (!cli::wait_bounded(pid, 10.0, status))
       FAIL() << "did not end within 10 s of signal " << sig;
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal " << sig;
-    std::ifstream in(text);
-    const std::string output{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string output = iad::test::read_file(text);
     const bool latched = output.find("a fault latched") != std::string::npos;
     EXPECT_EQ(WEXITSTATUS(status), latched ? 1 : 0) << output;
     EXPECT_NE(output.find("stopped on a signal"), std::string::npos) << output;

@@ -1,19 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "cli.hpp"
+#include "fixtures.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/csv_log.hpp"
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 }  // namespace
 
 TEST(SimulateCli, ListNamesTheScenarios) {
@@ -50,7 +45,7 @@ TEST(SimulateCli, TheSameSeedGivesTheSameLog) {
   const std::string a = cli::binary("simulate_seed_a.csv"), b = cli::binary("simulate_seed_b.csv");
   ASSERT_EQ(cli::run("simulate --seconds 0.5 --seed 9 --out '" + a + "'").exit_code, 0);
   ASSERT_EQ(cli::run("simulate --seconds 0.5 --seed 9 --out '" + b + "'").exit_code, 0);
-  EXPECT_EQ(slurp(a), slurp(b));
+  EXPECT_EQ(read_file(a), read_file(b));
 }
 
 TEST(SimulateCli, BadArgumentsExitTwo) {

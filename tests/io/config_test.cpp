@@ -1,24 +1,19 @@
 #include "iad/io/config.hpp"
 
+#include "fixtures.hpp"
 #include "iad/core/paper_params.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <numbers>
 #include <regex>
 #include <sstream>
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 
 const std::string kConfig = std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml";
 

@@ -2,11 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "../apps/cli.hpp"
+#include "fixtures.hpp"
 #include "iad/io/csv_log.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 namespace {
 
@@ -37,8 +36,7 @@ TEST(MujocoCli, ReproduceOnMujocoIdentifiesItsPlant) {
       cli::run("reproduce --device mujoco --quick --no-plots --only table1 --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   // metrics.json: "mass_error" of x and y, the identified mass against that plant's truth
-  std::ifstream m(out + "/metrics.json");
-  const std::string metrics{std::istreambuf_iterator<char>(m), std::istreambuf_iterator<char>()};
+  const std::string metrics = iad::test::read_file(out + "/metrics.json");
   std::size_t at = 0;
   int seen = 0;
   while ((at = metrics.find("\"mass_error\": ", at)) != std::string::npos) {
@@ -47,8 +45,7 @@ TEST(MujocoCli, ReproduceOnMujocoIdentifiesItsPlant) {
     ++seen;
   }
   EXPECT_GE(seen, 2);
-  std::ifstream in(out + "/report.md");
-  const std::string report{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string report = iad::test::read_file(out + "/report.md");
   EXPECT_NE(report.find("--device mujoco"), std::string::npos);
   EXPECT_EQ(cli::run("reproduce --device bogus --out '" + out + "'").exit_code, 2);
 }
@@ -65,8 +62,7 @@ TEST(MujocoCli, ReproduceByDefaultPutsBothPlantsSideBySide) {
       cli::run("reproduce --quick --no-plots --only table1 --only fig7_8 --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("| paper | project plant | MuJoCo |"), std::string::npos) << r.output;
-  std::ifstream in(out + "/metrics.json");
-  const std::string metrics{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string metrics = iad::test::read_file(out + "/metrics.json");
   EXPECT_NE(metrics.find("\"devices\": {\n    \"mujoco\": {"), std::string::npos);
   for (const char* bad : {"--device sim,sim", "--device sim,bogus", "--model plant"}) {
     EXPECT_EQ(cli::run(std::string("reproduce ") + bad + " --out '" + out + "'").exit_code, 2)

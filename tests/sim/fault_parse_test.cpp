@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
+#include "fixtures.hpp"
 #include "iad/sim/faults.hpp"
 #include "iad/sim/simulated_device.hpp"
 
@@ -60,10 +59,8 @@ TEST(FaultKinds, TheTableHasEveryKindOnceInOrder) {
 }
 
 TEST(FaultKinds, TheDocsListIsTheTable) {
-  std::ifstream in(std::string(IAD_SOURCE_DIR) + "/docs/simulator.md");
-  std::stringstream doc;
-  doc << in.rdbuf();
-  EXPECT_NE(doc.str().find(format_fault_kinds()), std::string::npos)
+  const std::string doc = iad::test::read_file(std::string(IAD_SOURCE_DIR) + "/docs/simulator.md");
+  EXPECT_NE(doc.find(format_fault_kinds()), std::string::npos)
       << "docs/simulator.md must contain, verbatim:\n"
       << format_fault_kinds();
 }

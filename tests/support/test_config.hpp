@@ -5,15 +5,11 @@
 #include <unistd.h>
 
 #include <fstream>
-#include <iterator>
 #include <string>
 
-namespace {
+#include "fixtures.hpp"
 
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+namespace {
 
 /// The config text with the line of `key` (at any depth, its first occurrence) set to `value`;
 /// a key the text does not have is a test failure (the edit would do nothing).
@@ -43,7 +39,7 @@ inline const std::string& rig_config() {
   static const std::string path = [] {
     const std::string p =
         std::string(IAD_BINARY_DIR) + "/hw_rig_" + std::to_string(getpid()) + ".yaml";
-    std::ofstream(p) << with_line(read_text(IAD_SOURCE_DIR "/configs/iad4.yaml"),
+    std::ofstream(p) << with_line(iad::test::read_file(IAD_SOURCE_DIR "/configs/iad4.yaml"),
                                   "overruns_per_second_max", "50");
     return p;
   }();
