@@ -1,8 +1,8 @@
 #include "iad/core/controller.hpp"
 
-#include "iad/core/paper_params.hpp"
-
 #include <gtest/gtest.h>
+
+#include "fixtures.hpp"
 
 #include <cmath>
 #include <limits>
@@ -18,8 +18,7 @@ namespace {
 /// the speed limit at 1.1 v_sat); the input bounds beyond the workspace and the force range
 /// (500 N on every axis, theta included).
 iad::ControllerParams<4> paper_params(iad::ControllerType type) {
-  iad::ControllerParams<4> p = iad::paper_controller_params();
-  p.type = type;
+  iad::ControllerParams<4> p = iad::test::paper_params(type);
   p.input.position_min = Vec<4>(-0.2, -0.2, -0.2, -1.3);
   p.input.position_max = Vec<4>(3.5, 2.35, 0.72, 1.3);
   p.input.force_max.setConstant(500.0);
@@ -32,20 +31,14 @@ iad::ControllerParams<4> paper_params(iad::ControllerType type) {
 
 /// Jerk of the shaping chain on an ideal device (ALGORITHMS §12.1-12.2).
 double max_jerk(const iad::ControllerParams<4>& p, double amplitude, double seconds) {
-  auto c = *iad::Controller<4>::create(p);
-  iad::SensorFrame<4> f;
-  f.has_velocity = true;
+  iad::test::IdealRig<4> rig(p, Vec<4>::Zero(), iad::sim::IdealVelocity::Planned);
   double a_prev = 0.0, jmax = 0.0;
   const int n = static_cast<int>(std::lround(seconds / p.period)) + 1;
   for (int k = 0; k < n; ++k) {
-    f.time = k * p.period;
-    f.force.setZero();
-    f.force[0] = amplitude * std::sin(2.0 * M_PI * 0.4 * f.time);
-    const auto out = c.step(f);
+    const double t = rig.frame().time;
+    const auto out = rig.step(Vec<4>(amplitude * std::sin(2.0 * M_PI * 0.4 * t), 0, 0, 0));
     if (k > 0) jmax = std::max(jmax, std::fabs(out.acceleration_desired[0] - a_prev) / p.period);
     a_prev = out.acceleration_desired[0];
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired + p.period * out.acceleration_desired;
   }
   return jmax;
 }
@@ -103,25 +96,22 @@ TEST(Controller, DesiredAccelerationStaysInTheActiveIntervalForRandomForces) {
     auto p = paper_params(type);
     p.input.position_min.setConstant(-1e3);  // the ideal device wanders freely
     p.input.position_max.setConstant(1e3);
-    auto c = *iad::Controller<4>::create(p);
+    iad::test::IdealRig<4> rig(p, Vec<4>(1.6, 1.0, 0.26, 0.0));
     const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> force(-300.0, 300.0);
     std::uniform_int_distribution<int> hold(1, 400);
-    iad::SensorFrame<4> f;
-    f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
-    f.has_velocity = true;
+    Vec<4> push = Vec<4>::Zero();
     int left = 0;
     for (int k = 0; k < 50000; ++k) {
       if (left-- <= 0) {
         for (int i = 0; i < 4; ++i)
-          f.force[i] = force(rng);
+          push[i] = force(rng);
         left = hold(rng);
       }
-      f.time = k * p.period;
-      const Vec<4> vs = c.admittance_velocity();
+      const Vec<4> vs = rig.c.admittance_velocity();
       const auto interval = acc.interval(vs);
-      const auto out = c.step(f);
+      const auto out = rig.step(push);
       ASSERT_TRUE(all_finite(out));
       ASSERT_FALSE(out.safety.any_latched()) << k << " " << iad::to_string(out.safety.first);
       for (int i = 0; i < 4; ++i) {
@@ -132,8 +122,6 @@ TEST(Controller, DesiredAccelerationStaysInTheActiveIntervalForRandomForces) {
         ASSERT_LE(std::fabs(out.velocity_desired[i]), p.saturation.limit[i] + 1e-12);
         ASSERT_LE(std::fabs(out.current[i]), p.drive.current_max[i] + 1e-12);
       }
-      f.position = out.position_reference;
-      f.velocity = out.velocity_desired;
     }
   }
 }
@@ -258,21 +246,14 @@ TEST(Controller, BadOrStaleTimeRampsTheCommandToTheSafeState) {
 }
 
 TEST(Controller, ReportsWhichStageLimitedPerAxis) {
-  auto p = paper_params(iad::ControllerType::ComputedTorque);
-  auto c = *iad::Controller<4>::create(p);
-  iad::SensorFrame<4> f;
-  f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
-  f.has_velocity = true;
-  f.force = Vec<4>(200, 0, 0, 0);
+  iad::test::IdealRig<4> rig(paper_params(iad::ControllerType::ComputedTorque),
+                             Vec<4>(1.6, 1.0, 0.26, 0.0));
   bool accel_limited = false, saturated = false;
   for (int k = 0; k < 2000; ++k) {
-    f.time = k * 0.002;
-    const auto out = c.step(f);
+    const auto out = rig.step(Vec<4>(200, 0, 0, 0));
     accel_limited = accel_limited || out.axes[0].limited.has(iad::Stage::AccelerationLimits);
     saturated = saturated || out.axes[0].limited.has(iad::Stage::VelocitySaturation);
     EXPECT_FALSE(out.axes[1].limited.has(iad::Stage::AccelerationLimits));
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired;
   }
   EXPECT_TRUE(accel_limited);  // 200 N / 36 kg = 5.6 m/s² > a+ = 2
   EXPECT_TRUE(saturated);      // the velocity reaches the polynomial region

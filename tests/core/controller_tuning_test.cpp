@@ -5,10 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 
+#include "fixtures.hpp"
 #include "iad/core/controller.hpp"
-#include "iad/core/paper_params.hpp"
 #include "no_alloc.hpp"
 
 using iad::Vec;
@@ -16,7 +15,7 @@ using iad::Vec;
 namespace {
 
 iad::ControllerParams<4> params() {
-  iad::ControllerParams<4> p = iad::paper_controller_params();
+  iad::ControllerParams<4> p = iad::test::paper_params();
   p.input.position_min = Vec<4>(-0.2, -0.2, -0.2, -1.3);
   p.input.position_max = Vec<4>(3.5, 2.35, 0.72, 1.3);
   p.input.force_max.setConstant(500.0);
@@ -29,39 +28,12 @@ iad::ControllerParams<4> params() {
   return p;
 }
 
-iad::Controller<4> make(const iad::ControllerParams<4>& p) {
-  auto c = iad::Controller<4>::create(p);
-  if (!c) {
-    ADD_FAILURE() << c.error().message;
-    std::abort();
-  }
-  return std::move(*c);
-}
+using iad::test::make_controller;
 
 /// The controller on an ideal device: each step() the frame takes the last command's x_ref and
 /// v_d.
-struct Ideal {
-  iad::Controller<4> c;
-  iad::SensorFrame<4> f;
-  int k{0};
-  explicit Ideal(const iad::ControllerParams<4>& p) : c(make(p)) {
-    f.has_velocity = true;
-    f.position = Vec<4>(1.0, 1.0, 0.2, 0.0);
-  }
-  iad::CommandFrame<4> step(const Vec<4>& force) {
-    f.time = k++ * c.params().period;
-    f.force = force;
-    const auto out = c.step(f);
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired;
-    return out;
-  }
-  iad::CommandFrame<4> run(const Vec<4>& force, double seconds) {
-    iad::CommandFrame<4> out;
-    for (int n = 0; n < static_cast<int>(seconds / c.params().period); ++n)
-      out = step(force);
-    return out;
-  }
+struct Ideal : iad::test::IdealRig<4> {
+  explicit Ideal(const iad::ControllerParams<4>& p) : IdealRig(p, Vec<4>(1.0, 1.0, 0.2, 0.0)) {}
 };
 
 }  // namespace
@@ -76,8 +48,8 @@ TEST(ControllerTuning, AdmittanceDampingChangesLiveAndTheVelocityGoesOn) {
   EXPECT_NEAR(before.velocity_desired[0], 20.0 / 60.0, 1e-3);
   auto q = p;
   q.admittance.damping[0] = 120.0;
-  auto tuned = make(q);
-  d.c.adopt_tuning(tuned, d.f.position);
+  auto tuned = make_controller(q);
+  d.c.adopt_tuning(tuned, d.frame().position);
   EXPECT_EQ(d.c.params().admittance.damping[0], 120.0);
   EXPECT_EQ(tuned.params().admittance.damping[0], 60.0) << "the twin holds the old settings";
   const double vs0 = d.c.admittance_velocity()[0];
@@ -97,9 +69,9 @@ TEST(ControllerTuning, AdmittanceMassChangesTheTimeConstant) {
   auto q = p;
   q.admittance.mass[1] = 12.0;  // m / c = 0.2 s
   Ideal d(p);
-  auto tuned = make(q);
+  auto tuned = make_controller(q);
   d.run(Vec<4>::Zero(), 0.1);
-  d.c.adopt_tuning(tuned, d.f.position);
+  d.c.adopt_tuning(tuned, d.frame().position);
   const auto out = d.run(Vec<4>(0.0, 30.0, 0.0, 0.0), 0.2);
   EXPECT_NEAR(out.velocity_desired[1], 0.5 * (1.0 - std::exp(-1.0)), 0.01);
 }
@@ -113,10 +85,10 @@ TEST(ControllerTuning, TheTypeChangesWithoutAnAllocationAndTheCommandStaysFinite
   q.type = iad::ControllerType::ComputedTorque;
   Ideal d(p);
   d.run(Vec<4>(20.0, 0.0, 0.0, 0.0), 1.0);
-  auto tuned = make(q);
+  auto tuned = make_controller(q);
   {
     iad::test::AllocationCounter count;
-    d.c.adopt_tuning(tuned, d.f.position);
+    d.c.adopt_tuning(tuned, d.frame().position);
     EXPECT_EQ(count.count(), 0u);
   }
   EXPECT_EQ(d.c.params().type, iad::ControllerType::ComputedTorque);
@@ -137,14 +109,14 @@ TEST(ControllerTuning, VirtualLimitsTurnedOnStopTheDeviceBeforeTheBound) {
   Ideal d(p);
   const Vec<4> push(40.0, 0.0, 0.0, 0.0);
   d.run(push, 1.0);
-  auto on = make(q);
-  d.c.adopt_tuning(on, d.f.position);
+  auto on = make_controller(q);
+  d.c.adopt_tuning(on, d.frame().position);
   double x_max = 0.0;
   for (int n = 0; n < 3000; ++n)
     x_max = std::max(x_max, d.step(push).position_reference[0]);
   EXPECT_LE(x_max, 2.0) << "the wall holds";
   EXPECT_GT(x_max, 1.8) << "it got close";
-  d.c.adopt_tuning(on, d.f.position);  // the twin holds the settings without limits
+  d.c.adopt_tuning(on, d.frame().position);  // the twin holds the settings without limits
   EXPECT_FALSE(d.c.params().virtual_limits.enabled);
   EXPECT_GT(d.run(push, 2.0).position_reference[0], 2.2);
 }

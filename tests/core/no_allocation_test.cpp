@@ -3,46 +3,25 @@
 
 #include <random>
 
+#include "fixtures.hpp"
 #include "iad/core/controller.hpp"
 #include "no_alloc.hpp"
 
 namespace {
 
+/// The paper's controller with every stage it leaves off turned on, so that each one runs.
 iad::ControllerParams<4> all_stages(iad::ControllerType type) {
-  iad::ControllerParams<4> p;
-  p.type = type;
-  p.input.velocity_filter_hz.setConstant(50.0);
-  p.force.tare_samples = 10;
-  p.force.deadband.setConstant(1.0);
-  p.force.lowpass_hz.setConstant(20.0);
-  p.force.yaw_axis = 3;
-  p.virtual_limits.enabled = true;
-  p.virtual_limits.lower = iad::Vec<4>(0, 0, 0, -1.047);
-  p.virtual_limits.upper = iad::Vec<4>(3.3, 2.15, 0.52, 1.047);
-  p.virtual_limits.margin = iad::Vec<4>(0.06, 0.06, 0.03, 0.05);
-  p.virtual_limits.band = iad::Vec<4>(0.3, 0.3, 0.1, 0.4);
-  p.virtual_limits.stiffness.setConstant(100.0);
-  p.virtual_limits.cancel_gated_force = true;
-  p.saturation.limit = iad::Vec<4>(0.7, 0.7, 0.35, 1.0);
-  p.saturation.delta = iad::Vec<4>(0.23, 0.23, 0.115, 0.33);
-  p.pid.ki.setConstant(10.0);
-  p.pid.kd.setConstant(0.01);
-  p.model.mass = iad::Vec<4>(507, 356, 150, 30);
-  p.model.coulomb = iad::Vec<4>(92, 71, 60, 6);
-  p.model.gravity = iad::Vec<4>(0, 0, 9.81, 0);
-  p.model.payload_max = 113.0;
-  p.drive.force_constant = iad::Vec<4>(50, 50, 200, 5);
-  p.drive.current_rate_max.setConstant(5000.0);
-  p.jerk.jerk_limit = iad::Vec<4>(40, 40, 40, 60);
-  p.acceleration.decel = iad::Vec<4>(3, 3, 3, 4.5);
-  p.acceleration.accel = iad::Vec<4>(2, 2, 2, 3);
-  p.computed_torque.force_feedforward = true;
-  p.safety.speed_limit = 1.1 * p.saturation.limit;
-  p.safety.brake = {false, false, true, false};
-  p.safety.standstill_window = iad::Vec<4>(0, 0, 0.02, 0);
-  p.safety.force_stuck_time = 0.2;
-  p.variable_admittance.enabled = true;  // the damping from the intent (issue 16)
-  p.payload_estimation.enabled = true;   // the payload online (issue 16), the model following it
+  iad::ControllerParams<4> p = iad::test::paper_params(type);
+  p.input.velocity_filter_hz.setConstant(50.0);   // the velocity filter (the paper: raw)
+  p.force.tare_samples = 10;                      // the tare (the paper: a known bias)
+  p.force.yaw_axis = 3;                           // the rotation of the forces into the base
+  p.virtual_limits.stiffness.setConstant(100.0);  // the bounds' spring
+  p.virtual_limits.cancel_gated_force = true;     // and eq. 62
+  p.pid.ki.setConstant(10.0);                     // the PID's integral
+  p.pid.kd.setConstant(0.01);                     // and derivative
+  p.drive.current_rate_max.setConstant(5000.0);   // the current's rate limit
+  p.computed_torque.force_feedforward = true;     // the measured push fed forward
+  p.variable_admittance.enabled = true;           // the damping from the intent
   return p;
 }
 

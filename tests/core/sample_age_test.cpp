@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "fixtures.hpp"
 #include "iad/core/controller.hpp"
 #include "iad/core/input_check.hpp"
 
@@ -218,42 +219,34 @@ TEST(SampleAge, AForceOlderThanItsAgeMaxIsSilentNotInvalid) {
 
 namespace {
 
+/// The paper's controller; the input bounds wide (the pushes travel far on x), and neither the
+/// hands-off stop nor the stuck-sensor check (the pushes are constant, without a sensor's
+/// noise): these tests stop on the samples' age alone.
 iad::ControllerParams<4> params() {
-  iad::ControllerParams<4> p;
-  p.type = iad::ControllerType::ComputedTorque;
+  iad::ControllerParams<4> p = iad::test::paper_params();
   p.input.position_min.setConstant(-10.0);
   p.input.position_max.setConstant(10.0);
-  p.model.mass = Vec<4>(507, 356, 150, 30);
-  p.model.coulomb = Vec<4>(92, 71, 60, 6);
   p.safety.hands_off_enabled = false;
+  p.safety.force_stuck_time = 0.0;
   return p;
 }
 
-/// The ideal device of safety_functions_test.cpp: position and velocity follow the reference;
-/// `renew_every` > 1 brings a new drive sample only every that many periods.
-struct Rig {
-  explicit Rig(const iad::ControllerParams<4>& p) : c(*iad::Controller<4>::create(p)) {
-    f.has_velocity = true;
-    f.position = Vec<4>(1, 1, 0.2, 0);
-  }
+/// The ideal device (fixtures.hpp): position and velocity follow the reference; `renew_every`
+/// > 1 brings a new drive sample only every that many periods.
+struct Rig : iad::test::IdealRig<4> {
+  explicit Rig(const iad::ControllerParams<4>& p) : IdealRig(p, Vec<4>(1, 1, 0.2, 0)) {}
   iad::CommandFrame<4> step(double force_x, int renew_every = 1) {
-    f.time = k * kT;
-    f.force = Vec<4>(force_x, 0, 0, 0);
-    last = c.step(f);
-    ++k;
-    if (k % renew_every == 0) {
-      f.position = last.position_reference;
-      f.velocity = last.velocity_desired;
-      f.position_age.setZero();
+    device.apply_operator_force(Vec<4>(force_x, 0, 0, 0));
+    last = c.step(device.read());
+    device.advance();
+    if (device.periods() % renew_every == 0) {
+      device.write(last);
+      frame().position_age.setZero();
     } else {
-      f.position_age.array() += kT;
+      frame().position_age.array() += kT;
     }
     return last;
   }
-  iad::Controller<4> c;
-  iad::SensorFrame<4> f;
-  iad::CommandFrame<4> last;
-  int k{0};
 };
 
 }  // namespace
@@ -279,7 +272,7 @@ TEST(SampleAge, ASilentForceSensorIsItsOwnFaultAndTheDeviceStopsOnItsEncoders) {
   ASSERT_GT(r.last.velocity_desired[0], 0.3);
   // the sensor stops: its last sample ages while the drives' samples stay fresh
   for (int i = 0; i < 2000; ++i) {
-    r.f.force_age = (i + 1) * kT;
+    r.frame().force_age = (i + 1) * kT;
     r.step(100.0);
     if (i < 9) {
       EXPECT_FALSE(r.last.safety.any_latched()) << "younger than force_age_max, 20 ms";
@@ -290,7 +283,7 @@ TEST(SampleAge, ASilentForceSensorIsItsOwnFaultAndTheDeviceStopsOnItsEncoders) {
   EXPECT_EQ(r.last.safety.mode, iad::SafetyMode::Holding) << "SS2: at rest, position held";
   EXPECT_EQ(r.last.velocity_desired[0], 0.0);
   EXPECT_FALSE(r.c.reset_faults()) << "refused while the sensor is silent";
-  r.f.force_age = 0.0;
+  r.frame().force_age = 0.0;
   r.step(0.0);
   EXPECT_TRUE(r.c.reset_faults());
 }

@@ -9,8 +9,8 @@
 #include <limits>
 #include <random>
 
+#include "fixtures.hpp"
 #include "iad/core/controller.hpp"
-#include "iad/core/paper_params.hpp"
 
 using iad::Vec;
 
@@ -169,7 +169,7 @@ TEST(VariableAdmittance, CreateRejectsUnstableOrMeaninglessSettings) {
   p.speed_deadband << nan;
   rejects(p, 60.0, "speed_deadband");
   // and the controller rejects them through its config path, naming the section
-  auto cp = iad::paper_controller_params();
+  auto cp = iad::test::paper_params();
   cp.variable_admittance.enabled = true;
   cp.variable_admittance.damping_max[1] = 30.0;
   auto c = iad::Controller<4>::create(cp);
@@ -203,8 +203,7 @@ TEST(VariableAdmittance, CombinedWithTheVirtualLimitsTheBoundKeepsItsDamping) {
 // [c_min, c_max]
 TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJerkLimits) {
   for (auto type : {iad::ControllerType::Pid, iad::ControllerType::ComputedTorque}) {
-    auto p = iad::paper_controller_params();
-    p.type = type;
+    auto p = iad::test::paper_params(type);
     p.variable_admittance.enabled = true;
     p.virtual_limits = {};  // the ideal device wanders freely
     p.safety = {};
@@ -212,14 +211,13 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
     p.input.position_min.setConstant(-1e3);
     p.input.position_max.setConstant(1e3);
     p.input.force_max.setConstant(500.0);
-    auto c = *iad::Controller<4>::create(p);
+    iad::test::IdealRig<4> rig(p, Vec<4>(1.6, 1.0, 0.26, 0.0));
+    const auto& c = rig.c;
     const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);
     std::mt19937_64 rng(2012);
     std::uniform_real_distribution<double> force(-300.0, 300.0);
     std::uniform_int_distribution<int> hold(1, 600);
-    iad::SensorFrame<4> f;
-    f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);
-    f.has_velocity = true;
+    Vec<4> push = Vec<4>::Zero();
     int left = 0;
     Vec<4> a_prev = Vec<4>::Zero();
     bool normal_prev = true;
@@ -230,14 +228,13 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
     for (int k = 0; k < 50000; ++k) {
       if (left-- <= 0) {
         for (int i = 0; i < 4; ++i)
-          f.force[i] = force(rng);
-        if (k % 7 == 0) f.force.setZero();  // let go now and then: the stops
+          push[i] = force(rng);
+        if (k % 7 == 0) push.setZero();  // let go now and then: the stops
         left = hold(rng);
       }
-      f.time = k * p.period;
       const Vec<4> vd_prev = c.admittance_velocity();
       const auto interval = acc.interval(vd_prev);
-      const auto out = c.step(f);
+      const auto out = rig.step(push);
       ASSERT_TRUE(out.current.allFinite() && out.velocity_desired.allFinite() &&
                   out.acceleration_desired.allFinite() && out.position_reference.allFinite());
       ASSERT_FALSE(out.safety.any_latched()) << k << " " << iad::to_string(out.safety.first);
@@ -283,8 +280,6 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
       }
       a_prev = out.acceleration_desired;
       normal_prev = out.safety.mode == iad::SafetyMode::Normal;
-      f.position = out.position_reference;
-      f.velocity = out.velocity_desired;
     }
     EXPECT_GT(capped, 100000);
     std::printf("largest a_d beyond eq. 17's interval: %.4g m/s²\n",

@@ -5,23 +5,30 @@
 #include <cmath>
 #include <random>
 
+#include "fixtures.hpp"
 #include "iad/core/controller.hpp"
 
 using iad::Vec;
 
 namespace {
 
+/// The paper's x axis alone (paper_controller_params()): its admittance, virtual bounds, margin
+/// and model mass and Coulomb friction, the other settings one axis's defaults; the input bounds
+/// wide, so that a start beyond a virtual bound is a valid position.
 iad::ControllerParams<1> x_axis_with_limits() {
+  const iad::ControllerParams<4> paper = iad::test::paper_params();
+  const auto x = [](const Vec<4>& v) { return Vec<1>::Constant(v[0]); };
   iad::ControllerParams<1> p;
-  p.admittance.mass.setConstant(36.0);
-  p.admittance.damping.setConstant(60.0);
+  p.admittance.mass = x(paper.admittance.mass);
+  p.admittance.damping = x(paper.admittance.damping);
   p.input.position_min.setConstant(-1.0);
   p.input.position_max.setConstant(4.5);
   p.virtual_limits.enabled = true;
-  p.virtual_limits.lower.setConstant(0.0);
-  p.virtual_limits.upper.setConstant(3.3);
-  p.model.mass.setConstant(507.0);
-  p.model.coulomb.setConstant(92.0);
+  p.virtual_limits.lower = x(paper.virtual_limits.lower);
+  p.virtual_limits.upper = x(paper.virtual_limits.upper);
+  p.virtual_limits.margin = x(paper.virtual_limits.margin);
+  p.model.mass = x(paper.model.mass);
+  p.model.coulomb = x(paper.model.coulomb);
   return p;
 }
 
@@ -33,22 +40,15 @@ struct LimitRun {
 /// Drives the controller on an ideal device (position = reference) with a force sequence.
 template <class ForceFn>
 LimitRun drive(const iad::ControllerParams<1>& p, double x0, int steps, ForceFn force) {
-  auto c = *iad::Controller<1>::create(p);
-  iad::SensorFrame<1> f;
-  f.position.setConstant(x0);
-  f.has_velocity = true;
+  iad::test::IdealRig<1> rig(p, Vec<1>::Constant(x0));
   LimitRun r;
   for (int k = 0; k < steps; ++k) {
-    f.time = k * p.period;
-    f.force.setConstant(force(k));
-    const auto out = c.step(f);
+    const auto out = rig.step(Vec<1>::Constant(force(k)));
     r.x_max = std::max(r.x_max, out.position_reference[0]);
     r.x_min = std::min(r.x_min, out.position_reference[0]);
     r.a_min = std::min(r.a_min, out.acceleration_desired[0]);
     r.a_max = std::max(r.a_max, out.acceleration_desired[0]);
     r.v_end = out.velocity_desired[0];
-    f.position = out.position_reference;
-    f.velocity = out.velocity_desired;
   }
   return r;
 }
@@ -89,7 +89,9 @@ TEST(VirtualLimits, RejectsOverlappingBandsAndZeroApproachSpeed) {
 // (x_min + d_0, x_max - d_0) and the desired acceleration stays within [-a⁻, a⁻]
 TEST(VirtualLimits, ReferenceNeverCrossesABoundForRandomForces) {
   const auto p = x_axis_with_limits();
-  const double hi = 3.3 - 0.06, lo = 0.0 + 0.06;
+  const double hi = p.virtual_limits.upper[0] - p.virtual_limits.margin[0];  // 3.3 - 0.06
+  const double lo = p.virtual_limits.lower[0] + p.virtual_limits.margin[0];  // 0 + 0.06
+  const double decel = p.acceleration.decel[0];                              // a⁻ 3 m/s²
   std::mt19937_64 rng(2012);
   for (int trial = 0; trial < 200; ++trial) {
     std::uniform_real_distribution<double> amp(-300.0, 300.0);
@@ -106,18 +108,19 @@ TEST(VirtualLimits, ReferenceNeverCrossesABoundForRandomForces) {
         drive(p, start(rng), 10000, [&](int k) { return seq[static_cast<std::size_t>(k)]; });
     ASSERT_LE(r.x_max, hi) << "trial " << trial;
     ASSERT_GE(r.x_min, lo) << "trial " << trial;
-    ASSERT_GE(r.a_min, -3.0 - 1e-9) << "trial " << trial;
-    ASSERT_LE(r.a_max, 3.0 + 1e-9) << "trial " << trial;
+    ASSERT_GE(r.a_min, -decel - 1e-9) << "trial " << trial;
+    ASSERT_LE(r.a_max, decel + 1e-9) << "trial " << trial;
   }
 }
 
 // ALGORITHMS §9.5 scenarios: a sustained push toward the bound stops the reference inside it
 TEST(VirtualLimits, SustainedPushesStopInsideTheMargin) {
   const auto p = x_axis_with_limits();
+  const double hi = p.virtual_limits.upper[0] - p.virtual_limits.margin[0];  // 3.3 - 0.06
   for (double push : {40.0, 60.0, 150.0, 300.0}) {
     const LimitRun r = drive(p, 1.5, 10000, [&](int) { return push; });
-    EXPECT_LE(r.x_max, 3.3 - 0.06) << push;
-    EXPECT_GT(r.x_max, 3.3 - 0.06 - 0.05) << push;  // it does get close: the band is not a wall
+    EXPECT_LE(r.x_max, hi) << push;
+    EXPECT_GT(r.x_max, hi - 0.05) << push;  // it does get close: the band is not a wall
     EXPECT_NEAR(r.v_end, 0.0, 1e-3) << push;
   }
 }
