@@ -15,7 +15,7 @@ cmake -S "$tmp/base" -B "$tmp/base-build" -DCMAKE_BUILD_TYPE=Release -DIAD_BUILD
   -DIAD_BUILD_BENCHMARKS=OFF -DIAD_BUILD_APPS=OFF > /dev/null
 cmake --build "$tmp/base-build" -j"$(nproc)" --target iad_core > /dev/null
 cmake --build "$build" -j"$(nproc)" --target iad_core > /dev/null
-flags=(-std=c++20 -O3 -DNDEBUG -I/usr/include/eigen3 -Ibenchmarks/core)
+flags=(-std=c++20 -O3 -DNDEBUG -I/usr/include/eigen3 -Ibenchmarks/core -Itests/support)
 for v in base new; do
   if [ "$v" = base ]; then inc=("-I$tmp/base/include" -DIAD_BENCH_BASELINE); lib="$tmp/base-build/src/core/libiad_core.a"
   else inc=(-Iinclude); lib="$build/src/core/libiad_core.a"; fi

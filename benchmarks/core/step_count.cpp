@@ -12,8 +12,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: step_count pid|ct N\n");
     return 2;
   }
-  const auto type =
-      iad::from_string<iad::ControllerType>(argv[1]).value_or(iad::ControllerType::ComputedTorque);
+  // (no from_string: the baseline API of compare_step.sh has none)
+  const auto type = std::strcmp(argv[1], "pid") == 0 ? iad::ControllerType::Pid
+                                                     : iad::ControllerType::ComputedTorque;
   const long n = std::atol(argv[2]);
   const auto in = iad_bench::forces(1 << 14);
   iad_bench::Loop loop(type);

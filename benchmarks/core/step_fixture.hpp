@@ -1,17 +1,30 @@
 #pragma once
 // The step benchmarks' fixture: Controller<4> with every stage and every safety function on,
-// around an ideal device (the next frame is where the command puts it), under an operator who
-// pushes it around mid-workspace. Shared by controller_benchmark.cpp and step_count.cpp;
-// IAD_BENCH_BASELINE builds it against the API before the safety functions
-// (benchmarks/core/compare_step.sh).
+// around the ideal device of tests/support/fixtures.hpp (the next frame is where the command
+// puts it), under an operator who pushes it around mid-workspace. Shared by
+// controller_benchmark.cpp and step_count.cpp; IAD_BENCH_BASELINE builds it against the API
+// before the safety functions (benchmarks/core/compare_step.sh), which has neither
+// paper_controller_params() nor the ideal device: that build sets the paper's values its API
+// has by hand and keeps its own loop.
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include "iad/core/controller.hpp"
+#ifndef IAD_BENCH_BASELINE
+#include "fixtures.hpp"
+#endif
 
 namespace iad_bench {
 
+#ifndef IAD_BENCH_BASELINE
+/// The paper's controller, and the current's rate limit it leaves off (a stage more to run).
+inline iad::ControllerParams<4> all_stages(iad::ControllerType type) {
+  iad::ControllerParams<4> p = iad::test::paper_params(type);
+  p.drive.current_rate_max.setConstant(10000.0);
+  return p;
+}
+#else
 inline iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   iad::ControllerParams<4> p;
   p.type = type;
@@ -30,29 +43,18 @@ inline iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   p.virtual_limits.upper = iad::Vec<4>(3.3, 2.15, 0.52, 1.047);
   p.virtual_limits.margin = iad::Vec<4>(0.06, 0.06, 0.03, 0.05);
   p.virtual_limits.band = iad::Vec<4>(0.3, 0.3, 0.1, 0.3);
-  p.pid.kp = iad::Vec<4>(50, 60, 20, 20);
+  p.pid.kp = iad::Vec<4>(50, 60, 15, 30);
   p.pid.gravity_feedforward = true;
-  p.computed_torque.feedback_gain = iad::Vec<4>(40, 40, 16, 16);
+  p.computed_torque.feedback_gain = iad::Vec<4>(40, 40, 12, 24);
   p.model.mass = iad::Vec<4>(507, 356, 150, 30);
-  p.model.viscous = iad::Vec<4>(369, 32, 200, 10);
-  p.model.coulomb = iad::Vec<4>(92, 71, 40, 5);
+  p.model.viscous = iad::Vec<4>(369, 32, 300, 20);
+  p.model.coulomb = iad::Vec<4>(92, 71, 60, 6);
   p.model.gravity = iad::Vec<4>(0, 0, 9.81, 0);
-  p.drive.force_constant = iad::Vec<4>(50, 50, 150, 10);
+  p.drive.force_constant = iad::Vec<4>(50, 50, 200, 5);
   p.drive.current_rate_max.setConstant(10000.0);
-#ifndef IAD_BENCH_BASELINE
-  // the safety functions and the jerk cap (not in the baseline's API)
-  p.input.position_min = iad::Vec<4>(-0.05, -0.05, -0.05, -1.1);
-  p.input.position_max = iad::Vec<4>(3.35, 2.2, 0.57, 1.1);
-  p.jerk.jerk_limit = iad::Vec<4>(40, 40, 40, 60);
-  p.model.payload_max = 113.0;
-  p.model.payload_inertia = iad::Vec<4>(1, 1, 1, 0.09);
-  p.safety.speed_limit = 1.1 * p.saturation.limit;
-  p.safety.brake = {false, false, true, false};
-  p.safety.standstill_window = iad::Vec<4>(0, 0, 0.02, 0);
-  p.safety.force_stuck_time = 0.2;
-#endif
   return p;
 }
+#endif
 
 /// An operator pushing the device around mid-workspace (prepared up front).
 inline std::vector<iad::Vec<4>> forces(std::size_t n) {
@@ -69,10 +71,15 @@ inline std::vector<iad::Vec<4>> forces(std::size_t n) {
   return out;
 }
 
-/// The ideal device around the controller: the next frame is where the command puts it.
-struct Loop {
+#ifndef IAD_BENCH_BASELINE
+/// The ideal device around the controller (fixtures.hpp), mid-workspace.
+struct Loop : iad::test::IdealRig<4> {
   explicit Loop(iad::ControllerType type) : Loop(all_stages(type)) {}
-  explicit Loop(const iad::ControllerParams<4>& p) : c(*iad::Controller<4>::create(p)) {
+  explicit Loop(const iad::ControllerParams<4>& p) : IdealRig(p, iad::test::mid_workspace()) {}
+};
+#else
+struct Loop {
+  explicit Loop(iad::ControllerType type) : c(*iad::Controller<4>::create(all_stages(type))) {
     f.position = iad::Vec<4>(1.65, 1.075, 0.26, 0.0);
     f.has_velocity = true;
   }
@@ -87,5 +94,6 @@ struct Loop {
   iad::Controller<4> c;
   iad::SensorFrame<4> f;
 };
+#endif
 
 }  // namespace iad_bench
