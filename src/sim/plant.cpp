@@ -33,13 +33,14 @@ void AxisPlantParams::validate(Validator& v) const {
 }
 
 AxisPlantParams default_axis_plant(int axis) noexcept {
-  AxisPlantParams p;  // x: Table 1 identified set, f_fl 8 Hz
+  AxisPlantParams p;  // x: Table 1 measured set (f_v identified), f_fl 8 Hz, at 1.65 m
   switch (axis) {
-    case 1:  // y: Table 1 identified set, f_fl 10 Hz
-      p.mass = 356.0;
+    case 1:  // y: Table 1 measured set (f_v identified), f_fl 10 Hz, mid-stroke of 2.15 m
+      p.mass = 328.0;
       p.viscous = 32.0;
-      p.coulomb = 71.0;
+      p.coulomb = 51.0;
       p.mode_frequency_hz = 10.0;
+      p.initial_position = 1.075;
       break;
     case 2:  // z: placeholder M_Z = 150 kg, ball-screw drive, gravity
       p.mass = 150.0;
@@ -49,6 +50,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.force_constant = 200.0;
       p.gravity = 9.81;
       p.brake_force = 4000.0;  // 1.5 times the weight at full payload, (150 + 113) g
+      p.initial_position = 0.26;
       break;
     case 3:  // theta: placeholder J = 30 kg m^2 + m_p r_p^2, r_p = 0.3 m
       p.mass = 30.0;
@@ -58,6 +60,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.mode_frequency_hz = 6.0;
       p.force_constant = 5.0;
       p.payload_inertia = 0.09;
+      p.initial_position = 0.0;
       break;
     default:
       break;

@@ -71,6 +71,21 @@ TEST(Config, TheShippedControllerIsPaperControllerParams) {
   EXPECT_GT(iad::io::to_yaml(a).size(), 2000u);  // the whole section, not an empty document
 }
 
+// the simulated device's defaults in code are the shipped config's simulation.device (the plant
+// of the paper's measured row on x and y, its sensors), key by key
+TEST(Config, TheShippedSimulatedDeviceIsTheCodeDefaults) {
+  const auto shipped = iad::io::load_config(kConfig);
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  ASSERT_TRUE(shipped->simulation);
+  iad::io::Config a;
+  a.simulation.emplace();
+  a.simulation->device = shipped->simulation->device;
+  iad::io::Config b;
+  b.simulation.emplace();
+  EXPECT_EQ(iad::io::to_yaml(a), iad::io::to_yaml(b));
+  EXPECT_EQ(a.simulation->device.plant.axes[0].mass, 507.0) << "the whole section, not defaults";
+}
+
 TEST(Config, EveryValueOfTheShippedConfigHasASourceComment) {
   std::istringstream in(read_file(kConfig));
   std::string line;

@@ -196,13 +196,16 @@ TEST(RunScenario, EveryScenarioRunsFiniteOnBothControllers) {
 }
 
 // -------------------------------------------------------------------------------------------
-// P velocity loop on the plant M v̇ + f_v v = K_f K (v_d − v): the error of a sinusoidal v_d of
-// amplitude V at ω is V |jωM + f_v| / |jωM + f_v + K_f K| (Coulomb friction adds to it)
-double p_loop_error_rms(double mass, double fv, double kf, double gain, double amplitude,
-                        double freq_hz) {
+// P velocity loop on the plant M v̇ + f_v v = K_f K (v_d − v) + F, which the operator's push F
+// drives too; the admittance m v̇_d + c v_d = F makes v_d of it. The error of a sinusoidal v_d
+// of amplitude V at ω is V |jω(M − m) + f_v − c| / |jωM + f_v + K_f K| (Coulomb friction adds
+// to it): the push does part of the work the loop would leave as error
+double p_loop_error_rms(double mass, double fv, double kf, double gain, double admittance_mass,
+                        double admittance_damping, double amplitude, double freq_hz) {
   const double w = 2.0 * kPi * freq_hz;
   const std::complex<double> plant(fv, w * mass);
-  return amplitude * std::abs(plant) / std::abs(plant + kf * gain) / std::sqrt(2.0);
+  const std::complex<double> push(admittance_damping, w * admittance_mass);
+  return amplitude * std::abs(plant - push) / std::abs(plant + kf * gain) / std::sqrt(2.0);
 }
 
 struct AxisCase {
@@ -222,15 +225,16 @@ TEST_P(TrackingTest, PidAndComputedTorqueFollowTheAdmittanceReference) {
   const Metrics ct = metrics(run(c.scenario, ControllerType::ComputedTorque), c.axis);
   // the admittance turns 40 N at 0.25 Hz into about ±0.5 m/s (ALGORITHMS §12.3)
   EXPECT_NEAR(pid.velocity_amplitude, 0.5, 0.1);
+  const double m = cp.admittance.mass[c.index], d = cp.admittance.damping[c.index];
   const double predicted = p_loop_error_rms(a.mass, a.viscous, a.force_constant, cp.pid.kp[c.index],
-                                            pid.velocity_amplitude, 0.25);
+                                            m, d, pid.velocity_amplitude, 0.25);
   // Coulomb friction only adds error: at least the linear prediction, at most 1.5 times it
   EXPECT_GT(pid.error_rms, 0.9 * predicted) << c.axis;
   EXPECT_LT(pid.error_rms, 1.5 * predicted) << c.axis;
   // the model part removes most of it; what is left comes from β = 0.9 and the model low-pass
-  const double ct_bound =
-      p_loop_error_rms(a.mass, a.viscous, a.force_constant,
-                       cp.computed_torque.feedback_gain[c.index], ct.velocity_amplitude, 0.25);
+  const double ct_bound = p_loop_error_rms(a.mass, a.viscous, a.force_constant,
+                                           cp.computed_torque.feedback_gain[c.index], m, d,
+                                           ct.velocity_amplitude, 0.25);
   EXPECT_LT(ct.error_rms, 0.25 * pid.error_rms) << c.axis;
   EXPECT_LT(ct.error_rms, 0.25 * ct_bound) << c.axis;
   RecordProperty("pid_error_rms", std::to_string(pid.error_rms));
@@ -313,7 +317,7 @@ TEST(RunScenario, IdentificationExcitationTracksTheMultisineWithinItsBounds) {
     umax = std::max(umax, std::fabs(u[k]));
     vmax = std::max(vmax, std::fabs(vr[k]));
     amax = std::max(amax, std::fabs(ar[k]));
-    xmax = std::max(xmax, std::fabs(x[k]));
+    xmax = std::max(xmax, std::fabs(x[k] - x[0]));  // the stroke from the start
     if (k > 0 && v[k] * v[k - 1] < 0.0) ++sign_changes;
   }
   // ALGORITHMS §2.7: peak command ≈ 17.5 A on x, |ẋ_r| <= 0.6 m/s, |ẍ_r| <= 1.5 m/s², the
@@ -325,10 +329,11 @@ TEST(RunScenario, IdentificationExcitationTracksTheMultisineWithinItsBounds) {
   EXPECT_GT(std::max(vmax / 0.6, amax / 1.5), 0.99);
   EXPECT_LT(xmax, 1.0);
   EXPECT_GE(sign_changes, 20);
-  // the other axes are held
+  // the other axes are held where they start
   for (const char* held : {"y", "z", "theta"}) {
-    for (double p : col(r, std::string(held) + "_drive_position")) {
-      ASSERT_LT(std::fabs(p), 2e-3) << held;
+    const auto& p = col(r, std::string(held) + "_drive_position");
+    for (double pk : p) {
+      ASSERT_LT(std::fabs(pk - p[0]), 2e-3) << held;
     }
   }
 }
@@ -358,17 +363,20 @@ TEST(RunScenario, HumanDrawsTheMazeAndStopsAtItsEnd) {
     auto r =
         run_scenario(sim, matched_controller_params(sim.device, ControllerType::ComputedTorque), o);
     ASSERT_TRUE(r.has_value()) << r.error().message;
+    // the maze is drawn from where the device starts
+    const double x0 = sim.device.plant.axes[0].initial_position;
+    const double y0 = sim.device.plant.axes[1].initial_position;
     const auto& x = col(*r, "x_structure_position");
     const auto& y = col(*r, "y_structure_position");
     const Point2 end = maze_centreline().back();
-    EXPECT_NEAR(x.back(), end[0], 0.005) << "subject " << subject;
-    EXPECT_NEAR(y.back(), end[1], 0.005) << "subject " << subject;
+    EXPECT_NEAR(x.back() - x0, end[0], 0.005) << "subject " << subject;
+    EXPECT_NEAR(y.back() - y0, end[1], 0.005) << "subject " << subject;
     // the pen stays near the drawing (a corridor is 0.9 cm; overshoots are centimetres at most)
     for (std::size_t k = 0; k < x.size(); ++k) {
-      ASSERT_GT(x[k], -0.03);
-      ASSERT_LT(x[k], 0.10);
-      ASSERT_GT(y[k], -0.03);
-      ASSERT_LT(y[k], 0.09);
+      ASSERT_GT(x[k] - x0, -0.03);
+      ASSERT_LT(x[k] - x0, 0.10);
+      ASSERT_GT(y[k] - y0, -0.03);
+      ASSERT_LT(y[k] - y0, 0.09);
     }
   }
 }

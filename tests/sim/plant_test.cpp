@@ -207,14 +207,15 @@ TEST(AxisPlant, StictionHoldsTheDriveUnderOperatorForceBelowBreakaway) {
     for (int k = 0; k < ramp; ++k)
       plant.advance(0.0, sign * 0.9 * fs * k / ramp, kSubsteps);
     run(plant, 0.0, sign * 0.9 * fs, 1.0);
-    EXPECT_EQ(plant.state().drive_position, 0.0);
+    const double x0 = p.initial_position;
+    EXPECT_EQ(plant.state().drive_position, x0);
     EXPECT_EQ(plant.state().drive_velocity, 0.0);
     EXPECT_TRUE(plant.state().stuck);
-    EXPECT_NEAR(plant.state().structure_position, sign * 0.9 * fs / plant.stiffness(),
+    EXPECT_NEAR(plant.state().structure_position - x0, sign * 0.9 * fs / plant.stiffness(),
                 1e-2 * 0.9 * fs / plant.stiffness());
     // above breakaway, the axis slides
     run(plant, 0.0, sign * 1.1 * fs, 1.0);
-    EXPECT_GT(sign * plant.state().drive_position, 1e-3);
+    EXPECT_GT(sign * (plant.state().drive_position - x0), 1e-3);
     EXPECT_FALSE(plant.state().stuck);
   }
 }
@@ -224,10 +225,10 @@ TEST(AxisPlant, StictionHoldsTheDriveUnderMotorForceBelowBreakaway) {
   AxisPlant plant = make(p);
   const double i_hold = 0.95 * plant.breakaway_force() / p.force_constant;
   run(plant, i_hold, 0.0, 2.0);
-  EXPECT_EQ(plant.state().drive_position, 0.0);
-  EXPECT_EQ(plant.state().structure_position, 0.0);
+  EXPECT_EQ(plant.state().drive_position, p.initial_position);
+  EXPECT_EQ(plant.state().structure_position, p.initial_position);
   run(plant, 1.05 * plant.breakaway_force() / p.force_constant, 0.0, 1.0);
-  EXPECT_GT(plant.state().drive_position, 1e-3);
+  EXPECT_GT(plant.state().drive_position - p.initial_position, 1e-3);
 }
 
 TEST(AxisPlant, GravityAxisHoldsAtRestWithItsHoldCurrentAndFallsWithout) {

@@ -43,7 +43,7 @@ struct AxisPlantParams {
   double mass{507.0};                  ///< M at zero payload [kg], in (0, 1e5] (Table 1)
   double drive_fraction{0.7};          ///< ρ = m_1/M, in (0, 1) (§11.3)
   double viscous{369.0};               ///< f_v [N·s/m], in [0, 1e5] (Table 1)
-  double coulomb{92.0};                ///< f_c [N], in [0, 1e4] (Table 1)
+  double coulomb{88.0};                ///< f_c [N], in [0, 1e4] (Table 1)
   double stiction_ratio{1.3};          ///< f_s / f_c, in [1, 5] (§11.3)
   double stribeck_velocity{0.01};      ///< v_str [m/s], in (0, 1] (§11.3)
   double stick_velocity{1e-4};         ///< Karnopp band v_stick [m/s], in (0, 0.01] (§11.3)
@@ -54,14 +54,15 @@ struct AxisPlantParams {
   double current_time_constant{5e-4};  ///< τ_i [s], in [0, 0.1]; 0: ideal current loop (66)
   double gravity{0.0};                 ///< g acting towards −x [m/s²], in [0, 20] (z: 9.81)
   double payload_inertia{1.0};         ///< p: inertia per kg of payload [1 or m²], in [0, 100]
-  double initial_position{0.0};        ///< x_1 = x_2 at start [m], finite
+  double initial_position{1.65};       ///< x_1 = x_2 at start [m], finite
   double brake_force{0.0};   ///< F_b, holding force of the brake [N], in [0, 1e5]; 0: none
   double brake_delay{0.03};  ///< engage and release time of the brake [s], in [0, 1]
 
   void validate(Validator& v) const;
 };
 
-/// Defaults per axis of the IAD: 0 x, 1 y (Table 1 identified set), 2 z, 3 θ (placeholders,
+/// Defaults per axis of the IAD, configs/iad4.yaml's plant: 0 x, 1 y (Table 1 measured set: M and
+/// f_c measured, f_v identified), each at mid-stroke, 2 z, 3 θ (placeholders,
 /// §11.1: M_Z = 150 kg, J_θ = 30 kg·m² + m_p r_p², r_p = 0.3 m).
 AxisPlantParams default_axis_plant(int axis) noexcept;
 
