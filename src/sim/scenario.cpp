@@ -1,6 +1,7 @@
 #include "iad/sim/scenario.hpp"
 
 #include "iad/core/log_schema.hpp"
+#include "iad/core/paper_params.hpp"
 
 #include <cmath>
 #include <memory>
@@ -108,22 +109,9 @@ std::span<const ScenarioInfo> list_scenarios() noexcept {
 
 ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& device,
                                               ControllerType type) {
-  ControllerParams<4> p;
+  ControllerParams<4> p = paper_controller_params();
   p.period = device.period;
   p.type = type;
-  // admittance and shaping: the paper's on x, y; placeholders on z and theta
-  p.admittance.mass = Vec<4>(36.0, 36.0, 36.0, 3.0);
-  p.admittance.damping = Vec<4>(60.0, 60.0, 60.0, 5.0);
-  p.saturation.limit = Vec<4>(0.7, 0.7, 0.3, 1.0);
-  p.saturation.delta = Vec<4>(0.23, 0.23, 0.1, 0.3);
-  p.acceleration.accel = Vec<4>(2.0, 2.0, 1.5, 3.0);
-  p.acceleration.decel = Vec<4>(3.0, 3.0, 2.0, 4.5);
-  p.acceleration.gamma = Vec<4>(25.0, 25.0, 50.0, 15.0);
-  // gains: K_P x 50, y 60, K_fb 40 (paper 7.1); z, theta at the x axis's loop bandwidth
-  p.pid.kp = Vec<4>(50.0, 60.0, 15.0, 30.0);
-  p.pid.gravity_feedforward = true;
-  p.computed_torque.feedback_gain = Vec<4>(40.0, 40.0, 12.0, 24.0);
-  // the model is the plant's truth at zero payload (the identified set of Table 1)
   for (int i = 0; i < 4; ++i) {
     const AxisPlantParams& a = device.plant.axes[static_cast<std::size_t>(i)];
     p.model.mass[i] = a.mass;
@@ -133,10 +121,8 @@ ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& devic
     p.model.payload_inertia[i] = a.payload_inertia;
     p.drive.force_constant[i] = a.force_constant;
     p.drive.current_max[i] = a.current_max;
+    p.drive.current_time_constant[i] = a.current_time_constant;
   }
-  p.model.payload = 0.0;
-  p.model.payload_max = 113.0;
-  p.safety.speed_limit = 1.1 * p.saturation.limit;
   return p;
 }
 

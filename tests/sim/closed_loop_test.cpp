@@ -434,7 +434,10 @@ TEST(ClosedLoop, UnmodelledPayloadMakesZSinkAtTheSpeedItsWeightBuysFromTheFeedba
   const AxisPlantParams& z = sim.device.plant.axes[2];
   const double payload = 20.0;
   for (ControllerType type : {ControllerType::Pid, ControllerType::ComputedTorque}) {
-    const ControllerParams<4> cp = matched_controller_params(sim.device, type);
+    ControllerParams<4> cp = matched_controller_params(sim.device, type);
+    cp.payload_estimation.enabled = false;  // the model keeps zero payload: the sink is the point
+    cp.safety.hands_off_enabled = false;    // no hand for 4 s: its stop would brake z
+    cp.safety.standstill_window[2] = 0.0;   // z sinking at standstill: that fault would brake it
     RunOptions o;
     o.scenario = "replay";
     o.replay_force.assign(2000, Vec<4>::Zero());  // 4 s without a hand

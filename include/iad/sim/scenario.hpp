@@ -110,10 +110,13 @@ std::span<const ScenarioInfo> list_scenarios() noexcept;
 Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>& controller,
                                  const RunOptions& options);
 
-/// A controller configuration matched to the simulated plant, for tests and examples: the
-/// paper's values on x and y (ALGORITHMS §10: m 36 kg, c 60 N·s/m, v_sat 0.7, δ 0.23, K_P
-/// 50/60, K_fb 40, β 0.9), scaled placeholders on z and θ, the model = the plant's truth at
-/// zero payload (masses, f_v, f_c, gravity), drives = the plant's K_f and I_max.
+/// The matched variant of the paper's controller, for tests and examples: a controller that
+/// knows `device`'s plant exactly. It is paper_controller_params() (configs/iad4.yaml's
+/// controller section) with the controller type `type`, the device's period, and the plant's
+/// truth at zero payload in place of the identified model: per axis the model's M, f_v, f_c,
+/// gravity and payload inertia, the drive's K_f, I_max and τ_i. Nothing else changes: on a
+/// plant whose truth is the paper's identified row it is paper_controller_params() itself; on
+/// the shipped plant (the measured row) its x and y model are the measured row.
 ControllerParams<4> matched_controller_params(const SimulatedDeviceParams& device,
                                               ControllerType type);
 
