@@ -12,15 +12,14 @@
 #include "iad/sim/scenario.hpp"
 #include "iad/sim/simulated_device.hpp"
 #include "no_alloc.hpp"
+#include "shipped_config.hpp"
 
 namespace {
 
 using iad::sim::SimulatedDeviceParams;
 
 SimulatedDeviceParams shipped() {
-  const auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-  EXPECT_TRUE(config) << config.error().message;
-  return config->simulation->device;
+  return iad::test::shipped_config().simulation->device;
 }
 
 TEST(Mujoco, TheModelIsGeneratedFromTheConfigAndLoads) {
@@ -90,14 +89,13 @@ INSTANTIATE_TEST_SUITE_P(Axes, StepResponse, ::testing::Values(0, 1, 2, 3));
 // The same scenario, seed and plant on both devices: the positions agree within 5 % of the
 // range of the motion (they model the same physics) and differ (they are not the same code)
 TEST(Mujoco, BothDevicesAgreeOnTheSameScenario) {
-  const auto config = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-  ASSERT_TRUE(config);
+  const iad::io::Config& config = iad::test::shipped_config();
   iad::sim::RunOptions o;
   o.scenario = "sine";
   o.seconds = 6.0;
-  const auto a = iad::sim::run_scenario(*config->simulation, config->controller, o);
+  const auto a = iad::sim::run_scenario(*config.simulation, config.controller, o);
   o.engine = iad::mujoco::engine_factory();
-  const auto b = iad::sim::run_scenario(*config->simulation, config->controller, o);
+  const auto b = iad::sim::run_scenario(*config.simulation, config.controller, o);
   ASSERT_TRUE(a) << a.error().message;
   ASSERT_TRUE(b) << b.error().message;
   const auto& xa = *a->column("x_position");

@@ -23,6 +23,7 @@
 #include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
+#include "shipped_config.hpp"
 #ifdef IAD_CAMPAIGN_MUJOCO  // the same campaign on the MuJoCo device (tests/mujoco)
 #include "iad/mujoco/mujoco_plant.hpp"
 #endif
@@ -36,12 +37,7 @@ constexpr double kT = 0.002;
 constexpr const char* kAxes[] = {"x", "y", "z", "theta"};
 
 const iad::io::Config& config() {
-  static const iad::io::Config c = [] {
-    auto r = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-    EXPECT_TRUE(r) << r.error().message;
-    return *r;
-  }();
-  return c;
+  return iad::test::shipped_config();
 }
 
 /// A phase of motion: the operator's push on x, and when the fault comes.

@@ -16,6 +16,7 @@
 
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
+#include "shipped_config.hpp"
 
 namespace {
 
@@ -58,9 +59,8 @@ std::vector<iad::Vec<4>> sequence(int kind, std::mt19937_64& rng, std::size_t n)
 }  // namespace
 
 TEST(HostileOperators, LimitsHoldForEverySequence) {
-  auto cfg = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-  ASSERT_TRUE(cfg) << cfg.error().message;
-  auto& p = cfg->controller;
+  auto cfg = iad::test::shipped_config();
+  auto& p = cfg.controller;
   p.virtual_limits.enabled = true;
   std::mt19937_64 rng(20121114);
   const int n_cases = cases();
@@ -72,7 +72,7 @@ TEST(HostileOperators, LimitsHoldForEverySequence) {
     o.scenario = "replay";
     o.seed = static_cast<std::uint64_t>(c);
     o.replay_force = sequence(c % 5, rng, n);
-    const auto rec = iad::sim::run_scenario(*cfg->simulation, p, o);
+    const auto rec = iad::sim::run_scenario(*cfg.simulation, p, o);
     ASSERT_TRUE(rec) << rec.error().message;
     const auto& mode = *rec->column("safety_mode");
     for (int i = 0; i < 4; ++i) {
@@ -84,7 +84,7 @@ TEST(HostileOperators, LimitsHoldForEverySequence) {
       const auto& v = *rec->column(a + "_drive_velocity");
       const auto& xs = *rec->column(a + "_structure_position");
       const auto& stop = *rec->column(a + "_stop");
-      const auto& plant = cfg->simulation->device.plant.axes[static_cast<std::size_t>(i)];
+      const auto& plant = cfg.simulation->device.plant.axes[static_cast<std::size_t>(i)];
       const double a_dev =
           (p.drive.force_constant[i] * p.drive.current_max[i] + 5.0 * 400.0) / plant.mass +
           plant.gravity;

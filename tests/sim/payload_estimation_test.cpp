@@ -19,6 +19,7 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/operators.hpp"
 #include "iad/sim/scenario.hpp"
+#include "shipped_config.hpp"
 #ifdef IAD_PAYLOAD_MUJOCO
 #include "iad/mujoco/mujoco_plant.hpp"
 #endif
@@ -26,12 +27,7 @@
 namespace {
 
 const iad::io::Config& config() {
-  static const iad::io::Config c = [] {
-    auto r = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-    EXPECT_TRUE(r) << r.error().message;
-    return *r;
-  }();
-  return c;
+  return iad::test::shipped_config();
 }
 
 struct Outcome {

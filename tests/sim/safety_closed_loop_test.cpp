@@ -12,6 +12,7 @@
 #include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
+#include "shipped_config.hpp"
 
 namespace {
 
@@ -21,9 +22,7 @@ using iad::Vec;
 constexpr double kT = 0.002;
 
 iad::io::Config config() {
-  auto c = iad::io::load_config(std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml");
-  EXPECT_TRUE(c) << c.error().message;
-  return *c;
+  return iad::test::shipped_config();
 }
 
 /// A push of `force` on x from `from` seconds, for `seconds`.

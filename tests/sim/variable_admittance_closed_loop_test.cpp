@@ -10,6 +10,7 @@
 #include "iad/core/controller.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/simulated_device.hpp"
+#include "shipped_config.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ struct PushRun {
 
 // push [N] on x for push_s seconds, then hands off, for seconds in all
 PushRun push(bool variable, double force, double push_s, double seconds) {
-  auto config = *iad::io::load_config(IAD_SOURCE_DIR "/configs/iad4.yaml");
+  auto config = iad::test::shipped_config();
   config.controller.variable_admittance.enabled = variable;
   auto ctl = *iad::Controller<4>::create(config.controller);
   auto sim = *iad::sim::SimulatedDevice::create(config.simulation->device, 1);
@@ -70,7 +71,7 @@ TEST(VariableAdmittanceClosedLoop, TheSamePushGivesAHigherPeakSpeed) {
 // 150 N toward +x for 6 s: the virtual limits stop the structure inside the wall with the
 // stage on as with it off (upper 3.3 m, SLP's tolerance 0.03 m)
 TEST(VariableAdmittanceClosedLoop, AHardPushTowardABoundStillStopsInsideTheWalls) {
-  auto config = *iad::io::load_config(IAD_SOURCE_DIR "/configs/iad4.yaml");
+  auto config = iad::test::shipped_config();
   const double upper = config.controller.virtual_limits.upper[0];
   for (bool variable : {false, true}) {
     const PushRun r = push(variable, 150.0, 6.0, 7.0);
