@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "step_fixture.hpp"
+#include "step_loop.hpp"
 
 namespace {
 
@@ -24,15 +24,7 @@ using iad_bench::Loop;
 
 void step_benchmark(benchmark::State& state, iad::ControllerType type) {
   Loop loop(type);
-  const auto in = forces(1 << 14);
-  std::size_t k = 0;
-  for (std::size_t j = 0; j < 1000; ++j)
-    loop.step(in[j]);  // warm up: enabled, moving
-  for (auto _ : state) {
-    auto out = loop.step(in[k]);
-    benchmark::DoNotOptimize(out);
-    if (++k == in.size()) k = 0;
-  }
+  iad_bench::step_loop(state, loop);
 }
 
 void latency_benchmark(benchmark::State& state, iad::ControllerType type) {

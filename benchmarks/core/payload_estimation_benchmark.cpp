@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "iad/core/payload_estimator.hpp"
-#include "step_fixture.hpp"
+#include "step_loop.hpp"
 
 namespace {
 
@@ -49,15 +49,7 @@ void BM_ControllerStepPayloadEstimation(benchmark::State& state) {
   auto p = iad_bench::all_stages(iad::ControllerType::ComputedTorque);
   p.payload_estimation.enabled = state.range(0) != 0;
   iad_bench::Loop loop(p);
-  const auto in = iad_bench::forces(1 << 14);
-  for (std::size_t j = 0; j < 1000; ++j)
-    benchmark::DoNotOptimize(loop.step(in[j]));  // warm up: enabled, moving
-  std::size_t k = 0;
-  for (auto _ : state) {
-    auto out = loop.step(in[k]);
-    benchmark::DoNotOptimize(out);
-    if (++k == in.size()) k = 0;
-  }
+  iad_bench::step_loop(state, loop);
 }
 
 }  // namespace

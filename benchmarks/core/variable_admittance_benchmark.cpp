@@ -15,7 +15,7 @@
 
 #include "iad/core/paper_params.hpp"
 #include "iad/core/variable_admittance.hpp"
-#include "step_fixture.hpp"
+#include "step_loop.hpp"
 
 namespace {
 
@@ -54,15 +54,7 @@ void BM_ControllerStepVariableAdmittance(benchmark::State& state) {
   p.variable_admittance = iad::paper_controller_params().variable_admittance;
   p.variable_admittance.enabled = state.range(0) != 0;
   iad_bench::Loop loop(p);
-  const auto in = iad_bench::forces(1 << 14);
-  for (std::size_t j = 0; j < 1000; ++j)
-    benchmark::DoNotOptimize(loop.step(in[j]));  // warm up: enabled, moving
-  std::size_t k = 0;
-  for (auto _ : state) {
-    auto out = loop.step(in[k]);
-    benchmark::DoNotOptimize(out);
-    if (++k == in.size()) k = 0;
-  }
+  iad_bench::step_loop(state, loop);
 }
 
 }  // namespace
