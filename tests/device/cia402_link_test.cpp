@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "emulator_process.hpp"
+#include "iad/core/paper_params.hpp"
 #include "iad/device/cia402_drives.hpp"
 
 namespace {
@@ -24,15 +25,17 @@ TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent
   Emulator e("drives",
              {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--watchdog-periods", "25"});
   ASSERT_GT(e.port, 0) << "the emulator printed no port";
+  // the paper's controller's drives (configs/iad4.yaml), rated K_f I_max as the emulator's
+  const iad::ControllerParams<4> paper = iad::paper_controller_params();
   iad::device::Cia402DriveParams p;
-  p.force_constant = {50, 50, 200, 5};
-  p.rated_torque = {1500, 1500, 6000, 150};  // K_f I_max, as the emulator's drives
+  p.force_constant = paper.drive.force_constant;
+  p.rated_torque = paper.drive.force_constant.cwiseProduct(paper.drive.current_max);
   auto t = iad::device::UdpCanTransport::create("127.0.0.1", e.port);
   ASSERT_TRUE(t) << t.error().message;
   auto d = iad::device::Cia402Drives::create(p, std::move(*t));
   ASSERT_TRUE(d) << d.error().message;
   // z holds its weight: 150 kg at 200 N/A
-  const iad::Vec<4> hold(0.0, 0.0, 150.0 * 9.81 / 200.0, 0.0);
+  const iad::Vec<4> hold(0.0, 0.0, paper.model.mass[2] * 9.81 / paper.drive.force_constant[2], 0.0);
   // out of boot-up the nodes are pre-operational (CiA 301): RPDOs are ignored, no TPDO comes
   const auto t_pre = Clock::now();
   while (seconds_since(t_pre) < 0.1) {
