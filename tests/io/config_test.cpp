@@ -1,24 +1,19 @@
 #include "iad/io/config.hpp"
 
+#include "fixtures.hpp"
 #include "iad/core/paper_params.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
-#include <fstream>
 #include <numbers>
 #include <regex>
 #include <sstream>
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using iad::test::read_file;
 
 const std::string kConfig = std::string(IAD_SOURCE_DIR) + "/configs/iad4.yaml";
 
@@ -74,6 +69,21 @@ TEST(Config, TheShippedControllerIsPaperControllerParams) {
   b.controller = iad::paper_controller_params();
   EXPECT_EQ(iad::io::to_yaml(a), iad::io::to_yaml(b));
   EXPECT_GT(iad::io::to_yaml(a).size(), 2000u);  // the whole section, not an empty document
+}
+
+// the simulated device's defaults in code are the shipped config's simulation.device (the plant
+// of the paper's measured row on x and y, its sensors), key by key
+TEST(Config, TheShippedSimulatedDeviceIsTheCodeDefaults) {
+  const auto shipped = iad::io::load_config(kConfig);
+  ASSERT_TRUE(shipped) << shipped.error().message;
+  ASSERT_TRUE(shipped->simulation);
+  iad::io::Config a;
+  a.simulation.emplace();
+  a.simulation->device = shipped->simulation->device;
+  iad::io::Config b;
+  b.simulation.emplace();
+  EXPECT_EQ(iad::io::to_yaml(a), iad::io::to_yaml(b));
+  EXPECT_EQ(a.simulation->device.plant.axes[0].mass, 507.0) << "the whole section, not defaults";
 }
 
 TEST(Config, EveryValueOfTheShippedConfigHasASourceComment) {
