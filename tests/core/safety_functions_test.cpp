@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "iad/core/controller.hpp"
+#include "iad/core/paper_params.hpp"
 #include "iad/core/safe_limits.hpp"
 #include "iad/core/safe_stop.hpp"
 
@@ -19,13 +20,16 @@ namespace {
 
 constexpr double kT = 0.002;
 
+/// The library's defaults (every fault SS2, no brake, no virtual limits, no force conditioning:
+/// what these tests count periods against) around the paper's model; no hands-off stop.
 iad::ControllerParams<4> params() {
+  const iad::ControllerParams<4> paper = iad::paper_controller_params();
   iad::ControllerParams<4> p;
   p.type = iad::ControllerType::ComputedTorque;
   p.input.position_min.setConstant(-10.0);
   p.input.position_max.setConstant(10.0);
-  p.model.mass = Vec<4>(507, 356, 150, 30);
-  p.model.coulomb = Vec<4>(92, 71, 60, 6);
+  p.model.mass = paper.model.mass;
+  p.model.coulomb = paper.model.coulomb;
   p.safety.hands_off_enabled = false;
   p.safety.speed_limit.setConstant(0.77);
   return p;
@@ -34,8 +38,9 @@ iad::ControllerParams<4> params() {
 /// z carries a weight (model gravity) and has a holding brake; its stops are SS1.
 iad::ControllerParams<4> braked_z() {
   auto p = params();
-  p.model.gravity = Vec<4>(0, 0, 9.81, 0);
-  p.drive.force_constant[2] = 200.0;
+  const iad::ControllerParams<4> paper = iad::paper_controller_params();
+  p.model.gravity = paper.model.gravity;
+  p.drive.force_constant[2] = paper.drive.force_constant[2];
   p.safety.brake = {false, false, true, false};
   p.safety.standstill_window = Vec<4>(0, 0, 0.02, 0);
   for (auto& row : p.safety.functions)
