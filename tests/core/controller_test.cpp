@@ -29,7 +29,8 @@ iad::ControllerParams<4> paper_params(iad::ControllerType type) {
   return p;
 }
 
-/// Jerk of the shaping chain on an ideal device (docs/reproduce.md#fig-5-velocity-saturation, docs/reproduce.md#fig-6-acceleration-limits).
+/// Jerk of the shaping chain on an ideal device (docs/reproduce.md#fig-5-velocity-saturation,
+/// docs/reproduce.md#fig-6-acceleration-limits).
 double max_jerk(const iad::ControllerParams<4>& p, double amplitude, double seconds) {
   iad::test::IdealRig<4> rig(p, Vec<4>::Zero(), iad::sim::IdealVelocity::Planned);
   double a_prev = 0.0, jmax = 0.0;
@@ -64,21 +65,24 @@ bool all_finite(const iad::CommandFrame<4>& c) {
 
 }  // namespace
 
-// docs/reproduce.md#fig-5-velocity-saturation (paper Fig. 5): F = 70 N, 0.4 Hz, no acceleration limit, no anti-windup
+// docs/reproduce.md#fig-5-velocity-saturation (paper Fig. 5): F = 70 N, 0.4 Hz, no acceleration
+// limit, no anti-windup
 TEST(Controller, Fig5JerkBasicAgainstCubic) {
   auto p = shaping_only(paper_params(iad::ControllerType::ComputedTorque));
   p.acceleration.mode = iad::AccelerationLimitMode::Off;
   p.saturation.shape = iad::SaturationShape::Clamp;
   EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 277.0, 0.02 * 277.0);
   p.saturation.shape = iad::SaturationShape::Cubic;
-  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 8.0, 0.5);  // docs/reproduce.md#fig-5-velocity-saturation: 8.2
+  EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 8.0,
+              0.5);  // docs/reproduce.md#fig-5-velocity-saturation: 8.2
   p.saturation.shape = iad::SaturationShape::Quintic;
   EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 6.0, 0.5);
   p.saturation.shape = iad::SaturationShape::None;
   EXPECT_NEAR(max_jerk(p, 70.0, 2.5), 5.0, 0.5);
 }
 
-// docs/reproduce.md#fig-6-acceleration-limits (paper Fig. 6): F = 140 N, no velocity saturation, a+ 2, a- 3, γ 25
+// docs/reproduce.md#fig-6-acceleration-limits (paper Fig. 6): F = 140 N, no velocity saturation, a+
+// 2, a- 3, γ 25
 TEST(Controller, Fig6JerkBasicAgainstExponentialTransition) {
   auto p = shaping_only(paper_params(iad::ControllerType::ComputedTorque));
   p.saturation.shape = iad::SaturationShape::None;

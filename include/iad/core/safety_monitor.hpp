@@ -1,6 +1,7 @@
 #pragma once
 /// SafetyMonitor<N>: the detectors of the safety functions and the stop each one requests
-/// (docs/safety.md; the vocabulary of IEC 61800-5-2 and IEC 60204-1: docs/safety.md#the-vocabulary).
+/// (docs/safety.md; the vocabulary of IEC 61800-5-2 and IEC 60204-1:
+/// docs/safety.md#the-vocabulary).
 ///
 /// Every detector watches the measured device (encoder position and velocity, the force
 /// sensor, the frame times) or the command against the measurement, never the controller's own

@@ -1,6 +1,6 @@
 #pragma once
-/// Virtual workspace limits (paper §5.3; docs/control_law.md#virtual-limits): per-axis bounds that the reference
-/// position x_ref = Σ T v_d never crosses, approached smoothly.
+/// Virtual workspace limits (paper §5.3; docs/control_law.md#virtual-limits): per-axis bounds that
+/// the reference position x_ref = Σ T v_d never crosses, approached smoothly.
 ///
 /// <pre>
 ///   D_up = x_max - d_0 - x_ref,  D_lo = x_ref - x_min - d_0,  ξ = clamp(D / w, 0, 1)      (C20)
