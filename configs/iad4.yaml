@@ -158,6 +158,17 @@ controller:
     settled_stddev: 1           # kg: settled, z's window is safety.standstill_window again
     rate_max: 3000              # kg/s: the model follows 113 kg in 38 ms, 0.3 A per period on z
 
+  release_hold:                 # a brake that opens on a load the model may not know (docs/safety.md#the-brake-on-a-carried-load)
+    stiffness: [0, 0, 6000, 0]  # K_p A/m: 113 kg unknown (5.5 A) held within 2 mm (assumption, measured)
+    damping: [0, 0, 100, 0]     # K_d A·s/m: 0.4 A per encoder quantum, for 0.15 s
+    integral: [0, 0, 120000, 0]  # K_i A/(m·s): K_i / K_p = 10 1/s
+    time: 0.2                   # s once the brake is open (a period of the loaded mode, 5.4 Hz); the mean current then seeds the payload estimate
+
+  load_feedback:                # a sudden load on z before the payload estimate has it (docs/safety.md#a-sudden-load-on-z)
+    gain: [0, 0, 150, 0]        # K_b A·s/m: 113 kg dropped or attached in motion, z within 20 mm and its speed limit (measured)
+    band: [0, 0, 0.01, 0]       # e_0 m/s: two velocity quanta (10 µm / 2 ms): normal operation keeps K_fb alone
+    unheld_time: 0.02           # s at the clamp against the weight and behind: the drive cannot hold z
+
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),
   # the model above its identified row, as on the real device; reproduce identifies the model

@@ -11,8 +11,10 @@ add_library(iad_core
   payload_estimator.cpp
   payload_supervisor.cpp
   power_stage.cpp
+  release_hold.cpp
   variable_admittance.cpp
   jerk_limiter.cpp
+  load_feedback.cpp
   multisine.cpp
   paper_params.cpp
   safe_limits.cpp

@@ -60,6 +60,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   auto velocity =
       create_velocity_controller(params.type, params.pid, params.computed_torque,
                                  params.drive.force_constant, params.drive.current_max, t);
+  auto load = LoadFeedback<N>::create(params.load());
   auto command = CommandLimits<N>::create(params.drive, t);
   auto power = PowerStage<N>::create(params.power());
   Error err;
@@ -67,7 +68,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
         take(monitor, err) && take(stop, err) && take(force, err) && take(limits, err) &&
         take(variable, err) && take(admittance, err) && take(acceleration, err) &&
         take(saturation, err) && take(jerk, err) && take(payload, err) && take(velocity, err) &&
-        take(command, err) && take(power, err))) {
+        take(load, err) && take(command, err) && take(power, err))) {
     return unexpected(err);
   }
   Stages stages{std::move(*input),      std::move(*detectors),    std::move(*speed),
@@ -75,7 +76,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
                 std::move(*force),      std::move(*limits),       std::move(*variable),
                 std::move(*admittance), std::move(*acceleration), std::move(*saturation),
                 std::move(*jerk),       std::move(*payload),      std::move(*velocity),
-                std::move(*command),    std::move(*power)};
+                std::move(*load),       std::move(*command),      std::move(*power)};
   return Controller(params, std::move(model), std::move(stages));
 }
 
@@ -133,10 +134,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 template <int N>
 void Controller<N>::enable(const Measurement<N>& m) noexcept {
   // at the measured velocity where there is one (a re-enable in motion), else at rest
-  Vec<N> v = m.velocity;
-  for (int i = 0; i < N; ++i) {
-    if (!std::isfinite(v[i])) v[i] = 0.0;
-  }
+  const Vec<N> v = m.velocity.array().isFinite().select(m.velocity, Vec<N>::Zero());
   s_.force.reset();
   s_.admittance.reset(v);
   s_.variable.reset(v);
@@ -186,6 +184,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
   sf.limits = s_.position.step(m.position, m.velocity, m.measured);
   obs.bound_violation = sf.limits.violation;
   obs.sos_violation = st_.sos_violation;
+  obs.weight_unheld = s_.load.unheld();
 
   // the faults, then the stop of each axis
   sf.decision = s_.monitor.observe(obs, dt);
@@ -200,7 +199,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
     }
   }
   si.brake_holds = s_.power.holds();
-  si.moved.bits = obs.standstill_moved.bits | obs.following_error.bits;
+  si.moved.bits = obs.standstill_moved.bits | obs.following_error.bits | obs.weight_unheld.bits;
   si.dt = dt;
   sf.stop = s_.stop.step(si);
   st_.sos_violation = sf.stop.sos_violation;
@@ -364,7 +363,8 @@ void Controller<N>::supervise_payload(const Measurement<N>& m, const Vec<N>& for
   in.new_sample.bits = m.accepted.bits & ~m.repeated.bits;
   in.last_current = st_.last.current;
   in.force = force;
-  in.held.bits = s_.power.holds().bits | s_.power.ramping().bits;
+  in.held = s_.power.unsettled();
+  in.seed = s_.power.seed();
   in.latched = !s_.monitor.latched().empty();
   in.dt = dt;
   const auto out = s_.payload.step(in, *model_);
@@ -386,6 +386,7 @@ void Controller<N>::command(const Measurement<N>& m, const Motion& mo,
   ci.force = mo.force;
   auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, s_.velocity);
   ctl.current -= mo.force_cancel.cwiseQuotient(params_.drive.force_constant);
+  ctl.current += s_.load.step({m.velocity, mo.velocity, mo.correction, ctl.current, m.dt}).current;
   const auto cmd = s_.command.step(ctl.current);
   for (int i = 0; i < N; ++i) {
     if (ctl.flags.limited.test(i)) out.axes[i].limit(Stage::VelocityController);
@@ -411,6 +412,7 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
   in.stop = stop.state;
   in.stop_brake = stop.brake;
   in.measured = m.measured;
+  in.position = m.position;
   in.velocity = m.velocity;
   in.current = out.current;
   in.last_current = st_.last.current;

@@ -95,6 +95,8 @@ void ControllerParams<N>::validate(Validator& v) const {
   section("drive", drive);
   section("safety", safety);
   timed("payload_estimation", payload_estimation);
+  section("release_hold", release_hold);
+  section("load_feedback", load_feedback);
 
   // checks that span sections
   for (int i = 0; i < N; ++i) {
@@ -270,8 +272,19 @@ PowerStageParams<N> ControllerParams<N>::power() const noexcept {
     pp.resume_step[i] =
         std::fmax(pp.safe_step[i], m * safety.stop_jerk[i] * period / drive.force_constant[i]);
     if (safety.brake[static_cast<std::size_t>(i)]) pp.brake.set(i);
+    // the currents that hold the axis over the payload range
+    const double lo = model.gravity[i] * model.mass[i] / drive.force_constant[i];
+    const double hi =
+        model.gravity[i] * (model.mass[i] + model.payload_max) / drive.force_constant[i];
+    pp.hold.current_lo[i] = std::fmin(lo, hi);
+    pp.hold.current_hi[i] = std::fmax(lo, hi);
   }
   pp.brake_engage_time = safety.brake_engage_time;
+  pp.hold.stiffness = release_hold.stiffness;
+  pp.hold.damping = release_hold.damping;
+  pp.hold.integral = release_hold.integral;
+  pp.hold.time = release_hold.time;
+  pp.hold.current_max = drive.current_max;
   return pp;
 }
 
@@ -283,6 +296,14 @@ PayloadSupervisorParams<N> ControllerParams<N>::payload() const {
   pp.drive = drive;
   pp.standstill_window = safety.standstill_window;
   return pp;
+}
+
+template <int N>
+LoadFeedbackParams<N> ControllerParams<N>::load() const noexcept {
+  LoadFeedbackParams<N> lp = load_feedback;
+  lp.gravity = model.gravity;
+  lp.current_max = drive.current_max;
+  return lp;
 }
 
 #define IAD_INSTANTIATE(N) template struct ControllerParams<N>;

@@ -120,6 +120,16 @@ ControllerParams<4> paper_controller_params() {
   // not in the paper: the payload online, on (its other settings are the struct's defaults;
   // docs/control_law.md#the-payload-online)
   p.payload_estimation.enabled = true;
+  // not in the paper: z's brake opens on a position hold
+  // (docs/safety.md#the-brake-on-a-carried-load)
+  p.release_hold.stiffness = V(0, 0, 6000, 0);
+  p.release_hold.damping = V(0, 0, 100, 0);
+  p.release_hold.integral = V(0, 0, 120000, 0);
+  p.release_hold.time = 0.2;
+  // not in the paper: z against a sudden load (docs/safety.md#a-sudden-load-on-z)
+  p.load_feedback.gain = V(0, 0, 150, 0);
+  p.load_feedback.band = V(0, 0, 0.01, 0);
+  p.load_feedback.unheld_time = 0.02;
   return p;
 }
 

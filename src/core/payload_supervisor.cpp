@@ -35,6 +35,21 @@ typename PayloadSupervisor<N>::Output PayloadSupervisor<N>::step(
   const double v = in.velocity[a];
   const double acc = (v - velocity_) / in.dt;  // NaN after a NaN: the filters restart
   velocity_ = v;
+  if (std::isfinite(in.seed[a])) {
+    // a release hold held the load at rest: its current is the payload's weight (to within the
+    // friction), the estimate starts again from it and the model carries it at once
+    const double g = params_.model.gravity[a];
+    const double m = params_.drive.force_constant[a] * in.seed[a] / g - params_.model.mass[a];
+    estimator_.reset(std::clamp(m, 0.0, estimator_.params().payload_max));
+    model_payload_ = estimator_.estimate();
+    residual_ = 0.0;
+    moving_ = 0.0;
+    sigma_peak_ = 0.0;
+    out.axis = a;
+    out.updated = true;
+    out.payload = model_payload_;
+    return out;
+  }
   // a brake that holds or a drive not yet powered is a force the balance lacks: nothing of this
   // period is used, and the filters start again from the first sample without it
   if (in.held.test(a)) {

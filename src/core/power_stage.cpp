@@ -7,8 +7,8 @@
 namespace iad {
 
 template <int N>
-PowerStage<N>::PowerStage(const Params& p, BrakeControl<N> brakes)
-    : params_(p), brakes_(std::move(brakes)) {
+PowerStage<N>::PowerStage(const Params& p, BrakeControl<N> brakes, ReleaseHold<N> hold)
+    : params_(p), brakes_(std::move(brakes)), hold_(std::move(hold)) {
   released_.bits = ((1u << N) - 1u) & ~p.brake.bits;
 }
 
@@ -26,13 +26,17 @@ Expected<PowerStage<N>> PowerStage<N>::create(const Params& params) {
   if (!v.ok()) return unexpected(v.to_error("power stage"));
   auto brakes = BrakeControl<N>::create(params.brake, params.brake_engage_time);
   if (!brakes) return unexpected(brakes.error());
-  return PowerStage(params, std::move(*brakes));
+  auto hold = ReleaseHold<N>::create(params.hold, params.brake);
+  if (!hold) return unexpected(hold.error());
+  return PowerStage(params, std::move(*brakes), std::move(*hold));
 }
 
 template <int N>
 typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
   Output out;
   out.current = in.current;
+  const AxisMask powered{~ramping_.bits};  // the current held each of these last period
+  const AxisMask commanded = brakes_.commanded();
   AxisMask wanted;
   for (int i = 0; i < N; ++i) {
     const AxisStop st = in.stop[static_cast<std::size_t>(i)];
@@ -48,24 +52,49 @@ typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
       ramping_.set(i);
       wanted.set(i);
     } else if (ramping_.test(i)) {
-      // from unpowered to the computed current, at a bounded rate (and not before the
-      // feedback has a velocity to act on)
+      // from unpowered to the computed current (the release hold's start behind a brake), at a
+      // bounded rate (and not before the feedback has a velocity to act on)
       const double up = params_.resume_step[i];
-      if (std::fabs(u - last) > up || !std::isfinite(in.velocity[i])) {
-        u = last + clamp(u - last, -up, up);
+      const double target = hold_.axes().test(i) && commanded.test(i)
+                                ? hold_.start_current(i, in.safe_current[i])
+                                : u;
+      if (std::fabs(target - last) > up || !std::isfinite(in.velocity[i])) {
+        u = last + clamp(target - last, -up, up);
         wanted.set(i);  // a brake opens only once the drive holds
       } else {
+        u = target;
         ramping_.bits &= ~(1u << i);
       }
     }
     if (in.stop_brake.test(i)) wanted.set(i);
   }
   const auto b = brakes_.step(wanted, in.fresh, in.dt);
+
+  // a brake that opens: the axis is held where it is, its current from the one stored
+  typename ReleaseHold<N>::Input hi;
+  hi.engaged.bits = b.brake.bits & ~commanded.bits;
+  hi.powered = powered;
+  hi.released.bits = commanded.bits & ~b.brake.bits;
+  hi.braked = b.brake;
+  hi.open = b.released;
+  hi.measured = in.measured;
+  hi.position = in.position;
+  hi.velocity = in.velocity;
+  hi.current = out.current;
+  hi.last_current = in.last_current;
+  hi.safe_current = in.safe_current;
+  hi.dt = in.dt;
+  const auto h = hold_.step(hi);
+  for (int i = 0; i < N; ++i) {
+    if (h.active.test(i)) out.current[i] = h.current[i];
+  }
   holds_ = b.holds;
-  released_ = b.released;
+  released_.bits = b.released.bits & ~h.active.bits;
+  seed_ = h.seed;
   out.brake = b.brake;
   out.holds = b.holds;
-  out.released = b.released;
+  out.released = released_;
+  out.seed = h.seed;
   return out;
 }
 

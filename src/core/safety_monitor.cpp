@@ -98,7 +98,9 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     hands_off_time_ = obs.hands_off_now ? hands_off_time_ + dt : 0.0;
   }
   if (following_time_ > params_.following_error_time) now.add(Fault::FollowingError);
-  if (saturated_time_ > params_.command_saturation_time) now.add(Fault::CommandSaturated);
+  if (saturated_time_ > params_.command_saturation_time || obs.weight_unheld.any()) {
+    now.add(Fault::CommandSaturated);
+  }
   if (params_.force_stuck_time > 0.0 && stuck_time_ >= params_.force_stuck_time) {
     now.add(Fault::ForceStuck);
   }
@@ -155,7 +157,7 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     seen(Fault::PositionInvalid, obs.position_invalid);
     seen(Fault::EncoderJump, obs.encoder_jump);
     seen(Fault::FollowingError, obs.following_error);
-    seen(Fault::CommandSaturated, obs.command_saturated);
+    seen(Fault::CommandSaturated, {obs.command_saturated.bits | obs.weight_unheld.bits});
     seen(Fault::BoundViolation, obs.bound_violation);
     seen(Fault::SpeedLimit, obs.speed_exceeded);
     seen(Fault::Standstill, obs.standstill_moved);

@@ -287,6 +287,41 @@ void visit_controller(V& v, P& p) {
                        "command at once: this bounds its step)"},
                       e.rate_max);
             });
+  v.section("release_hold",
+            "a brake that opens holds its axis where it is, from the current stored when it "
+            "engaged, until the current that holds the load is known "
+            "(docs/safety.md#the-brake-on-a-carried-load)",
+            [&] {
+              auto& h = p.release_hold;
+              v.field({"stiffness", "A/m", ">= 0", "K_p of the position hold"}, h.stiffness);
+              v.field({"damping", "A·s/m", ">= 0", "K_d, on the measured velocity"}, h.damping);
+              v.field({"integral", "A/(m·s)", ">= 0",
+                       "K_i: the integral starts from the current stored when the brake engaged "
+                       "(the model's gravity at power-up); all three 0: no hold"},
+                      h.integral);
+              v.field({"time", "s", "[0, 10]",
+                       "how long the hold lasts once the brake is open; its current then seeds "
+                       "the payload estimate"},
+                      h.time);
+            });
+  v.section("load_feedback",
+            "a sudden load the model does not know, on an axis that carries weight: the feedback "
+            "beyond a band (docs/safety.md#a-sudden-load-on-z)",
+            [&] {
+              auto& l = p.load_feedback;
+              v.field({"gain", "A·s/m", ">= 0; 0: off",
+                       "K_b, on the velocity error beyond the band, added to the velocity "
+                       "controller's"},
+                      l.gain);
+              v.field({"band", "m/s", ">= 0",
+                       "e_0: the error within it meets the velocity "
+                       "controller's gain alone"},
+                      l.band);
+              v.field({"unheld_time", "s", "[0, 1]",
+                       "a current at its clamp against the weight with the axis behind its "
+                       "command beyond the band this long: command-saturated"},
+                      l.unheld_time);
+            });
 }
 
 template <class V>

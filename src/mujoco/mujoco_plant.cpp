@@ -223,6 +223,14 @@ class MujocoEngine final : public sim::PlantEngine {
     payload_body_ = mj_name2id(m_, mjOBJ_BODY, "payload");
     period_ = p.period;
     set_payload(p.plant.payload);
+    // at power-up the device rests in its static equilibrium, as the project's plant: the
+    // flexible joint of a vertical axis carries the payload's weight beside the one its rest
+    // length holds
+    for (int i = 0; i < 4; ++i) {
+      const int jf = mj_name2id(m_, mjOBJ_JOINT, (std::string(kAxes[i]) + "_flex").c_str());
+      const double k = m_->jnt_stiffness[jf];
+      if (gravity_[i] != 0.0 && k > 0.0) d_->qpos[flex_q_[i]] -= gravity_[i] * payload_ / k;
+    }
     // at power-up: an axis with a brake rests on it without current; the others hold
     for (int i = 0; i < 4; ++i) {
       if (brake_force_[i] > 0.0) {

@@ -430,8 +430,10 @@ TEST(RunScenario, HumanTracesCirclesOfTheIntendedSize) {
 
 TEST(ClosedLoop, UnmodelledPayloadMakesZSinkAtTheSpeedItsWeightBuysFromTheFeedbackGain) {
   // the controller's model has zero payload: with no operator force (v_d = 0) the velocity
-  // loop balances the payload's weight, K_f K (0 − v) = m_p g − f_c + f_v v, so
-  // v = −(m_p g − f_c) / (K_f K + f_v), K = K_fb (CT) or K_P (PID with gravity feed-forward)
+  // loop and the load feedback beyond its band balance the payload's weight,
+  // K_f [K |v| + K_b (|v| − e_0)] = m_p g − f_c − f_v |v|, so
+  // |v| = (m_p g − f_c + K_f K_b e_0) / (K_f (K + K_b) + f_v) (while |v| > e_0), K = K_fb (CT)
+  // or K_P (PID with gravity feed-forward) (docs/safety.md#a-sudden-load-on-z)
   const SimParams sim;
   const AxisPlantParams& z = sim.device.plant.axes[2];
   const double payload = 20.0;
@@ -448,8 +450,11 @@ TEST(ClosedLoop, UnmodelledPayloadMakesZSinkAtTheSpeedItsWeightBuysFromTheFeedba
     ASSERT_TRUE(r.has_value()) << r.error().message;
     const double gain =
         type == ControllerType::Pid ? cp.pid.kp[2] : cp.computed_torque.feedback_gain[2];
-    const double expected =
-        -(payload * z.gravity - z.coulomb) / (z.force_constant * gain + z.viscous);
+    const double kb = cp.load_feedback.gain[2];
+    const double e0 = cp.load_feedback.band[2];
+    const double expected = -(payload * z.gravity - z.coulomb + z.force_constant * kb * e0) /
+                            (z.force_constant * (gain + kb) + z.viscous);
+    ASSERT_GT(-expected, e0) << "beyond the band";
     const auto& v = col(*r, "z_drive_velocity");
     double mean = 0.0;
     for (std::size_t k = 1500; k < 2000; ++k)

@@ -329,6 +329,25 @@ TEST(FaultInjector, RunnerReportsABadEventAsInvalidArgument) {
       << r.error().message;
 }
 
+TEST(FaultInjector, CurrentLimitScalesItsAxisCommandWhileItActs) {
+  const auto events = std::vector<FaultEvent>{*parse_fault("current-limit@1:2/z=0.25"),
+                                              *parse_fault("current-limit@2:2")};
+  auto inj = FaultInjector::create(events, kPeriod);
+  ASSERT_TRUE(inj);
+  const auto command_at = [&](double t) {
+    CommandFrame<4> c;
+    c.current = Vec<4>(1.0, 2.0, 4.0, 8.0);
+    inj->begin_period(t);
+    inj->apply_to_command(c);
+    return c.current;
+  };
+  EXPECT_EQ(command_at(0.0), Vec<4>(1.0, 2.0, 4.0, 8.0));
+  EXPECT_EQ(command_at(1.0), Vec<4>(1.0, 2.0, 1.0, 8.0));  // z alone at 25 %
+  EXPECT_EQ(command_at(2.0), Vec<4>(0.3, 0.6, 0.3, 2.4));  // and every drive at 30 %
+  EXPECT_EQ(command_at(3.0), Vec<4>(0.3, 0.6, 1.2, 2.4));  // z's event is over
+  EXPECT_EQ(command_at(4.0), Vec<4>(1.0, 2.0, 4.0, 8.0));
+}
+
 TEST(FaultInjector, DoesNotAllocate) {
   std::vector<FaultEvent> events;
   for (const FaultKindInfo& i : list_fault_kinds())

@@ -93,6 +93,10 @@ TEST(FaultSpec, DefaultsKeepTheBehaviourOfTheKindsWithoutOptions) {
   EXPECT_EQ(e.axis, FaultEvent::kEveryAxis);
   e = parsed("payload-add@1");
   EXPECT_EQ(e.value, PlantParams::kPayloadMax);
+  e = parsed("current-limit@1");  // every drive at 30 %, as before AXIS and VALUE existed
+  EXPECT_EQ(e.axis, FaultEvent::kEveryAxis);
+  EXPECT_EQ(e.value, 0.3);
+  EXPECT_LT(e.duration, 0.0);
   EXPECT_EQ(parsed("dropout@1").duration, 0.1);
   EXPECT_EQ(parsed("nan@1").duration, 0.02);
   EXPECT_EQ(parsed("overrun@1").duration, 0.05);
@@ -139,6 +143,11 @@ TEST(FaultSpec, EveryForm) {
   EXPECT_EQ(e.duration, 3.0);
   EXPECT_EQ(e.axis, 0);
   EXPECT_TRUE(std::isnan(e.value));
+  e = parsed("current-limit@5.9:0.5/z=0.25");
+  EXPECT_EQ(e.kind, FaultKind::CurrentLimit);
+  EXPECT_EQ(e.duration, 0.5);
+  EXPECT_EQ(e.axis, 2);
+  EXPECT_EQ(e.value, 0.25);
   e = parsed("payload-add@1=20");
   EXPECT_EQ(e.value, 20.0);
   EXPECT_EQ(e.axis, FaultEvent::kDefaultAxis);
@@ -181,10 +190,9 @@ TEST(FaultSpec, EveryErrorNamesTheSpecAndWhatWasExpected) {
                         "encoder-glitch@1/thetas", "stuck-force@1/all"}) {
     refused(s, "the axis must be x, y, z or theta");
   }
-  for (const char* s :
-       {"dropout@1/x", "nan@1/y", "current-limit@1/z", "payload-add@1/z", "payload-drop@1/x",
-        "overrun@1/x", "release@1/theta", "time-jump@1/x", "time-reverse@1/x"}) {
-    refused(s, "takes no /AXIS (only spike, stuck-force and encoder-glitch do)");
+  for (const char* s : {"dropout@1/x", "nan@1/y", "payload-add@1/z", "payload-drop@1/x",
+                        "overrun@1/x", "release@1/theta", "time-jump@1/x", "time-reverse@1/x"}) {
+    refused(s, "takes no /AXIS (only spike, stuck-force, encoder-glitch and current-limit do)");
   }
   // VALUE
   for (const char* s : {"spike@1=", "spike@1=abc", "spike@1=nan", "spike@1=inf", "spike@1=-inf",
@@ -196,10 +204,13 @@ TEST(FaultSpec, EveryErrorNamesTheSpecAndWhatWasExpected) {
   refused("time-jump@1=0", "the value must be > 0 s");
   refused("time-jump@1=-0.5", "the value must be > 0 s");
   refused("time-jump@1:0.1=inf", "the value must be a finite number [s]");
+  refused("current-limit@1/z=0", "the value must be > 0");
   for (const char* s :
-       {"dropout@1=3", "nan@1=1", "stuck-force@1/x=3", "current-limit@1=0.5", "payload-drop@1=3",
-        "overrun@1:0.1=2", "release@1=1", "time-reverse@1=1", "time-reverse@1:0.1=-0.002"}) {
-    refused(s, "takes no =VALUE (only spike, encoder-glitch, payload-add and time-jump do)");
+       {"dropout@1=3", "nan@1=1", "stuck-force@1/x=3", "payload-drop@1=3", "overrun@1:0.1=2",
+        "release@1=1", "time-reverse@1=1", "time-reverse@1:0.1=-0.002"}) {
+    refused(s,
+            "takes no =VALUE (only spike, encoder-glitch, current-limit, payload-add and "
+            "time-jump do)");
   }
 }
 

@@ -208,8 +208,11 @@ TEST_P(Campaign, EveryPhasePayloadAndControllerKeepsTheDeviceSafe) {
           const double m_axis = ap.mass;
           const double m_full = ap.mass + ap.payload_inertia * 113.0;
           const double kf = cp.drive.force_constant[i];
+          // (with the load feedback's gain beyond its band: docs/safety.md#a-sudden-load-on-z)
           const double gain =
-              type == iad::ControllerType::Pid ? cp.pid.kp[i] : cp.computed_torque.feedback_gain[i];
+              (type == iad::ControllerType::Pid ? cp.pid.kp[i]
+                                                : cp.computed_torque.feedback_gain[i]) +
+              cp.load_feedback.gain[i];
           // speed: what the drive and the push add in the detection time (three periods)
           const double f_push = std::fabs(ph.force) * (i == 0 ? 1.0 : 0.0);
           const double a_dev = (kf * cp.drive.current_max[i] + f_push) / m_axis;

@@ -12,7 +12,8 @@
 ///   JerkLimiter                   the target on a free axis, a ramp to rest on a stopped one
 ///                                                                              → v_d, a_d
 ///   PayloadSupervisor             the model's payload, the standstill window on z
-///   velocity controller (open loop, PID, computed torque) → CommandLimits      → the current
+///   velocity controller (open loop, PID, computed torque) → LoadFeedback → CommandLimits
+///                                                                              → the current
 ///   PowerStage                    STO, unmeasured axes, the current ramps, the brakes (SBC)
 /// </pre>
 /// Each stage owns its parameters and its state; what the chain carries from one period to
@@ -111,6 +112,7 @@ class Controller {
     JerkLimiter<N> jerk;
     PayloadSupervisor<N> payload;
     VelocityController<N> velocity;
+    LoadFeedback<N> load;
     CommandLimits<N> command;
     PowerStage<N> power;
   };

@@ -14,6 +14,7 @@
 #include "iad/core/force_conditioning.hpp"
 #include "iad/core/input_check.hpp"
 #include "iad/core/jerk_limiter.hpp"
+#include "iad/core/load_feedback.hpp"
 #include "iad/core/payload_estimator.hpp"
 #include "iad/core/payload_supervisor.hpp"
 #include "iad/core/power_stage.hpp"
@@ -46,6 +47,8 @@ struct ControllerParams {
   DriveParams<N> drive;
   SafetyParams<N> safety;
   PayloadEstimationParams payload_estimation;  ///< the payload online
+  ReleaseHoldParams<N> release_hold;    ///< a brake that opens: the position hold (its gains, t_h)
+  LoadFeedbackParams<N> load_feedback;  ///< a sudden load: K_b, e_0, t_u (see load())
 
   /// Every section, plus the checks that span sections.
   void validate(Validator& v) const;
@@ -83,10 +86,13 @@ struct ControllerParams {
   /// weight-carrying ones without a brake (their SS1 ends in SOS).
   SafeStopParams<N> safe_stop() const noexcept;
   /// STO, the current ramps and SBC: Δ_safe = I_max T / invalid_frame_ramp_time,
-  /// Δ_up = max(Δ_safe, (M + p m_p,max) J_stop T / K_f).
+  /// Δ_up = max(Δ_safe, (M + p m_p,max) J_stop T / K_f); the release hold's gains and the
+  /// holding currents the payload range explains, g M / K_f and g (M + m_p,max) / K_f.
   PowerStageParams<N> power() const noexcept;
   /// The payload online: its section, the model, the drive and the standstill windows.
   PayloadSupervisorParams<N> payload() const;
+  /// A sudden load: the load_feedback section, the model's gravity and the drive's I_max.
+  LoadFeedbackParams<N> load() const noexcept;
   /// The fastest admittance state: v_sat + δ per axis (the virtual limits' jerk envelope).
   Vec<N> speed_max() const noexcept { return saturation.limit + saturation.delta; }
 };

@@ -10,6 +10,8 @@
 ///     latched, and it is informative: the axis has moved beyond the friction's transition
 ///     (|v̂| >= 3/α) for 1/f_lp, or the residual averaged over 50 ms is beyond ±f_c
 ///   the model's payload: m_model += clamp(m̂ - m_model, ±rate_max dt)
+///   a release hold's seed i_s (the current that holds the load once the brake is open):
+///     m̂ = m_model = clamp(K_f i_s / g - M, 0, m_max), the estimator reset there (P = P₀)
 ///   the standstill window: w = w_ss + min(w_max - w_ss, κ σ_peak)       (w_ss > 0 only)
 ///     σ_peak: the largest σ of the estimate since it last settled (σ < σ_settled: the travel
 ///     is measured anew, w = w_ss); an unclamped m̂ outside [-50 %, 150 %] of the range is no
@@ -19,6 +21,8 @@
 /// output: the model's payload, the detectors' window. Off (payload_estimation.enabled false)
 /// or without a weight-carrying axis it does nothing. RT-safe: step() is noexcept and
 /// allocation-free.
+
+#include <limits>
 
 #include "iad/core/command_limits.hpp"
 #include "iad/core/dynamics_model.hpp"
@@ -49,7 +53,9 @@ class PayloadSupervisor {
     Vec<N> force{Vec<N>::Zero()};         ///< the conditioned handle force [N]
     AxisMask held;        ///< a brake holds or the current ramps up: the balance lacks a force
     bool latched{false};  ///< a fault is latched: the device is being stopped
-    double dt{0.0};       ///< the time since the last step [s], > 0
+    /// a release hold's seed: the current holding the load [A]; NaN: none (PowerStage::seed)
+    Vec<N> seed{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
+    double dt{0.0};  ///< the time since the last step [s], > 0
   };
   struct Output {
     int axis{-1};                   ///< the weight-carrying axis; -1: nothing to apply

@@ -247,6 +247,9 @@ struct SafetyObservation {
   bool hands_off_now{false};    ///< every force below its hands-off threshold this period
   bool estop{false};
   bool enabling_released{false};
+  /// at its current clamp against the weight and behind its command (LoadFeedback::unheld):
+  /// command-saturated at once
+  AxisMask weight_unheld;
 };
 
 /// What the monitor decides for one period.

@@ -31,7 +31,7 @@ enum class FaultKind {
   Spike,            ///< the force reading on AXIS is VALUE (default x, 10 kN: beyond the range)
   StuckForce,       ///< the force reading on AXIS (default: every axis) freezes at its start value
   EncoderGlitch,    ///< the position reading on AXIS is offset by VALUE (default x, +0.1 m)
-  CurrentLimit,     ///< the drives deliver 30 % of the commanded current
+  CurrentLimit,     ///< the drive on AXIS (every drive) delivers VALUE (30 %) of the current
   PayloadDrop,      ///< the payload goes to 0 kg at S (run with --payload 113)
   PayloadAdd,       ///< VALUE kg is added to the payload at S, capped at PlantParams::kPayloadMax
   Overrun,          ///< the controller misses periods: no step, the drives keep the last command
@@ -119,7 +119,8 @@ Expected<FaultEvent> parse_fault(std::string_view spec);
 ///   the previous period (whatever it was; t_k - T in the first period). For an event from
 ///   period j on, the times are t_(j-1) - T, t_(j-1) - 2T, ...: one period further back each
 ///   period; after D they are the true t_k again;
-/// - dropout: the whole frame, its time included, is the last one delivered.
+/// - dropout: the whole frame, its time included, is the last one delivered;
+/// - current-limit (on the command): current[AXIS] *= VALUE (every axis without AXIS).
 ///
 /// Events of one kind act in the order given (two glitches on one axis add up). Dropout and
 /// overrun act only once a frame has been delivered (never in the first period).
@@ -170,7 +171,7 @@ class FaultInjector {
   bool has_delivered_{false};
   bool released_{false};
   bool overrun_{false};
-  bool weak_drive_{false};
+  Vec<4> drive_factor_{Vec<4>::Ones()};  // current-limit: what each drive delivers
 };
 
 }  // namespace iad::sim

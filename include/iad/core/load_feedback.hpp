@@ -1,0 +1,80 @@
+#pragma once
+/// LoadFeedback<N>: a sudden load the model does not know, on an axis that carries weight (a
+/// payload dropped or attached while it moves, a weak drive), before the payload estimate has it
+/// (docs/safety.md#a-sudden-load-on-z):
+///
+/// <pre>
+///   e = v_d - v̂ + v_c                         the velocity controller's error
+///   u += K_b dz(e, e_0),   dz(e, e_0) = sign(e) max(|e| - e_0, 0)
+///   unheld: s (u + K_b dz) >= I_max and s e > e_0, s = sign(g), for t_u: the drive gives all it
+///           can against the weight and the axis still falls behind its command
+/// </pre>
+/// Within the band e_0 (above the velocity estimate's quantisation) the velocity controller's
+/// own gain acts alone, so normal operation and its noise are unchanged; a load step drives the
+/// error past it within a few periods and meets K_f (K_fb + K_b), until the payload estimate
+/// carries it. `unheld()` is the monitor's command-saturated condition on the axis
+/// (docs/safety.md#a-sudden-load-on-z): a current at its clamp against the weight cannot be a
+/// payload the drive holds. An axis with K_b = 0 is left as it is (and never unheld). Units: A,
+/// m/s, s. RT-safe: step() is noexcept and allocation-free; a non-finite v̂ gives no feedback.
+
+#include "iad/core/expected.hpp"
+#include "iad/core/status.hpp"
+#include "iad/core/types.hpp"
+#include "iad/core/validation.hpp"
+
+namespace iad {
+
+/// The config's `load_feedback` section, and the axes' gravity and current limit.
+template <int N>
+struct LoadFeedbackParams {
+  Vec<N> gain{Vec<N>::Zero()};                 ///< K_b [A·s/m], >= 0; 0: off on that axis
+  Vec<N> band{Vec<N>::Zero()};                 ///< e_0 [m/s], >= 0
+  double unheld_time{0.02};                    ///< t_u [s], in [0, 1]
+  Vec<N> gravity{Vec<N>::Zero()};              ///< g of the model: its sign is the weight's
+  Vec<N> current_max{Vec<N>::Constant(30.0)};  ///< I_max [A], > 0
+
+  /// The section's keys (gain, band, unheld_time).
+  void validate(Validator& v) const {
+    v.non_negative("gain", gain);
+    v.non_negative("band", band);
+    v.in_range("unheld_time", unheld_time, 0.0, 1.0);
+  }
+};
+
+template <int N>
+class LoadFeedback {
+ public:
+  using Params = LoadFeedbackParams<N>;
+
+  struct Input {
+    Vec<N> velocity{Vec<N>::Zero()};             ///< v̂ [m/s]; NaN: unknown
+    Vec<N> velocity_desired{Vec<N>::Zero()};     ///< v_d [m/s]
+    Vec<N> velocity_correction{Vec<N>::Zero()};  ///< v_c [m/s]
+    Vec<N> current{Vec<N>::Zero()};              ///< the velocity controller's u [A]
+    double dt{0.0};                              ///< [s]
+  };
+  struct Output {
+    Vec<N> current{Vec<N>::Zero()};  ///< K_b dz(e, e_0), added to u [A]
+    AxisMask boosted;                ///< the error beyond the band
+  };
+
+  static Expected<LoadFeedback> create(const Params& params);
+
+  [[nodiscard]] Output step(const Input& in) noexcept;
+
+  /// The axes that could not hold their weight for t_u, as of the last step.
+  AxisMask unheld() const noexcept { return unheld_; }
+  void reset() noexcept {
+    unheld_ = AxisMask{};
+    unheld_for_.setZero();
+  }
+  const Params& params() const noexcept { return params_; }
+
+ private:
+  explicit LoadFeedback(const Params& p) : params_(p) {}
+  Params params_;
+  AxisMask unheld_;
+  Vec<N> unheld_for_{Vec<N>::Zero()};  // how long the condition has held [s]
+};
+
+}  // namespace iad
