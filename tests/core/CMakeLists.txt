@@ -11,10 +11,12 @@ iad_add_test(core_tests
     filters_test.cpp
     force_conditioning_test.cpp
     jerk_limiter_test.cpp
+    load_feedback_test.cpp
     no_allocation_test.cpp
     payload_estimator_test.cpp
     payload_supervisor_test.cpp
     power_stage_test.cpp
+    release_hold_test.cpp
     variable_admittance_test.cpp
     safety_functions_test.cpp
     safety_detectors_test.cpp

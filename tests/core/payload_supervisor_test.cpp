@@ -135,6 +135,24 @@ TEST(PayloadSupervisor, AWindowTurnedOffStaysOff) {
     EXPECT_EQ(r.hold(100.0).standstill_window, 0.0);
 }
 
+TEST(PayloadSupervisor, AReleaseHoldsCurrentSeedsTheEstimateAndTheModelAtOnce) {
+  Rig r(z_axis());
+  (void)r.hold(0.0);
+  // the hold carried the load with 10 A: K_f i / g - M = 2000 / 9.81 - 150 = 53.87 kg
+  r.in.seed[0] = 10.0;
+  const auto out = r.hold(60.0);
+  EXPECT_TRUE(out.updated);
+  EXPECT_NEAR(out.payload, 2000.0 / kG - 150.0, 1e-9);
+  EXPECT_NEAR(r.sup.model_payload(), out.payload, 1e-12);
+  EXPECT_NEAR(r.sup.estimator().estimate(), out.payload, 1e-9);
+  EXPECT_FALSE(r.sup.estimator().updated()) << "a seed, not a sample: no window widens";
+  // a current beyond what the range explains: the range's end
+  r.in.seed[0] = 20.0;
+  EXPECT_EQ(r.hold(60.0).payload, 113.0);
+  r.in.seed[0] = 1.0;
+  EXPECT_EQ(r.hold(60.0).payload, 0.0);
+}
+
 TEST(PayloadSupervisor, StepDoesNotAllocate) {
   Rig r(z_axis());
   (void)r.hold(20.0);

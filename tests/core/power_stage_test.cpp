@@ -1,12 +1,14 @@
 // PowerStage alone, on hand-built inputs: STO, the command of an unmeasured axis going to its
-// safe state, the current ramp of an axis coming back to power, and the brakes that follow
-// (hand-computed periods: Δ_safe 0.5 A, Δ_up 2 A, t_b 1/8 s at dt = 1/64 s).
+// safe state, the current ramp of an axis coming back to power, the brakes that follow, and the
+// release hold of a braked axis (hand-computed periods: Δ_safe 0.5 A, Δ_up 2 A, t_b 1/8 s at
+// dt = 1/64 s; the hold: ReleaseHold, tests/core/release_hold_test.cpp).
 #include "iad/core/power_stage.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "no_alloc.hpp"
 
@@ -142,6 +144,57 @@ TEST(PowerStage, RefusesAResumeStepBelowTheSafeStep) {
   p.safe_step.setConstant(0.5);
   p.brake_engage_time = 2.0;
   EXPECT_FALSE(iad::PowerStage<1>::create(p));
+}
+
+TEST(PowerStage, ABrakedAxisRampsToItsStoredCurrentAndIsHeldWhileItsBrakeOpens) {
+  iad::PowerStageParams<2> p;
+  p.safe_step.setConstant(0.5);
+  p.resume_step.setConstant(2.0);
+  p.brake.set(1);
+  p.brake_engage_time = 0.125;
+  p.hold.stiffness = Vec<2>(1000.0, 1000.0);
+  p.hold.time = 0.125;
+  p.hold.current_lo = Vec<2>(0.0, 5.0);
+  p.hold.current_hi = Vec<2>(0.0, 10.0);
+  auto s = iad::PowerStage<2>::create(p);
+  ASSERT_TRUE(s) << s.error().message;
+  iad::PowerStage<2>::Input in;
+  in.measured.bits = 0b11;
+  in.dt = kDt;
+  in.current = Vec<2>(1.0, 6.5);  // the controller's: the model's gravity on axis 1
+  in.safe_current = Vec<2>(0.0, 7.0);
+  s->power_up();
+  // axis 1 ramps to its hold's start, the model's gravity at power-up (7 A), not to u
+  std::vector<double> u;
+  iad::PowerStage<2>::Output out;
+  for (int k = 0; k < 4; ++k) {
+    out = s->step(in);
+    in.last_current = out.current;
+    u.push_back(out.current[1]);
+  }
+  EXPECT_EQ(u, (std::vector<double>{2.0, 4.0, 6.0, 7.0}));
+  EXPECT_FALSE(out.brake.test(1));  // released at the ramp's end: the hold starts
+  EXPECT_TRUE(s->unsettled().test(1));
+  // the brake opens 8 periods later, t_h = 8 more to the seed, 8 of fade: held, then free
+  in.position[1] = -0.001;  // 1 mm down: 1 A more from the stiffness
+  int seeds = 0;
+  for (int k = 1; k <= 24; ++k) {
+    out = s->step(in);
+    in.last_current = out.current;
+    if (std::isfinite(out.seed[1])) {
+      ++seeds;
+      EXPECT_DOUBLE_EQ(out.seed[1], 8.0) << k;  // 7 A + 1000 A/m * 1 mm, while open
+      EXPECT_EQ(s->seed()[1], out.seed[1]);
+    }
+    EXPECT_EQ(out.released.test(1), k >= 23) << k;
+    if (k < 16) {
+      EXPECT_DOUBLE_EQ(out.current[1], 8.0) << k;
+    }
+  }
+  EXPECT_EQ(seeds, 1);
+  EXPECT_DOUBLE_EQ(out.current[1], 6.5);  // faded into the controller's current
+  EXPECT_FALSE(s->unsettled().test(1));
+  EXPECT_EQ(out.current[0], 1.0);  // the axis without a brake was never held
 }
 
 TEST(PowerStage, StepDoesNotAllocate) {

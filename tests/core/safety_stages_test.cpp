@@ -426,6 +426,16 @@ TEST(SafetyMonitor, TheTimedDetectorsLatchAfterTheirTimeOfMeasuredPeriods) {
   }
 }
 
+TEST(SafetyMonitor, AnUnheldWeightIsCommandSaturatedAtOnceOnItsAxis) {
+  auto m = monitor();
+  iad::SafetyObservation<2> obs;
+  obs.weight_unheld = mask({1});  // LoadFeedback has timed it already
+  const auto d = m.observe(obs, kP);
+  EXPECT_TRUE(d.latched.has(Fault::CommandSaturated));
+  EXPECT_EQ(d.axes[static_cast<std::size_t>(Fault::CommandSaturated)], mask({1}).bits);
+  EXPECT_EQ(d.request[1], StopFunction::SS2);  // its function (SS1 with the brake on z)
+}
+
 TEST(SafetyMonitor, ATimedDetectorRestartsWhenItsConditionClears) {
   auto m = monitor();
   iad::SafetyObservation<2> on;
