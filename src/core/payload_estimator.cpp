@@ -45,6 +45,13 @@ void PayloadEstimator::reset(double payload) noexcept {
   frozen_ = true;
 }
 
+void PayloadEstimator::seed(double payload, double gravity) noexcept {
+  reset(payload);
+  if (!std::isfinite(gravity)) return;  // the filters then start from the next sample
+  lowpass_.reset(Vec<2>(m_ * gravity, gravity));
+  restart_ = false;
+}
+
 namespace {
 // y and φ of the regression y = m_p φ
 double balance(const PayloadSample& s) noexcept {

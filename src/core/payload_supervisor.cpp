@@ -36,11 +36,14 @@ typename PayloadSupervisor<N>::Output PayloadSupervisor<N>::step(
   const double acc = (v - velocity_) / in.dt;  // NaN after a NaN: the filters restart
   velocity_ = v;
   if (std::isfinite(in.seed[a])) {
-    // a release hold held the load at rest: its current is the payload's weight (to within the
-    // friction), the estimate starts again from it and the model carries it at once
+    // a release hold held the load at rest: its mean current and the handle's push are the
+    // payload's weight (to within the friction), the estimate and its filters start again from
+    // it and the model carries it at once
     const double g = params_.model.gravity[a];
-    const double m = params_.drive.force_constant[a] * in.seed[a] / g - params_.model.mass[a];
-    estimator_.reset(std::clamp(m, 0.0, estimator_.params().payload_max));
+    const double push = std::isfinite(in.force[a]) ? in.force[a] : 0.0;
+    const double m =
+        (params_.drive.force_constant[a] * in.seed[a] + push) / g - params_.model.mass[a];
+    estimator_.seed(std::clamp(m, 0.0, estimator_.params().payload_max), g);
     model_payload_ = estimator_.estimate();
     residual_ = 0.0;
     moving_ = 0.0;

@@ -155,3 +155,34 @@ TEST(PayloadEstimator, StepAllocatesNothing) {
     e.step(s, k % 7 != 0);
   EXPECT_EQ(count.count(), 0u);
 }
+
+// a seed (a release hold's mean current at rest) starts the estimate and its filters on that
+// balance: samples at rest that balance it keep the estimate there exactly (e = f_y - f_φ m = 0
+// from the first period: the filters start at y = m g, φ = g), and a sample of another load moves
+// it through the low-pass, not at once
+TEST(PayloadEstimator, ASeedStartsTheFiltersAtRestOnItsBalance) {
+  auto e = make(0.0);
+  e.seed(60.0, kG);
+  EXPECT_EQ(e.estimate(), 60.0);
+  auto at_rest = [](double payload) {
+    iad::PayloadSample s;
+    s.force_constant = kKf;
+    s.mass = kM;
+    s.payload_inertia = 1.0;
+    s.gravity = kG;
+    s.current = (kM + payload) * kG / kKf;
+    return s;
+  };
+  for (int k = 0; k < 50; ++k)
+    e.step(at_rest(60.0), true);
+  EXPECT_NEAR(e.estimate(), 60.0, 1e-9);
+  e.seed(60.0, kG);
+  e.step(at_rest(113.0), true);
+  const double first = e.estimate();
+  EXPECT_GT(first, 60.0);
+  EXPECT_LT(first, 70.0) << "one period of a 15 Hz low-pass moves the balance by a fraction";
+  e.seed(20.0, std::nan(""));  // no gravity: the filters start from the next sample
+  EXPECT_EQ(e.estimate(), 20.0);
+  e.step(at_rest(20.0), true);
+  EXPECT_NEAR(e.estimate(), 20.0, 1e-9);
+}

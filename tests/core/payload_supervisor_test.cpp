@@ -151,6 +151,13 @@ TEST(PayloadSupervisor, AReleaseHoldsCurrentSeedsTheEstimateAndTheModelAtOnce) {
   EXPECT_EQ(r.hold(60.0).payload, 113.0);
   r.in.seed[0] = 1.0;
   EXPECT_EQ(r.hold(60.0).payload, 0.0);
+  // the handle pushed down 100 N while the hold carried 10 A: the load is what the drive and
+  // the push hold together, (2000 - 100) / 9.81 - 150 = 43.68 kg
+  r.in.seed[0] = 10.0;
+  r.in.force[0] = -100.0;
+  EXPECT_NEAR(r.hold(60.0).payload, 1900.0 / kG - 150.0, 1e-9);
+  r.in.force[0] = std::nan("");  // no push known: the current alone
+  EXPECT_NEAR(r.hold(60.0).payload, 2000.0 / kG - 150.0, 1e-9);
 }
 
 TEST(PayloadSupervisor, StepDoesNotAllocate) {

@@ -98,6 +98,10 @@ class PayloadEstimator {
   /// Back to `payload` with P = P₀ (a payload the caller knows; the controller does not call
   /// it: a re-enable keeps the estimate, the device still carries that payload).
   void reset(double payload) noexcept;
+  /// A payload measured at rest (a release hold's current): the estimate is `payload` with
+  /// P = P₀, and the filters start at rest on its balance, y = m_p g, φ = g (gravity g [m/s²]),
+  /// so that the samples after it move the estimate through the low-pass, not at once.
+  void seed(double payload, double gravity) noexcept;
 
   /// m̂ in [0, payload_max] [kg].
   double estimate() const noexcept;

@@ -10,8 +10,10 @@
 ///     latched, and it is informative: the axis has moved beyond the friction's transition
 ///     (|v̂| >= 3/α) for 1/f_lp, or the residual averaged over 50 ms is beyond ±f_c
 ///   the model's payload: m_model += clamp(m̂ - m_model, ±rate_max dt)
-///   a release hold's seed i_s (the current that holds the load once the brake is open):
-///     m̂ = m_model = clamp(K_f i_s / g - M, 0, m_max), the estimator reset there (P = P₀)
+///   a release hold's seed i_s (the current that holds the load once the brake is open), F_h the
+///   handle force of that period (0 if not finite):
+///     m̂ = m_model = clamp((K_f i_s + F_h) / g - M, 0, m_max), the estimator and its filters start
+///     there (PayloadEstimator::seed)
 ///   the standstill window: w = w_ss + min(w_max - w_ss, κ σ_peak)       (w_ss > 0 only)
 ///     σ_peak: the largest σ of the estimate since it last settled (σ < σ_settled: the travel
 ///     is measured anew, w = w_ss); an unclamped m̂ outside [-50 %, 150 %] of the range is no

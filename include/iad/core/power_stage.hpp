@@ -82,10 +82,10 @@ class PowerStage {
   AxisMask holds() const noexcept { return holds_; }
   /// The axes free to move last period: brake open and its hold over, or no brake.
   AxisMask released() const noexcept { return released_; }
-  /// The axes whose force balance lacked or replaced a force last period: a brake that held,
-  /// a current ramping up, a release hold.
+  /// The axes whose force balance the payload estimate does not take last period: a brake that
+  /// held, a current ramping up, a release hold before its seed.
   AxisMask unsettled() const noexcept {
-    return {holds_.bits | ramping_.bits | hold_.active().bits};
+    return {holds_.bits | ramping_.bits | hold_.unseeded().bits};
   }
   /// The release holds' seeds of last period (Output::seed).
   const Vec<N>& seed() const noexcept { return seed_; }

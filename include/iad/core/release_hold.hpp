@@ -87,6 +87,8 @@ class ReleaseHold {
   AxisMask axes() const noexcept { return axes_; }
   /// The axes held last period.
   AxisMask active() const noexcept { return active_; }
+  /// The axes held last period whose seed is not out yet (their balance is not the estimate's).
+  AxisMask unseeded() const noexcept { return {active_.bits & ~seeded_.bits}; }
   const Params& params() const noexcept { return params_; }
 
  private:
