@@ -41,6 +41,8 @@ template <int N>
 typename ReleaseHold<N>::Output ReleaseHold<N>::step(const Input& in) noexcept {
   constexpr double eps = 1e-9;  // the timer adds up periods
   Output out;
+  // nothing to store, start or hold (most periods): the loop below would change nothing
+  if (((in.engaged.bits | in.released.bits | active_.bits) & axes_.bits) == 0) return out;
   for (int i = 0; i < N; ++i) {
     if (!axes_.test(i)) continue;
     if (in.engaged.test(i)) {
