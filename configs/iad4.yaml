@@ -168,6 +168,7 @@ controller:
     gain: [0, 0, 150, 0]        # K_b A·s/m: 113 kg dropped or attached in motion, z within 20 mm and its speed limit (measured)
     band: [0, 0, 0.01, 0]       # e_0 m/s: two velocity quanta (10 µm / 2 ms): normal operation keeps K_fb alone
     unheld_time: 0.02           # s at the clamp against the weight and behind: the drive cannot hold z
+    current_margin: 0.5         # I_w + 50 %: 19.8 A at rest (113 kg needs 13.2 A); false trips at 0.2, none from 0.3 (measured); a weak drive at rest commands 24.5 A
 
 simulation:                     # the simulated IAD (docs/simulator.md); the plant is set here once
   # The plant is NOT the controller's model: its x and y are the paper's measured row (Table 1),

@@ -303,6 +303,13 @@ LoadFeedbackParams<N> ControllerParams<N>::load() const noexcept {
   LoadFeedbackParams<N> lp = load_feedback;
   lp.gravity = model.gravity;
   lp.current_max = drive.current_max;
+  for (int i = 0; i < N; ++i) {
+    const double kf = drive.force_constant[i];
+    if (!(kf > 0.0)) continue;
+    lp.inertia[i] = (model.mass[i] + model.payload_inertia[i] * model.payload_max) / kf;
+    lp.coulomb[i] = std::fabs(model.coulomb[i]) / kf;
+    lp.viscous[i] = std::fabs(model.viscous[i]) / kf;
+  }
   return lp;
 }
 

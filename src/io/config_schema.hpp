@@ -321,6 +321,10 @@ void visit_controller(V& v, P& p) {
                        "a current at its clamp against the weight with the axis behind its "
                        "command beyond the band this long: command-saturated"},
                       l.unheld_time);
+              v.field({"current_margin", "", ">= 0",
+                       "c_w: a current beyond (1 + c_w) times what the payload range explains "
+                       "(the model at payload_max, at a_d) is no load the drive holds"},
+                      l.current_margin);
             });
 }
 

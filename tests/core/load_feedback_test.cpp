@@ -85,6 +85,40 @@ TEST(LoadFeedback, AnAxisAtItsClampAgainstTheWeightAndBehindIsUnheldAfterItsTime
   EXPECT_FALSE(lf.unheld().any());
 }
 
+// beyond what the payload range explains, before the clamp: M + m_max = 263 kg over K_f 200 N/A
+// is 1.315 A·s²/m, f_c 60 N 0.3 A, f_v 300 N·s/m 1.5 A·s/m; at rest I_w = 1.315 · 9.81 + 0.3 =
+// 13.20 A, with c_w 0.5 the limit 19.80 A
+TEST(LoadFeedback, ACurrentBeyondWhatThePayloadRangeExplainsAndBehindIsUnheld) {
+  auto p = params();
+  p.inertia = Vec<2>(0.0, 263.0 / 200.0);
+  p.coulomb = Vec<2>(0.0, 0.3);
+  p.viscous = Vec<2>(0.0, 1.5);
+  p.current_margin = 0.5;
+  auto lf = *iad::LoadFeedback<2>::create(p);
+  // at rest, v_d 0, z sinking 0.02 m/s: 18 A + 150 · 0.01 = 19.5 A, below (13.20 + 1.5 · 0.02)
+  // · 1.5 = 19.85 A: held
+  for (int k = 0; k < 8; ++k)
+    (void)lf.step(at(0.0, -0.02, 18.0));
+  EXPECT_FALSE(lf.unheld().any());
+  // 18.5 + 1.5 = 20.0 A >= 19.85 A: unheld after 4 periods
+  for (int k = 1; k <= 4; ++k) {
+    (void)lf.step(at(0.0, -0.02, 18.5));
+    EXPECT_EQ(lf.unheld().test(1), k >= 4) << k;
+  }
+  // lifting at a_d 2 m/s²: I_w = 1.315 · 11.81 + 0.3 + 1.5 · 0.28 = 16.25 A, limit 24.37 A:
+  // 22 + 1.5 = 23.5 A is a heavy lift, not unheld
+  auto lifting = at(0.3, 0.28, 22.0);
+  lifting.acceleration_desired = Vec<2>(2.0, 2.0);
+  for (int k = 0; k < 8; ++k)
+    (void)lf.step(lifting);
+  EXPECT_FALSE(lf.unheld().any());
+  // lowering at a_d -2 m/s²: no acceleration term, (13.20 + 1.5 · 0.28) · 1.5 = 20.43 A: unheld
+  lifting.acceleration_desired = Vec<2>(-2.0, -2.0);
+  for (int k = 0; k < 8; ++k)
+    (void)lf.step(lifting);
+  EXPECT_TRUE(lf.unheld().test(1));
+}
+
 TEST(LoadFeedback, ANonFiniteVelocityGivesNoFeedbackAndRestartsTheTimer) {
   auto lf = *iad::LoadFeedback<2>::create(params());
   for (int k = 0; k < 3; ++k)
@@ -108,6 +142,12 @@ TEST(LoadFeedback, RefusesBadParams) {
   EXPECT_FALSE(iad::LoadFeedback<2>::create(p));
   p = params();
   p.current_max[1] = 0.0;
+  EXPECT_FALSE(iad::LoadFeedback<2>::create(p));
+  p = params();
+  p.current_margin = -0.1;
+  EXPECT_FALSE(iad::LoadFeedback<2>::create(p));
+  p = params();
+  p.inertia[1] = -1.0;
   EXPECT_FALSE(iad::LoadFeedback<2>::create(p));
 }
 

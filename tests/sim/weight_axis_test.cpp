@@ -15,12 +15,12 @@
 //     safety.speed_limit on z (0.385 m/s, SLS: a faster z is a stop, which this is not), no
 //     fault;
 //   - a drive at 30 % of I_max during the lift (at its start, halfway to its fastest, at its
-//     fastest): z falls at most 20 mm from its highest before the brake holds (the same
-//     requirement as a sudden load). 30 % of 30 A is 9 A, 1800 N: 150 kg (7.4 A) is held, so
-//     the drive holds z at 0 kg (at most stopped, mid-lift, when it cannot follow the lift's
-//     acceleration); 60 kg (10.3 A) and 113 kg (12.9 A) are not, so LoadFeedback's unheld
-//     condition (20 ms) stops z and its brake holds, the plant's brake_delay (0.03 s) after the
-//     command.
+//     fastest) and with z at rest (x pushed 150 N, every drive weak): z moves at most 20 mm
+//     before the brake holds (the same requirement as a sudden load). 30 % of 30 A is 9 A,
+//     1800 N: 60 kg (10.3 A) and 113 kg (12.9 A) are not held, and 150 kg (7.4 A) only by a
+//     command of 24.5 A; either is beyond 1.5 times what the payload range explains (19.8 A at
+//     rest), so LoadFeedback's unheld condition (20 ms) stops z and its brake holds, the
+//     plant's brake_delay (0.03 s) after the command: every weak drive is braked.
 // `build/tests/sim/sim_fault_tests --gtest_filter='WeightAxis*'` and
 // `build/tests/mujoco/mujoco_weight_tests` print every figure.
 #include <gtest/gtest.h>
@@ -239,13 +239,44 @@ TEST(WeightAxis, AWeakDriveInALiftIsBrakedBeforeZFallsTwentyMillimetres) {
             pz.brake_delay);
         worst = std::max(worst, fall);
         EXPECT_LE(fall, 0.020);
-        if (kg >= 60.0) {
-          // 30 % of I_max (1800 N) cannot hold 210 kg or 263 kg: z is stopped and braked
-          EXPECT_LT(k_brake, z.size());
-          EXPECT_NE(r.latched(), 0.0);
-        }
+        // 30 % of I_max (1800 N) holds no load of the range within 1.5 I_w: stopped, braked
+        EXPECT_LT(k_brake, z.size());
+        EXPECT_NE(r.latched(), 0.0);
       }
     }
   }
   std::printf("%s: the largest fall with a weak drive %.1f mm\n", kDevice, 1e3 * worst);
+}
+
+TEST(WeightAxis, AWeakDriveWithZAtRestIsBrakedBeforeZFallsTwentyMillimetres) {
+  // z holding still while x is pushed 150 N (the safety experiment's weak drive), every drive at
+  // 30 % from 1.5 s: the same 20 mm, measured to the end of the run (z braked)
+  double worst = 0.0;
+  for (double kg : {0.0, 60.0, 113.0}) {
+    SCOPED_TRACE(std::to_string(kg) + " kg");
+    iad::sim::RunOptions o;
+    o.scenario = "replay";
+    o.seed = 3;
+    o.payload = kg;
+    o.controller = iad::ControllerType::ComputedTorque;
+    o.seconds = 4.0;
+    o.replay_force.assign(2000, iad::Vec<4>::Zero());
+    for (std::size_t k = 100; k < o.replay_force.size(); ++k)
+      o.replay_force[k][0] = 150.0;
+    o.faults.push_back(*iad::sim::parse_fault("current-limit@1.5"));
+#ifdef IAD_WEIGHT_MUJOCO
+    o.engine = iad::mujoco::engine_factory();
+#endif
+    auto rec = iad::sim::run_scenario(*config().simulation, config().controller, o);
+    ASSERT_TRUE(rec) << rec.error().message;
+    const Trace r{*rec};
+    const std::size_t k0 = r.at(1.5);
+    const double d = moved(r, k0, r.rec.rows());
+    worst = std::max(worst, d);
+    std::printf("%s current-limit@1.5 at rest %3.0f kg: z moved %.1f mm\n", kDevice, kg, 1e3 * d);
+    EXPECT_LE(d, 0.020);
+    EXPECT_EQ(r["z_brake"].back(), 1.0);
+    EXPECT_NE(r.latched(), 0.0);
+  }
+  std::printf("%s: the largest motion with a weak drive at rest %.1f mm\n", kDevice, 1e3 * worst);
 }

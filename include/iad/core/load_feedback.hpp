@@ -6,8 +6,10 @@
 /// <pre>
 ///   e = v_d - v̂ + v_c                         the velocity controller's error
 ///   u += K_b dz(e, e_0),   dz(e, e_0) = sign(e) max(|e| - e_0, 0)
-///   unheld: s (u + K_b dz) >= I_max and s e > e_0, s = sign(g), for t_u: the drive gives all it
-///           can against the weight and the axis still falls behind its command
+///   unheld: s (u + K_b dz) >= min(I_max, (1 + c_w) I_w) and s e > e_0, s = sign(g), for t_u:
+///           the drive gives all it can, or more than any load of the payload range needs,
+///           against the weight and the axis still falls behind its command
+///   I_w = ((M + p m_max)(|g| + max(0, s a_d)) + f_c + f_v |v̂|) / K_f   what the range explains
 /// </pre>
 /// Within the band e_0 (above the velocity estimate's quantisation) the velocity controller's
 /// own gain acts alone, so normal operation and its noise are unchanged; a load step drives the
@@ -30,14 +32,21 @@ struct LoadFeedbackParams {
   Vec<N> gain{Vec<N>::Zero()};                 ///< K_b [A·s/m], >= 0; 0: off on that axis
   Vec<N> band{Vec<N>::Zero()};                 ///< e_0 [m/s], >= 0
   double unheld_time{0.02};                    ///< t_u [s], in [0, 1]
+  double current_margin{0.2};                  ///< c_w, >= 0: beyond (1 + c_w) I_w
   Vec<N> gravity{Vec<N>::Zero()};              ///< g of the model: its sign is the weight's
   Vec<N> current_max{Vec<N>::Constant(30.0)};  ///< I_max [A], > 0
+  /// (M + p m_max) / K_f [A·s²/m], >= 0 (power(): the model at the full payload); 0 with
+  /// the others: I_w = 0, the limit I_max alone (the unheld condition needs the clamp)
+  Vec<N> inertia{Vec<N>::Zero()};
+  Vec<N> coulomb{Vec<N>::Zero()};  ///< f_c / K_f [A], >= 0
+  Vec<N> viscous{Vec<N>::Zero()};  ///< f_v / K_f [A·s/m], >= 0
 
-  /// The section's keys (gain, band, unheld_time).
+  /// The section's keys (gain, band, unheld_time, current_margin).
   void validate(Validator& v) const {
     v.non_negative("gain", gain);
     v.non_negative("band", band);
     v.in_range("unheld_time", unheld_time, 0.0, 1.0);
+    v.non_negative("current_margin", current_margin);
   }
 };
 
@@ -47,11 +56,12 @@ class LoadFeedback {
   using Params = LoadFeedbackParams<N>;
 
   struct Input {
-    Vec<N> velocity{Vec<N>::Zero()};             ///< v̂ [m/s]; NaN: unknown
-    Vec<N> velocity_desired{Vec<N>::Zero()};     ///< v_d [m/s]
-    Vec<N> velocity_correction{Vec<N>::Zero()};  ///< v_c [m/s]
-    Vec<N> current{Vec<N>::Zero()};              ///< the velocity controller's u [A]
-    double dt{0.0};                              ///< [s]
+    Vec<N> velocity{Vec<N>::Zero()};              ///< v̂ [m/s]; NaN: unknown
+    Vec<N> velocity_desired{Vec<N>::Zero()};      ///< v_d [m/s]
+    Vec<N> velocity_correction{Vec<N>::Zero()};   ///< v_c [m/s]
+    Vec<N> current{Vec<N>::Zero()};               ///< the velocity controller's u [A]
+    double dt{0.0};                               ///< [s]
+    Vec<N> acceleration_desired{Vec<N>::Zero()};  ///< a_d [m/s²]
   };
   struct Output {
     Vec<N> current{Vec<N>::Zero()};  ///< K_b dz(e, e_0), added to u [A]
