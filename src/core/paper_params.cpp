@@ -130,6 +130,7 @@ ControllerParams<4> paper_controller_params() {
   p.load_feedback.gain = V(0, 0, 150, 0);
   p.load_feedback.band = V(0, 0, 0.01, 0);
   p.load_feedback.unheld_time = 0.02;
+  p.load_feedback.current_margin = 0.5;
   return p;
 }
 

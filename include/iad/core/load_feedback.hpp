@@ -32,7 +32,7 @@ struct LoadFeedbackParams {
   Vec<N> gain{Vec<N>::Zero()};                 ///< K_b [A·s/m], >= 0; 0: off on that axis
   Vec<N> band{Vec<N>::Zero()};                 ///< e_0 [m/s], >= 0
   double unheld_time{0.02};                    ///< t_u [s], in [0, 1]
-  double current_margin{0.2};                  ///< c_w, >= 0: beyond (1 + c_w) I_w
+  double current_margin{0.5};                  ///< c_w, >= 0: beyond (1 + c_w) I_w
   Vec<N> gravity{Vec<N>::Zero()};              ///< g of the model: its sign is the weight's
   Vec<N> current_max{Vec<N>::Constant(30.0)};  ///< I_max [A], > 0
   /// (M + p m_max) / K_f [A·s²/m], >= 0 (power(): the model at the full payload); 0 with
