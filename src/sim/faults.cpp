@@ -32,8 +32,9 @@ constexpr FaultKindInfo kKinds[] = {
      -1.0, true, E::kEveryAxis, false, 0.0, "", false},
     {FaultKind::EncoderGlitch, "encoder-glitch", "the position reading on AXIS is offset by VALUE",
      true, -1.0, true, 0, true, 0.1, "m", false},
-    {FaultKind::CurrentLimit, "current-limit", "the drives deliver 30 % of the commanded current",
-     true, -1.0, false, E::kDefaultAxis, false, 0.0, "", false},
+    {FaultKind::CurrentLimit, "current-limit",
+     "the drive on AXIS (by default every drive) delivers 30 % of the commanded current", true,
+     -1.0, true, E::kEveryAxis, false, 0.0, "", false},
     {FaultKind::PayloadDrop, "payload-drop", "the payload goes to 0 kg", false, -1.0, false,
      E::kDefaultAxis, false, 0.0, "", false},
     {FaultKind::PayloadAdd, "payload-add",
@@ -273,7 +274,8 @@ Expected<FaultInjector> FaultInjector::create(std::span<const FaultEvent> events
 
 void FaultInjector::begin_period(double t) noexcept {
   t_ = t;
-  released_ = overrun_ = weak_drive_ = false;
+  released_ = overrun_ = false;
+  weak_drive_ = AxisMask{};
   for (std::size_t j = 0; j < events_.size(); ++j) {
     const FaultEvent& e = events_[j];
     State& s = state_[j];
@@ -287,7 +289,9 @@ void FaultInjector::begin_period(double t) noexcept {
     if (!s.active) continue;
     released_ = released_ || e.kind == FaultKind::Release;
     overrun_ = overrun_ || e.kind == FaultKind::Overrun;
-    weak_drive_ = weak_drive_ || e.kind == FaultKind::CurrentLimit;
+    if (e.kind == FaultKind::CurrentLimit) {
+      weak_drive_.bits |= e.axis == FaultEvent::kEveryAxis ? 0xFu : 1u << e.axis;
+    }
   }
 }
 
@@ -355,7 +359,9 @@ void FaultInjector::delivered(const SensorFrame<4>& frame) noexcept {
 }
 
 void FaultInjector::apply_to_command(CommandFrame<4>& command) const noexcept {
-  if (weak_drive_) command.current *= 0.3;
+  for (int i = 0; i < 4; ++i) {
+    if (weak_drive_.test(i)) command.current[i] *= 0.3;
+  }
 }
 
 }  // namespace iad::sim

@@ -139,6 +139,26 @@ TEST(FaultInjector, StuckForceOnOneAxisFreezesOnlyThatAxis) {
   EXPECT_TRUE(varied) << "the true x force must change for the test to mean anything";
 }
 
+TEST(FaultInjector, CurrentLimitWeakensItsAxisDriveOrEveryDrive) {
+  FaultEvent e;
+  e.kind = FaultKind::CurrentLimit;
+  e.start = 0.0;
+  e.duration = -1.0;
+  for (int axis : {1, FaultEvent::kEveryAxis}) {
+    e.axis = axis;
+    auto inj = FaultInjector::create(std::vector<FaultEvent>{e}, kPeriod);
+    ASSERT_TRUE(inj);
+    inj->begin_period(0.0);
+    CommandFrame<4> c;
+    c.current = Vec<4>(10.0, 10.0, 10.0, 10.0);
+    inj->apply_to_command(c);
+    for (int i = 0; i < 4; ++i) {
+      const bool weak = axis == FaultEvent::kEveryAxis || i == axis;
+      EXPECT_DOUBLE_EQ(c.current[i], weak ? 3.0 : 10.0) << axis << " " << i;
+    }
+  }
+}
+
 TEST(FaultInjector, StuckForceWithoutAxisFreezesEveryAxis) {
   const Frames f = through({spec("stuck-force@1:0.2")});
   const std::size_t k1 = at(f, 1.0), k2 = at(f, 1.2);

@@ -117,6 +117,10 @@ TEST(FaultSpec, EveryForm) {
   e = parsed("spike@1=800");
   EXPECT_EQ(e.axis, 0);
   EXPECT_EQ(e.value, 800.0);
+  e = parsed("current-limit@1/y");
+  EXPECT_EQ(e.axis, 1);
+  e = parsed("current-limit@1");
+  EXPECT_EQ(e.axis, FaultEvent::kEveryAxis);
   e = parsed("spike@1/z=800");
   EXPECT_EQ(e.axis, 2);
   EXPECT_EQ(e.value, 800.0);
@@ -181,10 +185,9 @@ TEST(FaultSpec, EveryErrorNamesTheSpecAndWhatWasExpected) {
                         "encoder-glitch@1/thetas", "stuck-force@1/all"}) {
     refused(s, "the axis must be x, y, z or theta");
   }
-  for (const char* s :
-       {"dropout@1/x", "nan@1/y", "current-limit@1/z", "payload-add@1/z", "payload-drop@1/x",
-        "overrun@1/x", "release@1/theta", "time-jump@1/x", "time-reverse@1/x"}) {
-    refused(s, "takes no /AXIS (only spike, stuck-force and encoder-glitch do)");
+  for (const char* s : {"dropout@1/x", "nan@1/y", "payload-add@1/z", "payload-drop@1/x",
+                        "overrun@1/x", "release@1/theta", "time-jump@1/x", "time-reverse@1/x"}) {
+    refused(s, "takes no /AXIS (only spike, stuck-force, encoder-glitch and current-limit do)");
   }
   // VALUE
   for (const char* s : {"spike@1=", "spike@1=abc", "spike@1=nan", "spike@1=inf", "spike@1=-inf",

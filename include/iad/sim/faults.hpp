@@ -31,7 +31,7 @@ enum class FaultKind {
   Spike,            ///< the force reading on AXIS is VALUE (default x, 10 kN: beyond the range)
   StuckForce,       ///< the force reading on AXIS (default: every axis) freezes at its start value
   EncoderGlitch,    ///< the position reading on AXIS is offset by VALUE (default x, +0.1 m)
-  CurrentLimit,     ///< the drives deliver 30 % of the commanded current
+  CurrentLimit,     ///< a drive (every drive by default) delivers 30 % of the commanded current
   PayloadDrop,      ///< the payload goes to 0 kg at S (run with --payload 113)
   PayloadAdd,       ///< VALUE kg is added to the payload at S, capped at PlantParams::kPayloadMax
   Overrun,          ///< the controller misses periods: no step, the drives keep the last command
@@ -170,7 +170,7 @@ class FaultInjector {
   bool has_delivered_{false};
   bool released_{false};
   bool overrun_{false};
-  bool weak_drive_{false};
+  AxisMask weak_drive_;  // the drives at 30 %
 };
 
 }  // namespace iad::sim
