@@ -81,7 +81,8 @@ controller:
     beta_gravity: 1             # full gravity compensation on z
     beta_friction: 0.9          # β_f 0.9 (paper §7.1)
     model_lowpass_hz: 10        # f_ff 10 Hz (assumption: paper says "low-pass filtered")
-    force_feedforward: false    # the paper's law: the measured push is not fed forward
+    force_feedforward: true     # the measured push fed forward (not in the paper, whose law
+                                # reproduce keeps): a hard push is no stop (docs/safety.md#a-hard-push)
 
   model:                        # identified model (paper Table 1: docs/identification.md#reference-values-paper-table-1)
     mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (placeholders)
@@ -121,6 +122,8 @@ controller:
     hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (0.3-0.5 N: docs/simulator.md#sensors)
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s of measured standstill that ends a stop ramp (then SOS or STO)
+    ramp_start_tolerance: [0.1, 0.1, 0.05, 0.2]  # m/s: beyond it a stop ramp starts from the
+                                # measured speed (a runaway, a push), not the command
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
     brake: [false, false, true, false]  # z has a holding brake; the others hold in SOS
     brake_engage_time: 0.05     # s from the brake command to the brake holding (plant: 0.03 s)

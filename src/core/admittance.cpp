@@ -82,6 +82,8 @@ typename Admittance<N>::Output Admittance<N>::step(const Input& in) noexcept {
       out.flags.invalid.set(i);
     }
 
+    if (std::fabs(f) < std::fabs(force_[i])) out.force_falling.set(i);
+    force_[i] = f;
     out.accel_free[i] = a_free;
     out.accel[i] = (v_next - v) / t;
     out.velocity[i] = v_next;

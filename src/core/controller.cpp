@@ -172,14 +172,7 @@ void Controller<N>::resync(const Measurement<N>& m) noexcept {
 template <int N>
 typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, double dt) noexcept {
   // the detectors: the input check's, the timed ones, the stop ramps, SLS, SLP
-  SafetyObservation<N> obs;
-  obs.force_invalid = m.force_invalid;
-  obs.force_silent = m.force_silent;
-  obs.drive_fault = m.drive_fault;
-  obs.position_invalid = m.position_invalid;
-  obs.encoder_jump = m.encoder_jump;
-  obs.estop = m.estop;
-  obs.enabling_released = !m.enabling;
+  SafetyObservation<N> obs = input_observation(m, true);
   s_.detectors.observe(m, st_.last, dt, obs);
   obs.speed_exceeded = s_.speed.step(m.velocity, m.measured);
   Safety sf;
@@ -278,7 +271,7 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m, co
   // measured speed on an axis measured again after a gap (it coasted, unpowered)
   typename JerkLimiter<N>::Input ji = s_.jerk.make_input(tg.velocity);
   const auto envelope = s_.limits.jerk_envelope();
-  AxisMask restart;
+  AxisMask restart, resume, keep;
   for (int i = 0; i < N; ++i) {
     if (free.test(i)) {
       if (ji.capped(i)) {
@@ -299,25 +292,44 @@ typename Controller<N>::Motion Controller<N>::motion(const Measurement<N>& m, co
       continue;
     }
     const double f = std::isfinite(tg.force.force[i]) ? tg.force.force[i] : 0.0;
-    ji.to_rest(i, params_.ramp_deceleration(i, f * sign(s_.jerk.velocity()[i])), sp.stop_jerk[i]);
-    if (stop.resync.test(i) && std::isfinite(m.velocity[i])) restart.set(i);
+    const double vd = s_.jerk.velocity()[i];
+    ji.to_rest(i, params_.ramp_deceleration(i, f * sign(vd)), sp.stop_jerk[i]);
+    // a ramp starts from the measured speed when the device runs faster than the command (a
+    // push: its current then resumes through the power ramp), else from the command; an axis
+    // that moves by itself is not followed (its brake, if any, holds it)
+    const double v = m.velocity[i];
+    const bool apart = stop.started.test(i) && !stop.runaway.test(i) &&
+                       std::fabs(v) - std::fabs(vd) > sp.ramp_start_tolerance[i];
+    if (std::isfinite(v) && (stop.resync.test(i) || apart)) restart.set(i);
+    if (std::isfinite(v) && apart) resume.set(i);
+    if (resume.test(i) && s_.jerk.acceleration()[i] * v < 0.0) keep.set(i);
   }
-  s_.jerk.restart(restart, m.velocity);
+  s_.jerk.restart(restart, m.velocity, keep);  // a deceleration goes on, not an acceleration
+  s_.power.resume(resume);
   Motion mo;
   mo.velocity = s_.jerk.velocity();  // v_d[k]
   const auto jl = s_.jerk.step(ji);
   mo.acceleration = jl.acceleration;
   mo.jerk_limited = jl.flags.limited;
 
-  // the admittance of an axis that is brought to rest follows what is commanded; the
-  // reference integrates v_d
-  if (free.bits != (1u << N) - 1u) {
-    Vec<N> vs_next = tg.admittance.velocity;
-    for (int i = 0; i < N; ++i) {
-      if (!free.test(i)) vs_next[i] = jl.velocity[i];
+  // the admittance of an axis brought to rest follows what is commanded; on a free axis whose
+  // push lets up it does not stay ahead of what the jerk limiter lets through (letting go would
+  // otherwise speed the device up: v_d catching up with a state nobody pushes any more); x_ref
+  // integrates v_d
+  Vec<N> vs_next = tg.admittance.velocity;
+  bool follow = false;
+  for (int i = 0; i < N; ++i) {
+    const double lead = tg.velocity[i] - jl.velocity[i];  // the target ahead of v_d[k+1]
+    if (!free.test(i)) {
+      vs_next[i] = jl.velocity[i];
+      follow = true;
+    } else if (jl.flags.limited.test(i) && lead * jl.velocity[i] > 0.0 &&
+               tg.admittance.force_falling.test(i)) {
+      vs_next[i] -= lead;
+      follow = true;
     }
-    s_.admittance.reset(vs_next);
   }
+  if (follow) s_.admittance.reset(vs_next);
   s_.limits.advance(jl.velocity);
 
   // the position holds: the virtual limits' always, so that a stop does not step the command,
@@ -441,22 +453,7 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
 template <int N>
 CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) noexcept {
   // nothing is measured: the monitor counts the frame, the command ramps to the safe state
-  SafetyObservation<N> obs;
-  obs.fresh = false;
-  obs.time_valid = m.time != FrameTime::NotFinite;
-  obs.time_frozen = m.time == FrameTime::Frozen;
-  obs.time_jump = m.time == FrameTime::Ahead;
-  obs.time_reverse = m.time == FrameTime::Backward;
-  obs.estop = m.estop;
-  obs.enabling_released = !m.enabling;
-  obs.drive_fault = m.drive_fault;  // the device's word, whatever the frame's time
-  if (m.fresh()) {                  // fresh but not every position valid yet: not enabled
-    obs.fresh = true;
-    obs.position_invalid = m.position_invalid;
-    obs.force_invalid = m.force_invalid;
-    obs.force_silent = m.force_silent;
-  }
-  const SafetyDecision<N> d = s_.monitor.observe(obs, dt);
+  const SafetyDecision<N> d = s_.monitor.observe(input_observation(m, false), dt);
   // the stops see no axis measured: STO acts at once, a ramp waits for the measurement
   typename SafeStop<N>::Input si;
   si.request = d.request;

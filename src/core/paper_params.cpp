@@ -67,7 +67,7 @@ ControllerParams<4> paper_controller_params() {
   p.computed_torque.beta_gravity.setConstant(1.0);
   p.computed_torque.beta_friction.setConstant(0.9);
   p.computed_torque.model_lowpass_hz.setConstant(10.0);
-  p.computed_torque.force_feedforward = false;
+  p.computed_torque.force_feedforward = true;
 
   p.model.mass = V(507, 356, 150, 30);
   p.model.viscous = V(369, 32, 300, 20);
@@ -105,6 +105,7 @@ ControllerParams<4> paper_controller_params() {
   s.hands_off_force = V(1.5, 1.5, 1.5, 0.15);
   s.hands_off_time = 0.5;
   s.stop_settle_time = 0.2;
+  s.ramp_start_tolerance = V(0.1, 0.1, 0.05, 0.2);
   s.force_stuck_time = 0.2;
   s.brake = {false, false, true, false};
   s.brake_engage_time = 0.05;

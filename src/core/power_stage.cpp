@@ -42,20 +42,22 @@ typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
     if (st == AxisStop::TorqueOff) {
       u = 0.0;  // STO: no current that can produce motion
       ramping_.set(i);
+      resuming_.bits &= ~(1u << i);
       wanted.set(i);
     } else if (!in.measured.test(i)) {
       u = last + clamp(in.safe_current[i] - last, -step, step);  // to the safe state
       ramping_.set(i);
       wanted.set(i);
-    } else if (ramping_.test(i)) {
-      // from unpowered to the computed current, at a bounded rate (and not before the
-      // feedback has a velocity to act on)
+    } else if (ramping_.test(i) || resuming_.test(i)) {
+      // from unpowered (or from the last current) to the computed current, at a bounded rate
+      // (and not before the feedback has a velocity to act on)
       const double up = params_.resume_step[i];
       if (std::fabs(u - last) > up || !std::isfinite(in.velocity[i])) {
         u = last + clamp(u - last, -up, up);
-        wanted.set(i);  // a brake opens only once the drive holds
+        if (ramping_.test(i)) wanted.set(i);  // a brake opens only once the drive holds
       } else {
         ramping_.bits &= ~(1u << i);
+        resuming_.bits &= ~(1u << i);
       }
     }
     if (in.stop_brake.test(i)) wanted.set(i);

@@ -103,6 +103,7 @@ typename SafeStop<N>::Output SafeStop<N>::step(const Input& in) noexcept {
       runaway_.set(i);
     }
     if (runaway_.test(i) && params_.brake.test(i)) out.brake.set(i);
+    if (runaway_.test(i)) out.runaway.set(i);
     out.state[a] = s;
   }
   out.hold_position = hold_position_;

@@ -27,6 +27,7 @@ void SafetyParams<N>::validate(Validator& v) const {
   v.positive("hands_off_time", hands_off_time);
   v.non_negative("force_stuck_time", force_stuck_time);
   v.non_negative("stop_settle_time", stop_settle_time);
+  v.non_negative("ramp_start_tolerance", ramp_start_tolerance);
   v.in_range("brake_engage_time", brake_engage_time, 0.0, 1.0);
   for (int i = 0; i < N; ++i) {
     const auto fn = [&](Fault f) { return function(f)[static_cast<std::size_t>(i)]; };

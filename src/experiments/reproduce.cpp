@@ -328,7 +328,9 @@ Expected<ReproduceSummary> reproduce(const io::Config& config, const ReproduceOp
          << (n_devices > 1 ? " devices" : " device") << " in " << fmt(summary.seconds)
          << " s. Every figure below is computed by this run; the paper's "
          << "are from Lecours & Gosselin (ISER 2012). The metric keys are documented in "
-         << "docs/reproduce.md. "
+         << "docs/reproduce.md. The paper's experiments run the paper's computed-torque law "
+         << "(the measured push not fed forward), whatever the config ships; the safety and "
+         << "payload experiments run the config's (docs/reproduce.md#the-papers-law). "
          << (options.identify_model
                  ? "The controller's model is identified on each device at the start of the run "
                    "(x, y, theta; AML, as the paper did), never read from the plant: "

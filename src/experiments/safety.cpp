@@ -20,6 +20,7 @@ struct Case {
   double push;               ///< x push [N]
   const char* what;          ///< the function that acts, for the report
   bool estimate_off{false};  ///< the payload estimate off (it carries an added payload)
+  bool paper_law{false};     ///< computed torque without the force feed-forward
 };
 
 constexpr double kFaultAt = 1.5;
@@ -38,7 +39,10 @@ constexpr Case kCases[] = {
     {"estop", "estop@1.5", 150.0, "the emergency stop: SS1, STO once at rest"},
     {"enabling", "enabling-release@1.5", 150.0, "the enabling input let go: SS2, not latched"},
     {"hands_off", "release@1.5", 150.0, "the operator lets go: hands-off ramp, not latched"},
-    {"speed_limit", "", 449.0, "SLS: a 449 N push drives the device past 1.1 v_sat: SS2"},
+    {"speed_limit", "", 449.0,
+     "SLS: the paper's law (no force feed-forward) lets a 449 N push drive the device past 1.1 "
+     "v_sat: SS2",
+     false, true},
 };
 
 }  // namespace
@@ -75,6 +79,7 @@ Expected<Result> run_safety(const Context& ctx) {
     }
     ControllerParams<4> cc = cp;
     if (c.estimate_off) cc.payload_estimation.enabled = false;
+    if (c.paper_law) cc.computed_torque.force_feedforward = false;
     auto rec = sim::run_scenario(*ctx.config.simulation, cc, o);
     if (!rec) return unexpected(rec.error());
     const auto& time = *rec->column("time");

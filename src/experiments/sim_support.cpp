@@ -32,7 +32,7 @@ Expected<sim::Recording> simulate(const Context& ctx, std::string_view experimen
   if (run.back_and_forth) params.operators.back_and_forth = *run.back_and_forth;
   ControllerParams<4> controller = ctx.config.controller;
   if (!run.virtual_limits) controller.virtual_limits.enabled = false;
-  if (run.force_feedforward) controller.computed_torque.force_feedforward = *run.force_feedforward;
+  controller.computed_torque.force_feedforward = run.force_feedforward.value_or(false);
   if (run.variable_admittance) controller.variable_admittance.enabled = *run.variable_admittance;
   auto r = sim::run_scenario(params, controller, o);
   if (!r) {

@@ -34,7 +34,8 @@ struct SimRun {
   /// The paper's experiments ran without virtual limits (its §5.3 describes them, its §7 does not
   /// use them): false turns them off for the run (and SLP with them).
   bool virtual_limits{true};
-  /// Overrides controller.computed_torque.force_feedforward.
+  /// controller.computed_torque.force_feedforward for the run: by default the paper's law (off),
+  /// whatever the config ships (docs/reproduce.md#the-papers-law).
   std::optional<bool> force_feedforward;
   /// Overrides controller.variable_admittance.enabled (its settings stay the config's).
   std::optional<bool> variable_admittance;

@@ -234,6 +234,10 @@ void visit_controller(V& v, P& p) {
         v.field({"stop_settle_time", "s", ">= 0",
                  "the measured speed at or below standstill_velocity this long ends a stop ramp"},
                 s.stop_settle_time);
+        v.field({"ramp_start_tolerance", "m/s", ">= 0",
+                 "a stop ramp starts from the command unless the measured speed exceeds the "
+                 "command's by more than this: then from the measured speed"},
+                s.ramp_start_tolerance);
         v.field(
             {"brake", "", "true, false",
              "the axis has a holding brake (SBC): engaged with STO, before a braked SS1 removes "

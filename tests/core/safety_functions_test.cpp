@@ -119,6 +119,36 @@ TEST(SafetyFunctions, NanForceLatchesAnSs2RampWithinItsJerkThenSosAndAResetResum
   EXPECT_GE(static_cast<int>(r.last.status), 0);  // ok or saturated: running
 }
 
+// a stop ramp starts from the command while the device is where the command is or behind it,
+// and from the measured speed when that exceeds the command's by more than
+// safety.ramp_start_tolerance (a device pushed or driven past its command); the current of a
+// ramp restarted from the measured speed comes back through the power ramp: no period steps it
+// by more than
+// Δ_up = (M + p m_p,max) J_stop T / K_f
+TEST(SafetyFunctions, AStopRampStartsFromTheMeasuredSpeedWhenTheDeviceIsNotWhereTheCommandIs) {
+  const auto p = params();
+  for (double apart : {0.05, 0.2, -0.2}) {
+    Rig r(p);
+    for (int i = 0; i < 1000; ++i)
+      r.step(150.0);  // moving at about v_sat
+    const double vd = r.last.velocity_desired[0];
+    const Vec<4> u0 = r.last.current;
+    r.f.force[0] = std::nan("");  // force-invalid: SS2
+    r.f.velocity[0] = vd + apart;
+    r.f.time = r.k++ * kT;
+    r.last = r.c.step(r.f);
+    ASSERT_TRUE(r.last.safety.ramping.test(0)) << apart;
+    const bool from_measured = apart > p.safety.ramp_start_tolerance[0];
+    EXPECT_EQ(r.last.velocity_desired[0], from_measured ? vd + apart : vd) << apart;
+    const double m = p.model.mass[0] + p.model.payload_inertia[0] * p.model.payload_max;
+    const double up = m * p.safety.stop_jerk[0] * kT / p.drive.force_constant[0];
+    // a device behind its command is driven by the feedback as in any period (not a stop's step)
+    if (from_measured) {
+      EXPECT_LE(std::fabs(r.last.current[0] - u0[0]), std::max(up, 1e-9) + 1e-9) << apart;
+    }
+  }
+}
+
 TEST(SafetyFunctions, ARejectedEncoderSampleEntersNoStateAndStopsTheDevice) {
   auto p = params();
   p.safety.functions[static_cast<std::size_t>(Fault::EncoderJump)].fill(StopFunction::SS1);

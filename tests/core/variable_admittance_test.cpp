@@ -230,6 +230,7 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
       if (left-- <= 0) {
         for (int i = 0; i < 4; ++i)
           push[i] = force(rng);
+        push[3] *= 0.1;                  // θ's torque range is a tenth of the force's
         if (k % 7 == 0) push.setZero();  // let go now and then: the stops
         left = hold(rng);
       }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -90,7 +91,17 @@ TEST(SafetyClosedLoop, ForceFeedforwardHoldsA449NPushWithinTenPercentOfVsat) {
     const auto paper = run(c, p, push_x(f, 0.2, 6.0));
     EXPECT_GT(max_abs(col(paper, "x_drive_velocity")), p.saturation.limit[0] + 0.05) << f;
     EXPECT_TRUE(any_stop(paper)) << f << " N: SLS stops it";
-    EXPECT_LE(max_abs(col(paper, "x_drive_velocity")), p.safety.speed_limit[0] + 0.03) << f;
+    // SLS's contract: the limit, what the drive and the push add in the three periods of
+    // detection, and the command's turn from a⁺ at stop_jerk, a⁺²/(2 J_stop)
+    const double m = c.simulation->device.plant.axes[0].mass;
+    const double a_dev = (p.drive.force_constant[0] * p.drive.current_max[0] + std::fabs(f)) / m;
+    const double a_up = p.acceleration.accel[0];
+    const double contract =
+        p.safety.speed_limit[0] + 3.0 * kT * a_dev + a_up * a_up / (2.0 * p.safety.stop_jerk[0]);
+    const double paper_max = max_abs(col(paper, "x_drive_velocity"));
+    EXPECT_LE(paper_max, contract) << f;
+    std::printf("the paper's law, %+.0f N: fastest %.4f m/s (SLS contract %.4f)\n", f, paper_max,
+                contract);
   }
 }
 

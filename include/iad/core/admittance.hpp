@@ -54,6 +54,7 @@ class Admittance {
     Vec<N> accel;               ///< applied acceleration (v_s[k+1] - v_s[k]) / T
     AxisMask accel_limited;     ///< a_free was outside [accel_lo, accel_hi]
     AxisMask velocity_limited;  ///< the velocity interval was active
+    AxisMask force_falling;     ///< |f[k]| < |f[k-1]|: the driving force lets up
     StageFlags flags;           ///< invalid: non-finite force or damping (zero force used)
   };
 
@@ -84,6 +85,7 @@ class Admittance {
   double period_;
   Vec<N> phi_nominal_;  // φ(c T/m) at the nominal damping, computed once
   Vec<N> velocity_{Vec<N>::Zero()};
+  Vec<N> force_{Vec<N>::Zero()};  // f[k-1], the last period's driving force (0 if invalid)
 };
 
 }  // namespace iad

@@ -122,16 +122,17 @@ class JerkLimiter {
     acceleration_ = acceleration;
     target_prev_ = velocity;
   }
-  /// The axes of `axes` start again from `velocity` with a[k-1] = 0 (they were unpowered: the
-  /// device coasted); the others keep v[k] and a[k-1]. As reset(), every axis's previous target
-  /// becomes its velocity. Nothing changes when `axes` is empty.
-  void restart(AxisMask axes, const Vec<N>& velocity) noexcept {
+  /// The axes of `axes` start again from `velocity`, with a[k-1] = 0 (they were unpowered: the
+  /// device coasted) unless `keep` names them (they were driven: a[k-1] stays); the others keep
+  /// v[k] and a[k-1]. As reset(), every axis's previous target becomes its velocity. Nothing
+  /// changes when `axes` is empty.
+  void restart(AxisMask axes, const Vec<N>& velocity, AxisMask keep = {}) noexcept {
     if (!axes.any()) return;
     Vec<N> v = velocity_, a = acceleration_;
     for (int i = 0; i < N; ++i) {
       if (!axes.test(i)) continue;
       v[i] = velocity[i];
-      a[i] = 0.0;
+      if (!keep.test(i)) a[i] = 0.0;
     }
     reset(v, a);
   }

@@ -7,6 +7,7 @@
 ///   unmeasured axis:           u = u[k-1] + clamp(u_safe - u[k-1], ±Δ_safe)  brake wanted
 ///   powering up (after enable, STO or an unmeasured period), until |u - u[k-1]| <= Δ_up
 ///   with v̂ known:              u = u[k-1] + clamp(u - u[k-1], ±Δ_up)       brake wanted
+///   a stop ramp restarted from the measured speed: the same ramp, with no brake wanted
 ///   SafeStop's brake:                                                        brake wanted
 ///   the brakes: BrakeControl (SBC) on the wanted axes
 /// </pre>
@@ -64,6 +65,10 @@ class PowerStage {
 
   /// Every axis starts unpowered: its current ramps up, its brake stays until the drive holds.
   void power_up() noexcept { ramping_.bits = (1u << N) - 1u; }
+  /// The axes of `axes` take their current to the computed one through the ramp, their brake
+  /// left as it is (a stop ramp restarted from the measured speed: the command changes at once,
+  /// the current by Δ_up per period at most).
+  void resume(AxisMask axes) noexcept { resuming_.bits |= axes.bits; }
 
   /// The axes whose current is still ramping up (their brake, if any, is wanted).
   AxisMask ramping() const noexcept { return ramping_; }
@@ -78,6 +83,7 @@ class PowerStage {
   Params params_;
   BrakeControl<N> brakes_;
   AxisMask ramping_;
+  AxisMask resuming_;  // ramping with the brake left as it is
   AxisMask holds_;
   AxisMask released_;
 };

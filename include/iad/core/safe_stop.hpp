@@ -86,6 +86,7 @@ class SafeStop {
     AxisMask resumed;        ///< back to normal this period
     AxisMask sos_violation;  ///< a held axis left its window this period
     AxisMask brake;          ///< brake now: a braked SS1 axis at rest, or one that moved by itself
+    AxisMask runaway;        ///< moved by itself since its stop began (standstill, following error)
     Vec<N> hold_position;    ///< x_stop of the holding axes
   };
 

@@ -24,6 +24,38 @@
 
 namespace iad {
 
+/// The input check's part of a period's observations: what the frame's time, its inputs and the
+/// device's words say. `stepped`: the controller runs its chain on the frame (fresh, and enabled
+/// or every axis measured): every input's verdict counts. Otherwise a frame that measured
+/// nothing (stale, backward, far ahead, not finite) gives only its time, the operator inputs and
+/// the drives' faults; a fresh frame not yet measured on every axis (before enable) also its
+/// invalid positions and forces.
+template <int N>
+SafetyObservation<N> input_observation(const Measurement<N>& m, bool stepped) noexcept {
+  SafetyObservation<N> obs;
+  obs.estop = m.estop;
+  obs.enabling_released = !m.enabling;
+  obs.drive_fault = m.drive_fault;  // the device's word, whatever the frame's time
+  obs.position_invalid = m.position_invalid;
+  obs.force_invalid = m.force_invalid;
+  obs.force_silent = m.force_silent;
+  if (stepped) {
+    obs.encoder_jump = m.encoder_jump;
+    return obs;
+  }
+  obs.fresh = m.fresh();
+  obs.time_valid = m.time != FrameTime::NotFinite;
+  obs.time_frozen = m.time == FrameTime::Frozen;
+  obs.time_jump = m.time == FrameTime::Ahead;
+  obs.time_reverse = m.time == FrameTime::Backward;
+  if (!m.fresh()) {
+    obs.position_invalid = AxisMask{};
+    obs.force_invalid = AxisMask{};
+    obs.force_silent = AxisMask{};
+  }
+  return obs;
+}
+
 template <int N>
 class SafetyDetectors {
  public:

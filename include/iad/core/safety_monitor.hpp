@@ -197,6 +197,10 @@ struct SafetyParams {
   double force_stuck_time{0.0};  ///< identical force readings while pushed [s], >= 0; 0: off
   double hands_off_time{0.5};    ///< [s], > 0
   double stop_settle_time{0.2};  ///< measured standstill before SOS or STO [s], >= 0
+  /// A stop ramp starts from the command (v_d, a_d) unless the measured speed exceeds |v_d| by
+  /// more than this [m/s], >= 0: then from the measured speed, its current through the power
+  /// ramp (docs/safety.md#stops-and-functions)
+  Vec<N> ramp_start_tolerance{Vec<N>::Constant(0.1)};
   bool hands_off_enabled{true};
   /// Axes with a holding brake (SBC): engaged with STO, while frames are invalid or the axis is
   /// unmeasured, at once on an axis that moves by itself in a stop, and before the current of a
