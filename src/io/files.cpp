@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <random>
 
 namespace iad::io {
 
@@ -60,6 +61,17 @@ int hold_slot(const std::string& path) noexcept {
 
 void free_slot(int i) noexcept {
   if (i >= 0) g_slots[i].state.store(0);
+}
+
+/// Six characters of [A-Za-z0-9], as mkstemp's: a temporary file's name.
+std::string random_suffix() {
+  static constexpr char kChars[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+  thread_local std::mt19937_64 rng{std::random_device{}() ^
+                                   (static_cast<std::uint64_t>(::getpid()) << 32)};
+  std::string s(6, ' ');
+  for (char& c : s)
+    c = kChars[rng() % (sizeof kChars - 1)];
+  return s;
 }
 
 extern "C" void remove_temporaries_and_die(int sig) {
@@ -189,11 +201,25 @@ Expected<OutputFile> OutputFile::create(const std::filesystem::path& path,
   if (!S_ISDIR(fs.st_mode)) {
     return unexpected(ErrorCode::IoError, name + ": " + folder.string() + " is not a folder");
   }
+  // its name is held for the signal handler before the file exists (then O_EXCL makes it ours),
+  // so that a signal at any moment leaves no temporary file behind
   std::string leaf = path.filename().string();
   leaf.insert(0, 1, '.');
-  leaf.append(".XXXXXX");
-  std::string tmp = (folder / leaf).string();
-  const int fd = ::mkstemp(tmp.data());
+  leaf.push_back('.');
+  std::string tmp;
+  int fd = -1;
+  int slot = -1;
+  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
+    tmp = (folder / (leaf + random_suffix())).string();
+    slot = hold_slot(tmp);
+    fd = ::open(tmp.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd >= 0) break;
+    const int err = errno;
+    free_slot(slot);
+    slot = -1;
+    errno = err;
+    if (err != EEXIST) break;
+  }
   if (fd < 0) {
     return unexpected(ErrorCode::IoError,
                       name + ": cannot write in " + folder.string() + ": " + why());
@@ -201,7 +227,7 @@ Expected<OutputFile> OutputFile::create(const std::filesystem::path& path,
   ::close(fd);
   out.write_ = tmp;
   out.pending_ = true;
-  out.slot_ = hold_slot(tmp);
+  out.slot_ = slot;
   return out;
 }
 
@@ -244,7 +270,7 @@ OutputFile::~OutputFile() {
 
 Expected<void> OutputFile::commit() {
   if (!pending_) return {};
-  // the file mode a plain create would have given it (mkstemp makes it 0600)
+  // the file mode a plain create would have given it (the temporary file is made 0600)
   const mode_t mask = ::umask(0);
   ::umask(mask);
   ::chmod(write_.c_str(), 0666 & ~mask);
