@@ -10,7 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <linux/sock_diag.h>
+
+#include <array>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 #include "emulator_process.hpp"
@@ -20,6 +25,37 @@
 namespace {
 
 namespace c4 = iad::device::cia402;
+
+/// The descriptor of this process's UDP socket bound to `address` (the transport's, which it
+/// does not show), or -1.
+int socket_bound_to(const sockaddr_in& address) {
+  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+    const int fd = std::atoi(e.path().filename().c_str());
+    sockaddr_in a{};
+    socklen_t len = sizeof a;
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0 && a.sin_family == AF_INET &&
+        a.sin_port == address.sin_port && a.sin_addr.s_addr == address.sin_addr.s_addr)
+      return fd;
+  }
+  return -1;
+}
+
+/// The bytes of receive memory the datagrams queued in socket `fd` take (SO_MEMINFO: read
+/// without taking any).
+std::uint32_t queued_bytes(int fd) {
+  std::array<std::uint32_t, SK_MEMINFO_VARS> m{};
+  socklen_t len = sizeof m;
+  if (getsockopt(fd, SOL_SOCKET, SO_MEMINFO, m.data(), &len) != 0) return 0;
+  return m[SK_MEMINFO_RMEM_ALLOC];
+}
+
+/// Waits (5 s at most) until socket `fd` holds at least `bytes` of datagrams.
+bool await_queued(int fd, std::uint32_t bytes) {
+  const auto t0 = Clock::now();
+  while (queued_bytes(fd) < bytes && seconds_since(t0) < 5.0)
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  return queued_bytes(fd) >= bytes;
+}
 
 TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent) {
   Emulator e("drives",
@@ -135,7 +171,8 @@ TEST(SocketCan, CarriesFramesWhereTheKernelHasCan) {
 }
 
 // a backlog (a loop that was late) larger than the caller's span: every frame comes, in order,
-// over several calls, each with its age; none of a datagram that did not fit is lost
+// over several calls, each with its age since the kernel queued it; none of a datagram that did
+// not fit is lost
 TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
   const int peer = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   ASSERT_GE(peer, 0);
@@ -154,7 +191,11 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
   socklen_t flen = sizeof from;
   ASSERT_GT(recvfrom(peer, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &flen),
             0);
-  // 20 datagrams of 7 frames (140 frames) before the transport reads any
+  // 20 datagrams of 7 frames (140 frames) before the transport reads any: queued in its socket
+  // (awaited: on a loaded machine the kernel may deliver them late), then 20 ms old
+  const int fd = socket_bound_to(from);
+  ASSERT_GE(fd, 0) << "the transport's socket";
+  std::uint32_t one = 0;  // the receive memory of one datagram
   for (std::uint32_t d = 0; d < 20; ++d) {
     std::array<c4::CanFrame, 7> frames{};
     for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -166,7 +207,13 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
     const std::size_t n = c4::encode_datagram(d + 1, frames, buf);
     ASSERT_EQ(sendto(peer, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&from), flen),
               static_cast<ssize_t>(n));
+    if (d == 0) {
+      ASSERT_TRUE(await_queued(fd, 1)) << "the first datagram never reached the transport";
+      one = queued_bytes(fd);
+    }
   }
+  ASSERT_TRUE(await_queued(fd, 20 * one))
+      << "20 datagrams of " << one << " bytes each: " << queued_bytes(fd) << " bytes queued";
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::vector<c4::CanFrame> got;
   std::array<c4::CanFrame, 16> span{};
@@ -175,8 +222,8 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
     const std::size_t n = (*t)->receive(span, ages);
     for (std::size_t k = 0; k < n; ++k) {
       got.push_back(span[k]);
-      EXPECT_GE(ages[k], 0.015) << "received 20 ms ago";
-      EXPECT_LT(ages[k], 1.0);
+      EXPECT_GE(ages[k], 0.0199) << "received at least 20 ms ago";
+      EXPECT_LE(ages[k], 1.0);
     }
     if (n < span.size()) break;
   }
