@@ -27,13 +27,53 @@ double AgeHistogram::quantile(double q) const noexcept {
 }
 
 HardwareDevice::HardwareDevice(NetftClient sensor, Cia402Drives drives, double period)
-    : sensor_(std::move(sensor)), drives_(std::move(drives)), period_(period) {}
+    : sensor_(std::move(sensor)), drives_(std::move(drives)), period_(period) {
+  pthread_mutexattr_t a;
+  pthread_mutexattr_init(&a);
+  pthread_mutexattr_setprotocol(&a, PTHREAD_PRIO_INHERIT);
+  pthread_mutex_init(&keeper_mutex_, &a);
+  pthread_mutexattr_destroy(&a);
+}
+
+HardwareDevice::~HardwareDevice() {
+  hand_over();
+  if (keeper_.joinable()) keeper_.join();
+  pthread_mutex_destroy(&keeper_mutex_);
+}
+
+void HardwareDevice::keep(Vec<4> hold) {
+  auto next = std::chrono::steady_clock::now();
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(period_));
+  for (;;) {
+    pthread_mutex_lock(&keeper_mutex_);
+    const bool mine = !handed_over_.load(std::memory_order_acquire);
+    if (mine) {
+      const double t = now();
+      drives_.poll(t);
+      drives_.send(hold, cia402::Request::Enable, t);
+    }
+    pthread_mutex_unlock(&keeper_mutex_);
+    if (!mine) return;
+    next += period;
+    std::this_thread::sleep_until(next);
+  }
+}
+
+void HardwareDevice::hand_over() noexcept {
+  if (handed_over_.load(std::memory_order_acquire)) return;  // every period but the first
+  pthread_mutex_lock(&keeper_mutex_);
+  handed_over_.store(true, std::memory_order_release);
+  pthread_mutex_unlock(&keeper_mutex_);
+}
 
 double HardwareDevice::now() const noexcept {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
 bool HardwareDevice::bring_up(const Vec<4>& hold, double limit) {
+  hand_over();  // a keeper of an earlier bring-up
+  if (keeper_.joinable()) keeper_.join();
   const double t0 = now();
   double started = -1.0;
   while (now() - t0 < limit) {
@@ -44,7 +84,13 @@ bool HardwareDevice::bring_up(const Vec<4>& hold, double limit) {
     }
     sensor_.poll(t);
     drives_.poll(t);
-    if (drives_.enabled() && sensor_.has_sample()) return true;
+    if (drives_.enabled() && sensor_.has_sample()) {
+      // the bring-up's command goes on until the loop's first read()
+      drives_.send(hold, cia402::Request::Enable, t);
+      handed_over_.store(false, std::memory_order_release);
+      keeper_ = std::thread([this, hold] { keep(hold); });
+      return true;
+    }
     drives_.send(hold, cia402::Request::Enable, t);
     std::this_thread::sleep_for(std::chrono::duration<double>(period_));
   }
@@ -52,6 +98,8 @@ bool HardwareDevice::bring_up(const Vec<4>& hold, double limit) {
 }
 
 void HardwareDevice::shut_down() {
+  hand_over();
+  if (keeper_.joinable()) keeper_.join();
   for (int k = 0; k < 5; ++k) {
     const double t = now();
     drives_.poll(t);
@@ -61,6 +109,7 @@ void HardwareDevice::shut_down() {
 }
 
 SensorFrame<4> HardwareDevice::read() noexcept {
+  hand_over();
   const double t = now();
   sensor_.poll(t);
   drives_.poll(t);
@@ -109,6 +158,7 @@ SensorFrame<4> HardwareDevice::read() noexcept {
 }
 
 void HardwareDevice::write(const CommandFrame<4>& command) noexcept {
+  hand_over();
   // an axis in STO, or whose brake the controller engaged and whose current it has removed
   // (SBC, then STO), is disabled: no torque is left on (in CSV the drive's own velocity loop
   // would make some), and a holding brake takes the load. CSV's target velocity is 0 where the

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "iad/device/hardware_device.hpp"
@@ -42,10 +43,13 @@ struct Peer {
     socklen_t len = sizeof other;
     return recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&other), &len) > 0;
   }
-  void drain() {
+  /// Reads every datagram waiting: how many there were.
+  int drain() {
     std::array<std::uint8_t, 512> buf{};
-    while (recv(fd, buf.data(), buf.size(), MSG_DONTWAIT) > 0) {
-    }
+    int n = 0;
+    while (recv(fd, buf.data(), buf.size(), MSG_DONTWAIT) > 0)
+      ++n;
+    return n;
   }
   void send(std::span<const std::uint8_t> bytes) {
     sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&other), sizeof other);
@@ -163,6 +167,33 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   }
   f = rig.device->read();
   EXPECT_GE(f.position_age[0], 0.024);
+}
+
+// after the bring-up the drives get its command every period until the loop's first read(): the
+// loop's real-time setup (mlockall, its threads' stacks) takes longer than a communication
+// watchdog of 25 periods (measured: 60 to 90 ms); from the first read() on only the loop sends
+TEST(HardwareDevice, TheDrivesAreKeptFedFromTheBringUpToTheLoopsFirstRead) {
+  Rig rig;
+  ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
+  ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
+  rig.send(1, 10.0, 1.0);  // a force, and every drive in Operation enabled
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(rig.device->bring_up(iad::Vec<4>(0.0, 0.0, 7.36, 0.0), 1.0));
+  EXPECT_TRUE(rig.device->keeping());
+  rig.drives.drain();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the loop's setup
+  const int kept = rig.drives.drain();
+  std::printf("100 ms after the bring-up: %d datagrams to the drives\n", kept);
+  EXPECT_GE(kept, 10) << "the drives were fed meanwhile (50 periods)";
+  EXPECT_LE(kept, 60);
+  (void)rig.device->read();  // the loop's first period
+  EXPECT_FALSE(rig.device->keeping());
+  rig.drives.drain();  // what was on its way
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(rig.drives.drain(), 0) << "only the loop sends now";
+  rig.device->write({});
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.drives.drain(), 1);
 }
 
 }  // namespace

@@ -11,12 +11,20 @@
 /// write() sends the current to the drives (CST), asking them to stay enabled; an axis the
 /// controller has braked and taken the current from (SBC, then STO) is disabled, so that its
 /// drive's holding brake holds it.
+/// Between bring_up() and the loop's first read() a thread of the device keeps sending the
+/// bring-up's command every period: the loop's real-time setup (mlockall, its threads' stacks)
+/// can take longer than the drives' communication watchdog, which would stop them.
 ///
-/// RT-safe: read() and write() are noexcept and allocation-free.
+/// RT-safe: read() and write() are noexcept and allocation-free; the first read() takes the
+/// drives over from that thread (a priority-inheriting lock, once; it waits at most for one send).
+
+#include <pthread.h>
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <thread>
 
 #include "iad/core/device.hpp"
 #include "iad/device/cia402_drives.hpp"
@@ -44,12 +52,18 @@ class AgeHistogram {
 class HardwareDevice final : public Device<4> {
  public:
   HardwareDevice(NetftClient sensor, Cia402Drives drives, double period);
+  ~HardwareDevice() override;
+  HardwareDevice(const HardwareDevice&) = delete;
+  HardwareDevice& operator=(const HardwareDevice&) = delete;
 
   /// Before the loop: polls both links and walks the drives to Operation enabled, sending
   /// `hold` [A] (z's weight) meanwhile; false when they are not up within `limit` seconds.
+  /// Once they are up, `hold` goes on every period (the keeper thread) until the first read().
   bool bring_up(const Vec<4>& hold, double limit);
   /// After the loop: the drives disabled (their brakes engage).
   void shut_down();
+  /// Whether the keeper thread still sends the bring-up's command (until the first read()).
+  bool keeping() const noexcept { return !handed_over_.load(std::memory_order_acquire); }
   /// Asks every drive in Fault for one fault reset (the operator's request; never automatic).
   void reset_drive_faults() noexcept { drives_.reset_faults(); }
 
@@ -68,6 +82,8 @@ class HardwareDevice final : public Device<4> {
 
  private:
   double now() const noexcept;
+  void keep(Vec<4> hold);     // the keeper thread's loop
+  void hand_over() noexcept;  // the caller has the drives: the keeper stops
   NetftClient sensor_;
   Cia402Drives drives_;
   double period_;
@@ -77,6 +93,11 @@ class HardwareDevice final : public Device<4> {
   AgeHistogram force_age_, position_age_;
   std::array<cia402::Request, 4> request_{};  // the last write's
   AxisMask was_enabled_, dropped_;
+  // the keeper: sends under keeper_mutex_ (priority-inheriting: a real-time loop waiting for it
+  // lends it its priority) while handed_over_ is false
+  pthread_mutex_t keeper_mutex_;
+  std::atomic<bool> handed_over_{true};
+  std::thread keeper_;
 };
 
 }  // namespace iad::device
