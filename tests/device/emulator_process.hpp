@@ -1,8 +1,8 @@
 #pragma once
 // Child processes for the link tests: `iadctl ARGS...` with its stdout captured (read without
 // blocking, the pipe kept open so that the child never gets SIGPIPE), and an emulator
-// (`iadctl emulate KIND ... --port 0`) with the port it printed. Killed (SIGTERM) when they go
-// out of scope. Bounded waits only.
+// (`iadctl emulate KIND ... --port 0`, under SCHED_FIFO where granted: it stands for hardware)
+// with the port it printed. Killed (SIGTERM) when they go out of scope. Bounded waits only.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "realtime.hpp"
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -24,11 +26,19 @@ double seconds_since(Clock::time_point t0) {
 
 class Process {
  public:
-  explicit Process(std::vector<std::string> args) {
+  /// fifo_priority > 0: the child under SCHED_FIFO at that priority where granted (realtime.hpp);
+  /// else under the normal policy.
+  explicit Process(std::vector<std::string> args, int fifo_priority = 0) {
     int out[2];
     if (pipe(out) != 0) return;
     pid_ = fork();
     if (pid_ == 0) {
+      // (not the test's own policy, which a fork would pass on)
+      if (fifo_priority > 0) {
+        (void)iad::test::fifo_process(fifo_priority);
+      } else {
+        iad::test::normal_process();
+      }
       dup2(out[1], STDOUT_FILENO);
       dup2(out[1], STDERR_FILENO);
       close(out[0]);
@@ -104,15 +114,18 @@ class Process {
 };
 
 /// `iadctl emulate KIND ARGS... --port 0`, with the port it printed (0 when it printed none).
+/// It stands for hardware: under SCHED_FIFO where granted (realtime.hpp).
 struct Emulator {
   Process process;
   int port{0};
 
   Emulator(const std::string& kind, std::vector<std::string> args)
-      : process([&] {
-          args.insert(args.begin(), {"emulate", kind, "--port", "0"});
-          return args;
-        }()) {
+      : process(
+            [&] {
+              args.insert(args.begin(), {"emulate", kind, "--port", "0"});
+              return args;
+            }(),
+            iad::test::kEmulatorPriority) {
     // that line, not the first: a note may come before it on the same pipe (stderr), such as
     // the default config's "no --config ... here" where the working directory has none
     if (!process.wait_for("listening on ", 5.0)) return;

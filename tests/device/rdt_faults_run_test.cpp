@@ -2,7 +2,9 @@
 // corruptions, duplicates and swaps the run keeps every period, logs only forces the sensor
 // sent, and moves as without them; a link that stalls ends in force-silent and a device at
 // rest. Three processes and the proxy's thread: in the optimised build only, like
-// hardware_run_test.cpp. Bounded waits only.
+// hardware_run_test.cpp. With the shipped config: where a loaded machine's overruns latch
+// `overrun`, a test asserts the link's counts and the stop instead of the motion
+// (loaded_machine.hpp). Bounded waits only.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,18 +66,27 @@ TEST(RdtFaults, ARunThroughAFaultyLinkLogsOnlyTheSensorsForcesAndMoves) {
   RdtProxy proxy(rig.sensor.port, 21);
   ASSERT_GT(proxy.port(), 0);
   const std::string out = out_path("faulty_link");
-  Process run(rig.run_args(out, 3.0, proxy.port()));
+  Process p(rig.run_args(out, 3.0, proxy.port()));
   // the faults once the run has its first records (its first sample has no previous one)
   const auto t0 = Clock::now();
-  while (proxy.records() < 100 && seconds_since(t0) < 5.0)
+  while (proxy.records() < 100 && seconds_since(t0) < 15.0)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   proxy.set_faults(
       {.drop = 0.05, .corrupt = 0.05, .duplicate = 0.02, .reorder = 0.02, .corrupt_low_bit = 25});
-  ASSERT_EQ(run.wait_exit(20.0), 0) << run.output();
-  EXPECT_NE(run.output().find("safety: normal"), std::string::npos) << run.output();
+  const RunOutcome run = finish(p, out);
+  ASSERT_TRUE(run.log) << run.log_error << "\n" << run.output;
+  const auto& log = *run.log;
+  if (run.stop.latched) {
+    EXPECT_EQ(run.exit_code, 1) << run.output;
+    iad::test::expect_overrun_stop(log, run.stop, run.report);
+  } else {
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("safety: normal"), std::string::npos) << run.output;
+    iad::test::expect_complete_log(log, run.report);
+  }
   const Tally t = tally(proxy.events());
-  const SensorLine s = sensor_line(run.output());
-  ASSERT_TRUE(s.found) << run.output();
+  const SensorLine s = sensor_line(run.output);
+  ASSERT_TRUE(s.found) << run.output;
   std::printf(
       "run through the proxy: proxy %llu records, %llu dropped, %llu corrupted (%llu in "
       "rdt_sequence), %llu duplicated, %llu reordered; run: %llu records, %llu lost, "
@@ -92,31 +103,30 @@ TEST(RdtFaults, ARunThroughAFaultyLinkLogsOnlyTheSensorsForcesAndMoves) {
   // sending: a few at the end are the proxy's only)
   const double expected_lost = static_cast<double>(t.dropped + t.words(0, 0));
   EXPECT_NEAR(static_cast<double>(s.lost), expected_lost, 0.05 * expected_lost + 5.0);
-  const auto log = iad::io::read_log(out);
-  ASSERT_TRUE(log) << log.error().message;
-  ASSERT_GE(log->rows(), 1400u) << "every period of the 3 s";
-  for (double st : log->column("status"))
-    ASSERT_GE(st, 0.0) << "no period without a valid input";
+  const auto& status = log.column("status");
+  for (std::size_t k = 0; k < run.rows_before_overrun(); ++k)
+    ASSERT_GE(status[k], 0.0) << "no period without a valid input";
   std::set<std::int32_t> sent;  // every Fx the emulator sent, in counts
   for (const auto& e : proxy.events())
     sent.insert(e.counts[0]);
   std::size_t foreign = 0;
-  for (double x : log->column("x_force")) {
+  for (double x : log.column("x_force")) {
     const double counts = std::round(x * 1e6);
     if (counts / 1e6 != x || !sent.count(static_cast<std::int32_t>(counts))) ++foreign;
   }
   EXPECT_EQ(foreign, 0u) << "logged x forces the emulator never sent";
   for (const char* axis : {"y_force", "z_force", "theta_force"})
-    for (double v : log->column(axis))
+    for (double v : log.column(axis))
       ASSERT_EQ(v, 0.0) << axis;
-  const auto& x = log->column("x_position");
+  if (run.stop.latched) return;  // stopped: no travel to compare
+  const auto& x = log.column("x_position");
   const double travel = x.back() - x.front();
   const double sim_travel = simulated_travel(push, "faulty_link_sim");
   ASSERT_TRUE(std::isfinite(sim_travel)) << "the simulation failed";
   std::printf(
       "travel in 3 s through the faulty link: %.3f m, in-process simulation %.3f m; %zu "
       "rows logged\n",
-      travel, sim_travel, log->rows());
+      travel, sim_travel, log.rows());
   EXPECT_NEAR(travel, sim_travel, 0.05 * sim_travel);
 }
 
@@ -130,20 +140,25 @@ TEST(RdtFaults, AStalledLinkEndsInForceSilentAndADeviceAtRest) {
   RdtProxy proxy(rig.sensor.port, 22);
   ASSERT_GT(proxy.port(), 0);
   const std::string out = out_path("stalled_link");
-  Process run(rig.run_args(out, 3.0, proxy.port()));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1300));  // bring-up, then 1 s
+  Process p(rig.run_args(out, 3.0, proxy.port()));
+  ASSERT_TRUE(await_enabled(rig)) << rig.drives.process.output();
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // 1 s of the push
   proxy.set_faults({.delay = 0.04});
-  EXPECT_EQ(run.wait_exit(20.0), 1) << run.output();  // a fault latched
-  std::printf("%s", run.output().substr(run.output().find("sensor link")).c_str());
-  const auto log = iad::io::read_log(out);
-  ASSERT_TRUE(log) << log.error().message;
-  const auto latched = static_cast<std::uint32_t>(log->column("faults_latched").back());
-  EXPECT_TRUE(latched & (1u << static_cast<int>(iad::Fault::ForceSilent))) << run.output();
-  EXPECT_FALSE(latched & (1u << static_cast<int>(iad::Fault::ForceInvalid))) << run.output();
-  EXPECT_GE(log->rows(), 1400u);  // every period of the 3 s
-  const auto& v = log->column("x_velocity");
-  EXPECT_GT(early_peak(v), 0.1) << "it moved before the stall";
+  const RunOutcome run = finish(p, out);
+  EXPECT_EQ(run.exit_code, 1) << run.output;  // a fault latched
+  if (const auto at = run.output.find("sensor link"); at != std::string::npos)
+    std::printf("%s", run.output.substr(at).c_str());
+  ASSERT_TRUE(run.log) << run.log_error;
+  const auto& log = *run.log;
+  const auto latched = static_cast<std::uint32_t>(log.column("faults_latched").back());
+  const auto silent = iad::test::bit(iad::Fault::ForceSilent);
+  EXPECT_TRUE(latched & silent) << run.output;
+  const auto& v = log.column("x_velocity");
   EXPECT_LT(final_peak(v), 0.01) << "at rest at the end, measured by the drives";
+  if (run.stop.latched) return iad::test::expect_overrun_stop(log, run.stop, run.report, silent);
+  EXPECT_EQ(latched, silent) << iad::test::fault_names(latched);  // not force-invalid
+  iad::test::expect_complete_log(log, run.report);
+  EXPECT_GT(early_peak(v), 0.1) << "it moved before the stall";
 }
 
 }  // namespace

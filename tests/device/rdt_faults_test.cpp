@@ -16,6 +16,7 @@
 #include "hardware_rig.hpp"
 #include "iad/device/netft_client.hpp"
 #include "rdt_proxy.hpp"
+#include "realtime.hpp"
 
 namespace {
 
@@ -40,8 +41,11 @@ const std::vector<std::string> kConstant{"--noise",
                                          "1000000"};
 
 /// The emulator, the proxy in front of it, and the client of the proxy, polled every 0.5 ms by
-/// run() (more often than records come, so that each accepted one is seen).
+/// run() (more often than records come, so that each accepted one is seen) on the test's thread,
+/// which plays the loop: under SCHED_FIFO meanwhile where granted (realtime.hpp), as the loop of
+/// `iadctl run --realtime` is: the link is under test, not this machine's scheduler.
 struct Chain {
+  iad::test::FifoScope fifo{iad::test::kPollerPriority};
   Emulator sensor;
   RdtProxy proxy;
   std::optional<NetftClient> client;
@@ -127,6 +131,8 @@ TEST(RdtFaults, DroppedRecordsAreCountedLostAndTheForceStaysRight) {
   c.reset_age();
   c.proxy.set_faults({.drop = 0.1});
   c.run(2.0, std::ref(exact));
+  for (int k = 0; k < 80 && exact.checked <= 1000; ++k)  // a loaded machine polls less often
+    c.run(0.1, std::ref(exact));
   c.freeze();
   const Tally t = tally(c.proxy.events());
   print("drop 10 %", t, c);

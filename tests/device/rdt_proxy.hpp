@@ -13,7 +13,8 @@
 //   delay      every record is held `delay` seconds, order kept (a delay line: a delay that
 //              grows leaves a gap, one that shrinks a burst)
 //
-// It is a thread of the test (ppoll with 1 ms timeouts; the destructor stops and joins it) and
+// It is a thread of the test (ppoll with 1 ms timeouts, under SCHED_FIFO where granted: it
+// stands for the network, realtime.hpp; the destructor stops and joins it) and
 // it logs, per record, the true sequence and counts and what it did, for the test to compare
 // with what the client counted. Not RT code: it allocates.
 #include <arpa/inet.h>
@@ -35,6 +36,7 @@
 #include <vector>
 
 #include "iad/device/netft_rdt.hpp"
+#include "realtime.hpp"
 
 namespace iad::test {
 
@@ -115,6 +117,7 @@ class RdtProxy {
   };
 
   void run() {
+    (void)fifo_thread(kEmulatorPriority);  // the network, not a share of a loaded machine
     std::array<std::uint8_t, 512> buf{};
     while (!stop_) {
       // wake for the next record due, a datagram, or 1 ms (to see stop_)

@@ -1,6 +1,6 @@
 #pragma once
-// Configs for the tests: configs/iad4.yaml with a line changed (any key, at any depth), and the
-// config of the tests that run the real-time loop in a process of its own.
+// Configs for the tests: configs/iad4.yaml as shipped, or with a line changed (any key, at any
+// depth).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -29,12 +29,14 @@ inline std::string with_line(std::string text, const std::string& key, const std
   return text.replace(at, end - at, key + ": " + value);
 }
 
-/// The config of the tests that run a real-time loop in a process of its own (`run --device hw`,
-/// `serve`): configs/iad4.yaml with the overrun rate bound raised from 5 to 50 per second. They
-/// test the links and the server, not this machine's timing: this machine (a container on a
-/// hypervisor) stalls the loop for 4 to 10 ms now and then even under SCHED_FIFO, in bursts (7
-/// overruns in 3 s latched the overrun fault of a run that was otherwise exact); a gap of
-/// missed_periods_max (10 periods) still latches it.
+/// The config the product ships, which the tests that run the real-time loop in a process of its
+/// own (`run --device hw`, `serve`) use as it is: on a loaded machine their overruns latch
+/// `overrun`, and they assert what the product does then (loaded_machine.hpp).
+inline std::string shipped_config() {
+  return IAD_SOURCE_DIR "/configs/iad4.yaml";
+}
+
+/// (the serve tests' config until they hold their assertions under load: being replaced)
 inline const std::string& rig_config() {
   static const std::string path = [] {
     const std::string p =
