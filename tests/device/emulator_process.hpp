@@ -99,6 +99,10 @@ class Process {
     kill_now();
     return -1;
   }
+  /// Sends `sig` (SIGTERM: `run` and `serve` stop the device, then the loop, and report).
+  void signal(int sig) {
+    if (pid_ > 0) kill(pid_, sig);
+  }
   void kill_now() {
     if (pid_ > 0) {
       kill(pid_, SIGKILL);

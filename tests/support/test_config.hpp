@@ -2,7 +2,6 @@
 // Configs for the tests: configs/iad4.yaml as shipped, or with a line changed (any key, at any
 // depth).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <string>
@@ -34,18 +33,6 @@ inline std::string with_line(std::string text, const std::string& key, const std
 /// `overrun`, and they assert what the product does then (loaded_machine.hpp).
 inline std::string shipped_config() {
   return IAD_SOURCE_DIR "/configs/iad4.yaml";
-}
-
-/// (the serve tests' config until they hold their assertions under load: being replaced)
-inline const std::string& rig_config() {
-  static const std::string path = [] {
-    const std::string p =
-        std::string(IAD_BINARY_DIR) + "/hw_rig_" + std::to_string(getpid()) + ".yaml";
-    std::ofstream(p) << with_line(iad::test::read_file(IAD_SOURCE_DIR "/configs/iad4.yaml"),
-                                  "overruns_per_second_max", "50");
-    return p;
-  }();
-  return path;
 }
 
 }  // namespace
