@@ -74,7 +74,7 @@ TEST(LogRoundTrip, EveryLogOfARunReadsBackIntoReplayAndIdentify) {
       cli::run("simulate --scenario identify-x --seconds 4 --quiet --out '" + sim.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = cli::run("run --seconds 3 --out '" + run.string() + "'");  // x reverses at 1.25 s
-  ASSERT_NE(r.exit_code, 2) << r.output;  // 1 only when a loaded machine made the loop overrun
+  cli::expect_run_ok(r, run.string());  // 1 only where a loaded machine's overruns latched
   r = cli::run("replay '" + sim.string() + "' --config configs/iad4.yaml --out '" + rep.string() +
                "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -95,7 +95,8 @@ TEST(LogRoundTrip, SimulateAndRunWriteTheSchemasColumnsInItsOrder) {
   ASSERT_EQ(
       cli::run("simulate --seconds 0.2 --quiet --out '" + (d / "s.csv").string() + "'").exit_code,
       0);
-  ASSERT_NE(cli::run("run --seconds 0.2 --out '" + (d / "r.csv").string() + "'").exit_code, 2);
+  cli::expect_run_ok(cli::run("run --seconds 0.2 --out '" + (d / "r.csv").string() + "'"),
+                     (d / "r.csv").string());
   using S = iad::log_schema::Source;
   const auto s = iad::io::read_log(d / "s.csv");
   const auto r = iad::io::read_log(d / "r.csv");
@@ -144,7 +145,7 @@ TEST(LogRoundTrip, ARotatedRunIsPartsThatEachReadBack) {
   const fs::path d = fresh_dir("rotate");
   const fs::path log = d / "shift.csv";
   const auto r = cli::run("run --seconds 2.5 --rotate 1 --out '" + log.string() + "'");
-  ASSERT_NE(r.exit_code, 2) << r.output;
+  cli::expect_run_ok(r, (d / "shift.2.csv").string());  // the last part has the run's end
   EXPECT_NE(r.output.find("log parts: 3"), std::string::npos) << r.output;
   std::size_t rows = 0;
   double last = -1.0;

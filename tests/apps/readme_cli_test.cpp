@@ -165,7 +165,7 @@ TEST(DefaultConfig, IsFoundFromAnyWorkingFolder) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir / "log.csv"));
   r = run_in(dir, cli::iadctl(), "run --seconds 0.05 --out run.csv");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  cli::expect_run_ok(r, (dir / "run.csv").string());
   EXPECT_NE(r.output.find("using " + found_config), std::string::npos) << r.output;
   // a configs/iad4.yaml of the working folder comes first, silently
   fs::create_directories(dir / "configs");

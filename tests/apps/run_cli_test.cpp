@@ -15,9 +15,8 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
   const std::string out = cli::binary("run_cli.csv");
   const auto r =
       cli::run("run --config configs/iad4.yaml --device sim --seconds 0.3 --out '" + out + "'");
-  // a loaded machine may latch an overrun: then the run says so and exits 1
-  const bool any_latched = r.output.find("a fault latched") != std::string::npos;
-  ASSERT_EQ(r.exit_code, any_latched ? 1 : 0) << r.output;
+  // a loaded machine's overruns may latch `overrun` (and nothing else): then it exits 1
+  cli::expect_run_ok(r, out);
   for (const char* s : {"jitter", "p99", "overruns", "step", "telemetry"}) {
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   }
@@ -26,7 +25,7 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
   ASSERT_TRUE(t) << t.error().message;
   EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
   // z starts on its brake, released once its drive holds the weight (0.1 s here); after that a
-  // loaded machine may latch an overrun stop (and then brake z): a brake needs a latched fault
+  // loaded machine may latch an overrun stop (and then brake z): a brake needs the latched fault
   const auto& time = t->column("time");
   const auto& latched = t->column("faults_latched");
   const auto& brake = t->column("z_brake_command");
@@ -43,7 +42,7 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
 TEST(RunCli, RealtimeSaysWhetherItWasGranted) {
   const std::string out = cli::binary("run_cli_rt.csv");
   const auto r = cli::run("run --realtime --seconds 0.1 --out '" + out + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  cli::expect_run_ok(r, out);
   EXPECT_NE(r.output.find("SCHED_FIFO"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("mlockall"), std::string::npos) << r.output;
 }
@@ -71,15 +70,21 @@ TEST(RunCli, ASignalStopsTheDeviceThenTheLoopAndLeavesACompleteLog) {
             static_cast<char*>(nullptr));
       _exit(127);
     }
-    usleep(800 * 1000);
+    // mid-run: once the loop runs (before it the signal ends the process), and a while after
+    ASSERT_TRUE(cli::await_threads(pid, 3, 20.0)) << "the loop never started";
+    usleep(300 * 1000);
     ASSERT_EQ(kill(pid, sig), 0);
     int status = 0;
     if (!cli::wait_bounded(pid, 10.0, status))
       FAIL() << "did not end within 10 s of signal " << sig;
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal " << sig;
     const std::string output = iad::test::read_file(text);
+    // a fault latched only where a loaded machine's overruns latched `overrun`
     const bool latched = output.find("a fault latched") != std::string::npos;
     EXPECT_EQ(WEXITSTATUS(status), latched ? 1 : 0) << output;
+    if (latched) {
+      EXPECT_NE(output.find("first fault overrun"), std::string::npos) << output;
+    }
     EXPECT_NE(output.find("stopped on a signal"), std::string::npos) << output;
     EXPECT_NE(output.find("jitter"), std::string::npos) << output;
     const auto t = iad::io::read_log(out, {{"time", "x_velocity", "safety_mode"}});

@@ -18,7 +18,7 @@ TEST(MujocoCli, SimulateAndRunOnMujocoWriteTheSameColumns) {
   r = cli::run("simulate --device mujoco --seconds 1 --quiet --out '" + b + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = cli::run("run --device mujoco --seconds 0.5 --out '" + c + "'");
-  ASSERT_NE(r.exit_code, 2) << r.output;  // 1 only for overruns on a loaded machine
+  cli::expect_run_ok(r, c);  // 1 only where a loaded machine's overruns latched
   const auto ta = iad::io::read_log(a), tb = iad::io::read_log(b), tc = iad::io::read_log(c);
   ASSERT_TRUE(ta && tb && tc);
   EXPECT_EQ(ta->names(), tb->names());
