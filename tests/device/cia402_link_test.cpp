@@ -10,54 +10,27 @@
 
 #include <gtest/gtest.h>
 
-#include <linux/sock_diag.h>
-
 #include <array>
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <vector>
 
 #include "emulator_process.hpp"
 #include "iad/core/paper_params.hpp"
 #include "iad/device/cia402_drives.hpp"
+#include "socket_queue.hpp"
 
 namespace {
 
 namespace c4 = iad::device::cia402;
 
-/// The descriptor of this process's UDP socket bound to `address` (the transport's, which it
-/// does not show), or -1.
-int socket_bound_to(const sockaddr_in& address) {
-  for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
-    const int fd = std::atoi(e.path().filename().c_str());
-    sockaddr_in a{};
-    socklen_t len = sizeof a;
-    if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) == 0 && a.sin_family == AF_INET &&
-        a.sin_port == address.sin_port && a.sin_addr.s_addr == address.sin_addr.s_addr)
-      return fd;
-  }
-  return -1;
-}
-
-/// The bytes of receive memory the datagrams queued in socket `fd` take (SO_MEMINFO: read
-/// without taking any).
-std::uint32_t queued_bytes(int fd) {
-  std::array<std::uint32_t, SK_MEMINFO_VARS> m{};
-  socklen_t len = sizeof m;
-  if (getsockopt(fd, SOL_SOCKET, SO_MEMINFO, m.data(), &len) != 0) return 0;
-  return m[SK_MEMINFO_RMEM_ALLOC];
-}
-
-/// Waits (5 s at most) until socket `fd` holds at least `bytes` of datagrams.
-bool await_queued(int fd, std::uint32_t bytes) {
-  const auto t0 = Clock::now();
-  while (queued_bytes(fd) < bytes && seconds_since(t0) < 5.0)
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  return queued_bytes(fd) >= bytes;
-}
+using iad::test::await_queued;
+using iad::test::queued_bytes;
+using iad::test::socket_bound_to;
 
 TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent) {
+  // this thread is the master, a cycle every 2 ms: as a loop, under SCHED_FIFO where granted (a
+  // master held up for 25 cycles would be the watchdog's too early)
+  const iad::test::FifoScope fifo(iad::test::kPollerPriority);
   Emulator e("drives",
              {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--watchdog-periods", "25"});
   ASSERT_GT(e.port, 0) << "the emulator printed no port";
@@ -174,6 +147,8 @@ TEST(SocketCan, CarriesFramesWhereTheKernelHasCan) {
 // over several calls, each with its age since the kernel queued it; none of a datagram that did
 // not fit is lost
 TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
+  const iad::test::ReceiveStamps stamps;
+  ASSERT_TRUE(stamps.on()) << "the kernel never stamped a datagram as it came";
   const int peer = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   ASSERT_GE(peer, 0);
   sockaddr_in a{};
@@ -192,7 +167,8 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
   ASSERT_GT(recvfrom(peer, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &flen),
             0);
   // 20 datagrams of 7 frames (140 frames) before the transport reads any: queued in its socket
-  // (awaited: on a loaded machine the kernel may deliver them late), then 20 ms old
+  // and stamped there (both awaited: on a loaded machine the kernel may do either late), then
+  // 20 ms old
   const int fd = socket_bound_to(from);
   ASSERT_GE(fd, 0) << "the transport's socket";
   std::uint32_t one = 0;  // the receive memory of one datagram

@@ -1,7 +1,8 @@
 // HardwareDevice over real loopback sockets, the two peers played by this test: read() and
 // write() allocate nothing with traffic on both links; the frame carries the sensor's force
 // and the drives' positions with their ages (since the kernel received them); a drive that
-// reports Fault is the frame's drive_fault.
+// reports Fault is the frame's drive_fault. What the peers send is awaited in the device's
+// sockets (bounded) before the test reads or lets time pass.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -16,6 +17,7 @@
 
 #include "iad/device/hardware_device.hpp"
 #include "no_alloc.hpp"
+#include "socket_queue.hpp"
 
 namespace {
 
@@ -89,16 +91,27 @@ struct Rig {
     const std::size_t n = c4::encode_datagram(k, frames, buf);
     drives.send(std::span<const std::uint8_t>(buf.data(), n));
   }
+  /// Waits (bounded) until what send() sent is queued in the device's two sockets, so that its
+  /// stamp is older than what follows (on a loaded machine the kernel may queue a datagram late).
+  bool delivered() {
+    if (sensor_fd < 0) sensor_fd = iad::test::socket_bound_to(sensor.other);
+    if (drives_fd < 0) drives_fd = iad::test::socket_bound_to(drives.other);
+    return sensor_fd >= 0 && drives_fd >= 0 && iad::test::await_queued(sensor_fd, 1) &&
+           iad::test::await_queued(drives_fd, 1);
+  }
   Peer sensor, drives;
   std::optional<iad::device::HardwareDevice> device;
+  int sensor_fd{-1}, drives_fd{-1};
 };
 
 TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSamplesAges) {
+  const iad::test::ReceiveStamps stamps;
+  ASSERT_TRUE(stamps.on()) << "the kernel never stamped a datagram as it came";
   Rig rig;
   ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
   ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
   rig.send(1, 10.0, 1.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(rig.delivered());
   iad::SensorFrame<4> f = rig.device->read();  // warm up
   ASSERT_EQ(f.force[0], 10.0);
   iad::CommandFrame<4> cmd;
@@ -107,7 +120,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   for (std::uint32_t k = 2; k < 300; ++k) {
     rig.send(k, 10.0 + k * 1e-3, 1.0 + k * 1e-4);
     rig.drives.drain();  // the commands
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    ASSERT_TRUE(rig.delivered()) << k;
     const std::size_t before = iad::test::allocations_so_far();
     f = rig.device->read();
     rig.device->write(cmd);
@@ -121,6 +134,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   EXPECT_EQ(rig.device->sensor().health().accepted, 299u);
   // a sample read 20 ms after it came is 20 ms old, whatever the loop's clock says
   rig.send(300, 5.0, 1.5);
+  ASSERT_TRUE(rig.delivered());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   f = rig.device->read();
   EXPECT_GE(f.force_age, 0.019);
@@ -136,7 +150,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   // stays so while the drive stays in Fault
   for (std::uint32_t k = 301; k < 305; ++k) {
     rig.send(k, 5.0, 1.5, 0x0008);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_TRUE(rig.delivered()) << k;
     f = rig.device->read();
     rig.device->write(cmd);
   }
@@ -151,7 +165,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   for (std::uint32_t k = 305; k < 309; ++k) {
     rig.device->write(sto);
     rig.send(k, 5.0, 1.5, 0x0040);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_TRUE(rig.delivered()) << k;
     f = rig.device->read();
   }
   EXPECT_FALSE(f.drive_fault.any());
@@ -177,7 +191,7 @@ TEST(HardwareDevice, TheDrivesAreKeptFedFromTheBringUpToTheLoopsFirstRead) {
   ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
   ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
   rig.send(1, 10.0, 1.0);  // a force, and every drive in Operation enabled
-  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(rig.delivered());
   ASSERT_TRUE(rig.device->bring_up(iad::Vec<4>(0.0, 0.0, 7.36, 0.0), 1.0));
   EXPECT_TRUE(rig.device->keeping());
   rig.drives.drain();

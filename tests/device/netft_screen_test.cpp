@@ -97,14 +97,14 @@ struct Link {
     if (c) client.emplace(std::move(*c));
   }
   bool up() { return client && sensor.wait_start(); }
-  /// Sends b and polls until the client has read it (1 s at most), 1 ms later on its clock.
+  /// Sends b and polls until the client has read it (5 s at most), 1 ms later on its clock.
   void deliver(const Bytes& b) {
     const auto before = client->health().received;
     sensor.send(b);
     now += 0.001;
     const auto t0 = std::chrono::steady_clock::now();
     while (client->health().received == before &&
-           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1)) {
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5)) {
       client->poll(now);
       if (client->health().received == before)
         std::this_thread::sleep_for(std::chrono::microseconds(50));
