@@ -4,6 +4,8 @@
 // the record beside each log names the schema, iadctl's version and the config by its hash.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 
 #include "cli.hpp"
@@ -145,21 +147,34 @@ TEST(LogRoundTrip, ARotatedRunIsPartsThatEachReadBack) {
   const fs::path d = fresh_dir("rotate");
   const fs::path log = d / "shift.csv";
   const auto r = cli::run("run --seconds 2.5 --rotate 1 --out '" + log.string() + "'");
-  cli::expect_run_ok(r, (d / "shift.2.csv").string());  // the last part has the run's end
-  EXPECT_NE(r.output.find("log parts: 3"), std::string::npos) << r.output;
-  std::size_t rows = 0;
+  // a part per second of the log's time: the simulated device's, a period per period run, so
+  // 3 parts unless a loaded machine made the loop miss more than 250 of its 1250 periods
+  const auto report = iad::test::loop_report(r.output);
+  ASSERT_TRUE(report.found()) << r.output;
+  const auto parts =
+      static_cast<int>(std::floor(static_cast<double>(report.periods_run - 1) * 0.002 + 1e-9)) + 1;
+  ASSERT_GE(parts, 1);
+  const std::vector<std::string> names{"shift.csv", "shift.1.csv", "shift.2.csv"};
+  ASSERT_LE(parts, 3);
+  cli::expect_run_ok(r, (d / names[parts - 1]).string());  // the last part has the run's end
+  if (parts > 1) {
+    EXPECT_NE(r.output.find("log parts: " + std::to_string(parts)), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(d / ("shift." + std::to_string(parts) + ".csv")));
+  long long rows = 0;
   double last = -1.0;
-  for (const char* part : {"shift.csv", "shift.1.csv", "shift.2.csv"}) {
+  for (int k = 0; k < parts; ++k) {
+    const std::string& part = names[k];
     const auto t = iad::io::read_log(d / part);
     ASSERT_TRUE(t) << part << ": " << t.error().message;
     EXPECT_GT(t->column("time").front(), last) << part;  // the parts follow each other
     last = t->column("time").back();
-    rows += t->rows();
+    rows += static_cast<long long>(t->rows());
     EXPECT_TRUE(fs::exists(iad::io::meta_beside(d / part))) << part;
     reads_back(d / part, d, part, false);
   }
-  EXPECT_GT(rows, 1000u);  // 1250 periods, less any missed on a loaded machine
-  EXPECT_LE(rows, 1250u);
+  EXPECT_EQ(rows, report.periods_run) << "a row per period run, in the parts";
+  EXPECT_EQ(report.periods_run + report.periods_missed, 1250);
 }
 
 TEST(LogRoundTrip, NothingIsWrittenBesideADevice) {

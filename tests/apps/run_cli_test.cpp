@@ -23,7 +23,10 @@ TEST(RunCli, DrivesTheSimulatedDeviceAndPrintsTimingStatistics) {
   const auto t = iad::io::read_log(out, {{"time", "x_force", "x_command", "safety_mode",
                                           "faults_active", "faults_latched", "z_brake_command"}});
   ASSERT_TRUE(t) << t.error().message;
-  EXPECT_GT(t->rows(), 100u);  // 150 periods, less any missed on a loaded machine
+  // a row per period run: 150, less any a loaded machine made the loop miss
+  const auto report = iad::test::loop_report(r.output);
+  EXPECT_EQ(static_cast<long long>(t->rows()), report.periods_run) << r.output;
+  EXPECT_EQ(report.periods_run + report.periods_missed, 150) << r.output;
   // z starts on its brake, released once its drive holds the weight (0.1 s here); after that a
   // loaded machine may latch an overrun stop (and then brake z): a brake needs the latched fault
   const auto& time = t->column("time");
@@ -79,16 +82,12 @@ TEST(RunCli, ASignalStopsTheDeviceThenTheLoopAndLeavesACompleteLog) {
       FAIL() << "did not end within 10 s of signal " << sig;
     ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal " << sig;
     const std::string output = iad::test::read_file(text);
-    // a fault latched only where a loaded machine's overruns latched `overrun`
-    const bool latched = output.find("a fault latched") != std::string::npos;
-    EXPECT_EQ(WEXITSTATUS(status), latched ? 1 : 0) << output;
-    if (latched) {
-      EXPECT_NE(output.find("first fault overrun"), std::string::npos) << output;
-    }
     EXPECT_NE(output.find("stopped on a signal"), std::string::npos) << output;
     EXPECT_NE(output.find("jitter"), std::string::npos) << output;
-    const auto t = iad::io::read_log(out, {{"time", "x_velocity", "safety_mode"}});
+    const auto t = iad::io::read_log(out);
     ASSERT_TRUE(t) << t.error().message;  // every row complete, or the reader refuses it
+    // exit 1 only where a loaded machine's overruns latched `overrun`, and nothing else
+    cli::expect_run_ok({WEXITSTATUS(status), output}, out);
     EXPECT_LT(t->rows(), 15000u) << "stopped early";
     // the device was stopped first: at rest and stopped in the last row
     EXPECT_LE(std::fabs(t->column("x_velocity").back()), 0.005 + 1e-12);  // standstill_velocity

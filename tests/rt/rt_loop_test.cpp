@@ -191,6 +191,8 @@ TEST(RtLoop, RealTimeRunsForTheRequestedDurationAtThePeriod) {
   auto controller = make_controller();
   iad::rt::LoopOptions options;
   options.duration = 0.2;
+  options.realtime = true;  // SCHED_FIFO where granted: then a loaded machine misses few periods
+  options.priority = 10;
   auto loop = make_loop(options);
   std::vector<iad::rt::TelemetryRecord<1>> records;
   records.reserve(200);
@@ -204,7 +206,9 @@ TEST(RtLoop, RealTimeRunsForTheRequestedDurationAtThePeriod) {
   EXPECT_EQ(report->periods_requested, 100);
   // every deadline is either executed or skipped by an overrun
   EXPECT_EQ(report->periods_run + report->periods_missed, 100);
-  EXPECT_GE(report->periods_run, 50);  // a loaded machine may skip some, not half
+  // a loaded machine may skip some; not half, under SCHED_FIFO not a tenth
+  EXPECT_GE(report->periods_run, report->realtime.fifo_granted ? 90 : 50)
+      << report->overruns << " overruns";
   // the last executed deadline is at least 99 periods after the first, one period after start
   EXPECT_GE(report->elapsed, 0.199);
   EXPECT_LT(report->elapsed, 5.0);
@@ -231,7 +235,11 @@ TEST(RtLoop, SlowReadOverrunsSkipsToTheNextDeadlineAndReportsThroughTheHook) {
   device.sleep_at_read(10, 5'000'000);  // 5 ms in the 11th period's read
   auto controller = make_controller();
   iad::rt::LoopOptions options;
-  options.periods = 40;
+  // 0.4 s, so that periods are left after it even when a loaded machine holds the loop up for
+  // longer; SCHED_FIFO where granted
+  options.periods = 200;
+  options.realtime = true;
+  options.priority = 10;
   auto loop = make_loop(options);
 
   struct Overruns {
@@ -240,7 +248,7 @@ TEST(RtLoop, SlowReadOverrunsSkipsToTheNextDeadlineAndReportsThroughTheHook) {
     int first_missed{0};
   } seen;
   std::vector<iad::rt::TelemetryRecord<1>> records;
-  records.reserve(64);
+  records.reserve(256);
   iad::rt::LoopHooks<1> hooks;
   hooks.advance = [&device] { device.advance(); };
   hooks.on_overrun = [&seen](int missed) {
@@ -254,7 +262,7 @@ TEST(RtLoop, SlowReadOverrunsSkipsToTheNextDeadlineAndReportsThroughTheHook) {
   EXPECT_GE(report->overruns, 1);
   EXPECT_EQ(seen.calls, report->overruns);         // each overrun reached the hook once
   EXPECT_GE(seen.missed, report->periods_missed);  // equal unless the last period overran
-  EXPECT_EQ(report->periods_run + report->periods_missed, 40);
+  EXPECT_EQ(report->periods_run + report->periods_missed, 200);
   EXPECT_GE(report->step.max_ns, 5'000'000);
   // the slow read (the 11th; one record per read) ended >= 5 ms after its deadline d_k, so
   // >= 3 ms after d_{k+1}: d_{k+1} and d_{k+2} are skipped

@@ -716,9 +716,15 @@ TEST(Serve, WithARealDeviceThePageIsAReadOnlyView) {
   }
   EXPECT_NEAR(numbers(after, "position").at(0), numbers(before, "position").at(0), 1e-3);
   EXPECT_NEAR(numbers(after, "hand").at(0), 0.0, 1e-9) << "no hand on a real device";
-  // a fault at the end only when a loaded machine's overruns latched one
+  // a fault at the end only where a loaded machine's overruns latched `overrun` (and a stall's
+  // time-jump: the device's clock is the wall clock), nothing else: its log says
   const int rc = serve.wait_exit(20.0);
-  EXPECT_EQ(rc, serve.output().find("first fault overrun") != std::string::npos ? 1 : 0)
+  const auto log = iad::io::read_log(Serve::log_path("hw"));
+  ASSERT_TRUE(log) << log.error().message << "\n" << serve.output();
+  const auto stop = iad::test::overrun_stop(*log);
+  EXPECT_EQ(rc, stop.latched ? 1 : 0) << serve.output();
+  EXPECT_EQ(stop.at_end & ~iad::test::kStallFaults, 0u)
+      << iad::test::fault_names(stop.at_end) << "\n"
       << serve.output();
 }
 #endif
