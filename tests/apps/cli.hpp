@@ -59,6 +59,7 @@ inline void expect_run_ok(const Result& r, const std::string& log) {
     return;
   }
   EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_EQ(stop.before, 0u) << iad::test::fault_names(stop.before) << "\n" << r.output;
   EXPECT_EQ(stop.at_end & ~iad::test::kStallFaults, 0u)
       << "latched besides the stall's: " << iad::test::fault_names(stop.at_end) << "\n"
       << r.output;

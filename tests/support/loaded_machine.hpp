@@ -53,6 +53,10 @@ constexpr std::uint32_t bit(Fault f) {
 /// device's clock is the wall clock (a stalled process sees its next frame more than
 /// missed_periods_max periods after the last).
 inline constexpr std::uint32_t kStallFaults = bit(Fault::Overrun) | bit(Fault::TimeJump);
+/// And those a stall of the whole machine latches with them, in the stall's period: the links'
+/// newest samples too old (their senders were held up too).
+inline constexpr std::uint32_t kStallAgeFaults =
+    bit(Fault::ForceSilent) | bit(Fault::PositionInvalid);
 
 /// "overrun, time-jump": the names of the faults in `bits`.
 inline std::string fault_names(std::uint32_t bits) {
@@ -65,13 +69,16 @@ inline std::string fault_names(std::uint32_t bits) {
   return s.empty() ? "none" : s;
 }
 
-/// Where a log's faults_latched first has `overrun`, and what had latched before.
+/// Where a log's faults_latched first has `overrun`, and what had latched before. The stall is
+/// that row and the one before: a stall seen at a frame's time (time-jump, the samples' ages)
+/// latches in the period it ends, its overrun in the next one.
 struct OverrunStop {
   bool latched{false};
   std::size_t row{0};       ///< the first row with `overrun` latched
   double time{0.0};         ///< since the first row [s]
   double left{0.0};         ///< from it to the last row [s]
-  std::uint32_t before{0};  ///< the faults latched in the row before it
+  std::uint32_t before{0};  ///< the faults latched before the stall (two rows before it)
+  std::uint32_t stall{0};   ///< those that latched in the stall's two rows
   std::uint32_t at_end{0};  ///< the faults latched in the last row
 };
 
@@ -87,7 +94,8 @@ inline OverrunStop overrun_stop(const io::LogTable& log) {
       s.row = k;
       s.time = time[k] - time.front();
       s.left = time.back() - time[k];
-      s.before = k > 0 ? static_cast<std::uint32_t>(latched[k - 1]) : 0u;
+      s.before = k > 1 ? static_cast<std::uint32_t>(latched[k - 2]) : 0u;
+      s.stall = static_cast<std::uint32_t>(latched[k]) & ~s.before;
       break;
     }
   }
@@ -108,9 +116,10 @@ inline void expect_complete_log(const io::LogTable& log, const LoopReport& r) {
 inline constexpr double kStopTime = 1.0;
 
 /// The assertions of a run whose overruns latched `overrun` (s.latched), beside `expected`, the
-/// faults the test itself causes: nothing but those latched before it; nothing but those and the
-/// stall's at the end; after it no row in normal or hands-off (the stop holds), and every axis
-/// at rest (|v| < 0.01 over the last 100 rows) when the stop had kStopTime; the log complete.
+/// faults the test itself causes: nothing but those latched before the stall; in it nothing but
+/// those, the stall's and the ages a stall of the machine causes; at the end nothing more but a
+/// later stall's; after it no row in normal or hands-off (the stop holds), and every axis at rest
+/// (|v| < 0.01 over the last 100 rows) when the stop had kStopTime; the log complete.
 inline void expect_overrun_stop(const io::LogTable& log, const OverrunStop& s, const LoopReport& r,
                                 std::uint32_t expected = 0) {
   ASSERT_TRUE(s.latched);
@@ -121,8 +130,12 @@ inline void expect_overrun_stop(const io::LogTable& log, const OverrunStop& s, c
       fault_names(s.at_end).c_str());
   EXPECT_GT(r.periods_missed, 0) << "overrun latched without a missed period";
   EXPECT_EQ(s.before & ~expected, 0u) << "latched before the overrun: " << fault_names(s.before);
-  EXPECT_EQ(s.at_end & ~(expected | kStallFaults), 0u)
-      << "latched besides the stall's: " << fault_names(s.at_end & ~(expected | kStallFaults));
+  const std::uint32_t stall = kStallFaults | kStallAgeFaults;
+  EXPECT_EQ(s.stall & ~(expected | stall), 0u)
+      << "latched with the overrun: " << fault_names(s.stall & ~(expected | stall));
+  const std::uint32_t allowed = expected | kStallFaults | s.stall;
+  EXPECT_EQ(s.at_end & ~allowed, 0u)
+      << "latched besides the stall's: " << fault_names(s.at_end & ~allowed);
   const auto& mode = log.column("safety_mode");
   for (std::size_t k = s.row; k < mode.size(); ++k) {
     ASSERT_GE(mode[k], static_cast<double>(SafetyMode::Holding)) << "row " << k << ": not stopped";

@@ -711,7 +711,7 @@ TEST(Serve, WithARealDeviceThePageIsAReadOnlyView) {
   EXPECT_EQ(text(after, "control"), "free") << after;
   EXPECT_GE(number(after, "ignored"), 30.0) << after;
   EXPECT_EQ(text(after, "controller"), "ct");
-  if (!stopped_by_overrun(after, {"time-jump"})) {
+  if (!stopped_by_overrun(after, {"time-jump", "force-silent", "position-invalid"})) {
     EXPECT_NE(after.find("\"faults\":[]"), std::string::npos) << after;
   }
   EXPECT_NEAR(numbers(after, "position").at(0), numbers(before, "position").at(0), 1e-3);
@@ -723,8 +723,12 @@ TEST(Serve, WithARealDeviceThePageIsAReadOnlyView) {
   ASSERT_TRUE(log) << log.error().message << "\n" << serve.output();
   const auto stop = iad::test::overrun_stop(*log);
   EXPECT_EQ(rc, stop.latched ? 1 : 0) << serve.output();
-  EXPECT_EQ(stop.at_end & ~iad::test::kStallFaults, 0u)
+  EXPECT_EQ(stop.before, 0u) << iad::test::fault_names(stop.before) << "\n" << serve.output();
+  EXPECT_EQ(stop.at_end & ~(iad::test::kStallFaults | stop.stall), 0u)
       << iad::test::fault_names(stop.at_end) << "\n"
+      << serve.output();
+  EXPECT_EQ(stop.stall & ~(iad::test::kStallFaults | iad::test::kStallAgeFaults), 0u)
+      << iad::test::fault_names(stop.stall) << "\n"
       << serve.output();
 }
 #endif
