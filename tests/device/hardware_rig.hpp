@@ -38,7 +38,8 @@ inline std::vector<std::string> drive_args(const std::string& config,
 struct Rig {
   Emulator sensor;
   Emulator drives;
-  Rig(std::vector<std::string> sensor_args, const std::string& drives_config = shipped_config(),
+  Rig(std::vector<std::string> sensor_args,
+      const std::string& drives_config = shipped_config_path(),
       std::vector<std::string> more_drive_args = {})
       : sensor("netft", std::move(sensor_args)),
         drives("drives", drive_args(drives_config, std::move(more_drive_args))) {}
@@ -49,7 +50,7 @@ struct Rig {
                                     int sensor_port = 0) const {
     return {"run",
             "--config",
-            shipped_config(),
+            shipped_config_path(),
             "--realtime",
             "--device",
             "hw",
@@ -143,7 +144,7 @@ inline double simulated_travel(const std::vector<double>& x_force, const std::st
       fl << static_cast<double>(k) * 0.002 << "," << x_force[k] << ",0,0,0\n";
   }
   const std::string sim = out_path(name);
-  Process s({"simulate", "--config", shipped_config(), "--scenario", "replay", "--force-log",
+  Process s({"simulate", "--config", shipped_config_path(), "--scenario", "replay", "--force-log",
              force_log, "--seconds", std::to_string(static_cast<double>(x_force.size()) * 0.002),
              "--quiet", "--out", sim});
   if (s.wait_exit(30.0) != 0) return std::numeric_limits<double>::quiet_NaN();

@@ -138,7 +138,7 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
 // their measured state; the drive stays in Fault (nobody asked for a reset), and the log has
 // every period
 TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
-  Rig rig({"--force", "40,0,0,0,0,0"}, shipped_config(), {"--fault-after", "1.0"});
+  Rig rig({"--force", "40,0,0,0,0,0"}, shipped_config_path(), {"--fault-after", "1.0"});
   ASSERT_GT(rig.drives.port, 0);
   const std::string out = out_path("drive_fault");
   Process p(rig.run_args(out, 3.0));
@@ -190,7 +190,8 @@ TEST(HardwareRun, TheCsvFallbackMovesTheDeviceAsCstDoes) {
     Rig rig({"--force", "40,0,0,0,0,0"});  // each mode from the same start: fresh emulators
     EXPECT_GT(rig.drives.port, 0);
     const std::string cfg = out_path("csv_" + mode) + ".yaml";
-    std::ofstream(cfg) << with_line(iad::test::read_file(shipped_config()), "drive_mode", mode);
+    std::ofstream(cfg) << with_line(iad::test::read_file(shipped_config_path()), "drive_mode",
+                                    mode);
     const std::string out = out_path("mode_" + mode);
     std::vector<std::string> args = rig.run_args(out, 2.0);
     args[2] = cfg;  // --config
@@ -221,7 +222,7 @@ TEST(HardwareRun, TheCsvFallbackMovesTheDeviceAsCstDoes) {
 // the config's hardware section names the links (no flags), the drive emulator and the run both
 // take its node ids (11 to 14) and encoder scale from it, and a flag overrides an address
 TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
-  const std::string base = iad::test::read_file(shipped_config());
+  const std::string base = iad::test::read_file(shipped_config_path());
   std::string text = with_line(base, "nodes", "[11, 12, 13, 14]");
   text = with_line(text, "counts_per_unit", "[200000, 200000, 100000, 100000]");
   const std::string cfg = out_path("hw_config") + ".yaml";

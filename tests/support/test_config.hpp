@@ -28,10 +28,11 @@ inline std::string with_line(std::string text, const std::string& key, const std
   return text.replace(at, end - at, key + ": " + value);
 }
 
-/// The config the product ships, which the tests that run the real-time loop in a process of its
-/// own (`run --device hw`, `serve`) use as it is: on a loaded machine their overruns latch
-/// `overrun`, and they assert what the product does then (loaded_machine.hpp).
-inline std::string shipped_config() {
+/// The config the product ships (its path; iad::test::shipped_config() is it loaded), which the
+/// tests that run the real-time loop in a process of its own (`run --device hw`, `serve`) use as it
+/// is: on a loaded machine their overruns latch `overrun`, and they assert what the product does
+/// then (loaded_machine.hpp).
+inline std::string shipped_config_path() {
   return IAD_SOURCE_DIR "/configs/iad4.yaml";
 }
 

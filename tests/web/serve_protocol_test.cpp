@@ -300,7 +300,7 @@ struct Serve {
   int port{0};
   std::string log;
   Serve(double seconds, const std::string& name, const std::string& device = "sim")
-      : process({"serve", "--config", shipped_config(), "--device", device, "--port", "0",
+      : process({"serve", "--config", shipped_config_path(), "--device", device, "--port", "0",
                  "--seconds", std::to_string(seconds), "--out", log_path(name)}),
         log(log_path(name)) {
     const std::string key = "serving http://127.0.0.1:";
@@ -689,7 +689,7 @@ TEST(Serve, WithARealDeviceThePageIsAReadOnlyView) {
   Rig rig({"--force", "0,0,0,0,0,0"});
   ASSERT_GT(rig.sensor.port, 0);
   ASSERT_GT(rig.drives.port, 0);
-  Process serve({"serve", "--config", shipped_config(), "--device", "hw", "--sensor",
+  Process serve({"serve", "--config", shipped_config_path(), "--device", "hw", "--sensor",
                  "netft://127.0.0.1:" + std::to_string(rig.sensor.port), "--drives",
                  "cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port), "--port", "0",
                  "--seconds", "8", "--out", Serve::log_path("hw")});
