@@ -4,6 +4,8 @@
 // the record beside each log names the schema, iadctl's version and the config by its hash.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 
 #include "cli.hpp"
@@ -74,7 +76,7 @@ TEST(LogRoundTrip, EveryLogOfARunReadsBackIntoReplayAndIdentify) {
       cli::run("simulate --scenario identify-x --seconds 4 --quiet --out '" + sim.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = cli::run("run --seconds 3 --out '" + run.string() + "'");  // x reverses at 1.25 s
-  ASSERT_NE(r.exit_code, 2) << r.output;  // 1 only when a loaded machine made the loop overrun
+  cli::expect_run_ok(r, run.string());  // 1 only where a loaded machine's overruns latched
   r = cli::run("replay '" + sim.string() + "' --config configs/iad4.yaml --out '" + rep.string() +
                "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -95,7 +97,8 @@ TEST(LogRoundTrip, SimulateAndRunWriteTheSchemasColumnsInItsOrder) {
   ASSERT_EQ(
       cli::run("simulate --seconds 0.2 --quiet --out '" + (d / "s.csv").string() + "'").exit_code,
       0);
-  ASSERT_NE(cli::run("run --seconds 0.2 --out '" + (d / "r.csv").string() + "'").exit_code, 2);
+  cli::expect_run_ok(cli::run("run --seconds 0.2 --out '" + (d / "r.csv").string() + "'"),
+                     (d / "r.csv").string());
   using S = iad::log_schema::Source;
   const auto s = iad::io::read_log(d / "s.csv");
   const auto r = iad::io::read_log(d / "r.csv");
@@ -144,21 +147,34 @@ TEST(LogRoundTrip, ARotatedRunIsPartsThatEachReadBack) {
   const fs::path d = fresh_dir("rotate");
   const fs::path log = d / "shift.csv";
   const auto r = cli::run("run --seconds 2.5 --rotate 1 --out '" + log.string() + "'");
-  ASSERT_NE(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("log parts: 3"), std::string::npos) << r.output;
-  std::size_t rows = 0;
+  // a part per second of the log's time: the simulated device's, a period per period run, so
+  // 3 parts unless a loaded machine made the loop miss more than 250 of its 1250 periods
+  const auto report = iad::test::loop_report(r.output);
+  ASSERT_TRUE(report.found()) << r.output;
+  const auto parts =
+      static_cast<int>(std::floor(static_cast<double>(report.periods_run - 1) * 0.002 + 1e-9)) + 1;
+  ASSERT_GE(parts, 1);
+  const std::vector<std::string> names{"shift.csv", "shift.1.csv", "shift.2.csv"};
+  ASSERT_LE(parts, 3);
+  cli::expect_run_ok(r, (d / names[parts - 1]).string());  // the last part has the run's end
+  if (parts > 1) {
+    EXPECT_NE(r.output.find("log parts: " + std::to_string(parts)), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(d / ("shift." + std::to_string(parts) + ".csv")));
+  long long rows = 0;
   double last = -1.0;
-  for (const char* part : {"shift.csv", "shift.1.csv", "shift.2.csv"}) {
+  for (int k = 0; k < parts; ++k) {
+    const std::string& part = names[k];
     const auto t = iad::io::read_log(d / part);
     ASSERT_TRUE(t) << part << ": " << t.error().message;
     EXPECT_GT(t->column("time").front(), last) << part;  // the parts follow each other
     last = t->column("time").back();
-    rows += t->rows();
+    rows += static_cast<long long>(t->rows());
     EXPECT_TRUE(fs::exists(iad::io::meta_beside(d / part))) << part;
     reads_back(d / part, d, part, false);
   }
-  EXPECT_GT(rows, 1000u);  // 1250 periods, less any missed on a loaded machine
-  EXPECT_LE(rows, 1250u);
+  EXPECT_EQ(rows, report.periods_run) << "a row per period run, in the parts";
+  EXPECT_EQ(report.periods_run + report.periods_missed, 1250);
 }
 
 TEST(LogRoundTrip, NothingIsWrittenBesideADevice) {

@@ -10,18 +10,27 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include "emulator_process.hpp"
 #include "iad/core/paper_params.hpp"
 #include "iad/device/cia402_drives.hpp"
+#include "socket_queue.hpp"
 
 namespace {
 
 namespace c4 = iad::device::cia402;
 
+using iad::test::await_queued;
+using iad::test::queued_bytes;
+using iad::test::socket_bound_to;
+
 TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent) {
+  // this thread is the master, a cycle every 2 ms: as a loop, under SCHED_FIFO where granted (a
+  // master held up for 25 cycles would be the watchdog's too early)
+  const iad::test::FifoScope fifo(iad::test::kPollerPriority);
   Emulator e("drives",
              {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--watchdog-periods", "25"});
   ASSERT_GT(e.port, 0) << "the emulator printed no port";
@@ -135,8 +144,11 @@ TEST(SocketCan, CarriesFramesWhereTheKernelHasCan) {
 }
 
 // a backlog (a loop that was late) larger than the caller's span: every frame comes, in order,
-// over several calls, each with its age; none of a datagram that did not fit is lost
+// over several calls, each with its age since the kernel queued it; none of a datagram that did
+// not fit is lost
 TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
+  const iad::test::ReceiveStamps stamps;
+  ASSERT_TRUE(stamps.on()) << "the kernel never stamped a datagram as it came";
   const int peer = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   ASSERT_GE(peer, 0);
   sockaddr_in a{};
@@ -154,7 +166,12 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
   socklen_t flen = sizeof from;
   ASSERT_GT(recvfrom(peer, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &flen),
             0);
-  // 20 datagrams of 7 frames (140 frames) before the transport reads any
+  // 20 datagrams of 7 frames (140 frames) before the transport reads any: queued in its socket
+  // and stamped there (both awaited: on a loaded machine the kernel may do either late), then
+  // 20 ms old
+  const int fd = socket_bound_to(from);
+  ASSERT_GE(fd, 0) << "the transport's socket";
+  std::uint32_t one = 0;  // the receive memory of one datagram
   for (std::uint32_t d = 0; d < 20; ++d) {
     std::array<c4::CanFrame, 7> frames{};
     for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -166,7 +183,13 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
     const std::size_t n = c4::encode_datagram(d + 1, frames, buf);
     ASSERT_EQ(sendto(peer, buf.data(), n, 0, reinterpret_cast<sockaddr*>(&from), flen),
               static_cast<ssize_t>(n));
+    if (d == 0) {
+      ASSERT_TRUE(await_queued(fd, 1)) << "the first datagram never reached the transport";
+      one = queued_bytes(fd);
+    }
   }
+  ASSERT_TRUE(await_queued(fd, 20 * one))
+      << "20 datagrams of " << one << " bytes each: " << queued_bytes(fd) << " bytes queued";
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   std::vector<c4::CanFrame> got;
   std::array<c4::CanFrame, 16> span{};
@@ -175,8 +198,8 @@ TEST(Cia402Link, ABacklogOfDatagramsComesWholeOverSeveralReceives) {
     const std::size_t n = (*t)->receive(span, ages);
     for (std::size_t k = 0; k < n; ++k) {
       got.push_back(span[k]);
-      EXPECT_GE(ages[k], 0.015) << "received 20 ms ago";
-      EXPECT_LT(ages[k], 1.0);
+      EXPECT_GE(ages[k], 0.0199) << "received at least 20 ms ago";
+      EXPECT_LE(ages[k], 1.0);
     }
     if (n < span.size()) break;
   }
