@@ -122,6 +122,7 @@ controller:
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s of measured standstill that ends a stop ramp (then SOS or STO)
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
+    quick_stop_time: 0.02       # s unmeasured (missed_periods_max T): the drive's quick stop takes the axis
     brake: [false, false, true, false]  # z has a holding brake; the others hold in SOS
     brake_engage_time: 0.05     # s from the brake command to the brake holding (plant: 0.03 s)
     functions:                  # the stop each fault requests, per axis [x, y, z, theta]:
@@ -186,6 +187,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 1.65          # mid-stroke of 3.3 m (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 1.8    # 0x6085: what x gives at 113 kg against 450 N, (1500 + 88 - 450) / 620 = 1.84
       y:
         mass: 328                       # M (Table 1, measured: 328 kg; identified 356)
         drive_fraction: 0.7             # as x
@@ -204,6 +206,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 1.075         # mid-stroke of 2.15 m (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 2.4    # as x: (1500 + 51 - 450) / 441 = 2.50
       z:
         mass: 150                       # M_Z placeholder (docs/simulator.md#the-device-and-its-units)
         drive_fraction: 0.7             # as x
@@ -222,6 +225,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 0.26          # mid-stroke of 0.52 m (paper §6)
         brake_force: 4000               # assumption: 1.5 times the weight at full payload
         brake_delay: 0.03               # assumption: a spring-applied brake
+        quick_stop_deceleration: 3      # a- of the controller (the drive gives 11.5 at 113 kg against 450 N)
       theta:
         mass: 30                        # J_θ placeholder, kg·m² (docs/simulator.md#the-device-and-its-units)
         drive_fraction: 0.7             # as x
@@ -240,6 +244,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 0             # middle of ±60° (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 1.6    # as x: (150 + 6 - 90) / 40.2 = 1.64 rad/s²
     sensors:
       x:
         encoder_resolution: 1e-05       # 10 µm encoder (docs/simulator.md#sensors)

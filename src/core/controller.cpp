@@ -126,7 +126,7 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 
   // power: STO, unmeasured axes, the brakes, and the report
   out.safety = safety_report(sf.decision, sf.stop.state, s_.monitor.first(), sf.decision.hands_off);
-  power(m, sf.stop, dt, out);
+  power(m, sf.stop, dt, out, frame.has_current ? frame.current : kUnknown);
   return out;
 }
 
@@ -405,7 +405,7 @@ Vec<N> Controller<N>::safe_current(const Vec<N>& position) const noexcept {
 
 template <int N>
 void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop,
-                          double dt, CommandFrame<N>& out) noexcept {
+                          double dt, CommandFrame<N>& out, const Vec<N>& drive_current) noexcept {
   // before enable nothing is powered; after, a weight-carrying axis keeps its gravity
   typename PowerStage<N>::Input in;
   in.stop = stop.state;
@@ -416,10 +416,13 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
   in.last_current = st_.last.current;
   in.safe_current = st_.enabled ? safe_current(m.position) : Vec<N>::Zero();
   in.fresh = m.fresh();
+  in.enabled = st_.enabled;
+  in.drive_current = drive_current;
   in.dt = dt;
   const auto p = s_.power.step(in);
   out.current = p.current;
   out.brake = p.brake;
+  out.quick_stop = p.quick_stop;
   s_.command.reset(out.current);  // the rate limit continues from what was sent
 
   // the report
@@ -477,8 +480,7 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
                       m.cause[i] != Cause::None ? m.cause[i] : Cause::PositionNotFinite);
   }
   out.frame_cause = m.fresh() ? Cause::None : m.cause[0];
-  out.current = st_.last.current;
-  power(none, stop, params_.period, out);
+  power(none, stop, params_.period, out, kUnknown);  // the frame's current is not trusted
   return out;
 }
 

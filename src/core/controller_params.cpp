@@ -272,6 +272,8 @@ PowerStageParams<N> ControllerParams<N>::power() const noexcept {
     if (safety.brake[static_cast<std::size_t>(i)]) pp.brake.set(i);
   }
   pp.brake_engage_time = safety.brake_engage_time;
+  pp.quick_stop_time = safety.quick_stop_time;
+  pp.standstill_velocity = safety.standstill_velocity;
   return pp;
 }
 

@@ -108,6 +108,7 @@ ControllerParams<4> paper_controller_params() {
   s.force_stuck_time = 0.2;
   s.brake = {false, false, true, false};
   s.brake_engage_time = 0.05;
+  s.quick_stop_time.setConstant(0.02);  // not in the paper: the drives' quick stop
   // every fault: SS2 on x, y, theta (a gantry that is pushed must resist), SS1 on z (its brake);
   // a stop ramp the device cannot meet only warns; the emergency stop is SS1 on every axis
   constexpr StopFunctions<4> kHoldOrBrake{StopFunction::SS2, StopFunction::SS2, StopFunction::SS1,

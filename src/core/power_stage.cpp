@@ -23,6 +23,8 @@ Expected<PowerStage<N>> PowerStage<N>::create(const Params& params) {
                  format_number(params.resume_step[i]) + ")");
     }
   }
+  v.non_negative("quick_stop_time", params.quick_stop_time);
+  v.non_negative("standstill_velocity", params.standstill_velocity);
   if (!v.ok()) return unexpected(v.to_error("power stage"));
   auto brakes = BrakeControl<N>::create(params.brake, params.brake_engage_time);
   if (!brakes) return unexpected(brakes.error());
@@ -39,18 +41,40 @@ typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
     double& u = out.current[i];
     const double last = in.last_current[i];
     const double step = params_.safe_step[i];
+    const double up = params_.resume_step[i];
+    const bool measured = in.measured.test(i);
+    // the drive's quick stop: on once unmeasured for t_qs (never over STO); handed back once
+    // measured, the controller's own stop over (normal: never stopped, or reset), at rest and
+    // the command at the drive's current (at once when the drive does not report its current:
+    // there is nothing to meet)
+    unmeasured_[i] = measured ? 0.0 : unmeasured_[i] + in.dt;
+    const double drive = in.drive_current[i];
+    const bool known = std::isfinite(drive);
+    if (st == AxisStop::TorqueOff) {
+      quick_stop_.bits &= ~(1u << i);
+    } else if (!measured) {
+      const double t_qs = params_.quick_stop_time[i];
+      if (in.enabled && t_qs > 0.0 && unmeasured_[i] >= t_qs * (1.0 - 1e-9)) quick_stop_.set(i);
+    } else if (!known || (st == AxisStop::Normal &&
+                          std::fabs(in.velocity[i]) <= params_.standstill_velocity[i] &&
+                          std::fabs(last - drive) <= up)) {
+      quick_stop_.bits &= ~(1u << i);  // the hand-back: the power-up ramp goes on from here
+    }
     if (st == AxisStop::TorqueOff) {
       u = 0.0;  // STO: no current that can produce motion
       ramping_.set(i);
       wanted.set(i);
-    } else if (!in.measured.test(i)) {
+    } else if (quick_stop_.test(i) && measured && known) {
+      u = last + clamp(drive - last, -up, up);  // the command meets what the drive gives
+      ramping_.set(i);
+      wanted.set(i);
+    } else if (!measured) {
       u = last + clamp(in.safe_current[i] - last, -step, step);  // to the safe state
       ramping_.set(i);
       wanted.set(i);
     } else if (ramping_.test(i)) {
       // from unpowered to the computed current, at a bounded rate (and not before the
       // feedback has a velocity to act on)
-      const double up = params_.resume_step[i];
       if (std::fabs(u - last) > up || !std::isfinite(in.velocity[i])) {
         u = last + clamp(u - last, -up, up);
         wanted.set(i);  // a brake opens only once the drive holds
@@ -60,6 +84,7 @@ typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
     }
     if (in.stop_brake.test(i)) wanted.set(i);
   }
+  out.quick_stop = quick_stop_;
   const auto b = brakes_.step(wanted, in.fresh, in.dt);
   holds_ = b.holds;
   released_ = b.released;

@@ -28,6 +28,7 @@ void SafetyParams<N>::validate(Validator& v) const {
   v.non_negative("force_stuck_time", force_stuck_time);
   v.non_negative("stop_settle_time", stop_settle_time);
   v.in_range("brake_engage_time", brake_engage_time, 0.0, 1.0);
+  v.non_negative("quick_stop_time", quick_stop_time);
   for (int i = 0; i < N; ++i) {
     const auto fn = [&](Fault f) { return function(f)[static_cast<std::size_t>(i)]; };
     if (fn(Fault::EmergencyStop) != StopFunction::SS1 &&

@@ -245,6 +245,10 @@ void visit_controller(V& v, P& p) {
         v.field({"force_stuck_time", "s", ">= 0; 0: off",
                  "identical force readings while pushed for this long: the sensor is stuck"},
                 s.force_stuck_time);
+        v.field({"quick_stop_time", "s", ">= 0; 0: never",
+                 "an axis unmeasured this long is handed to its drive's quick stop (CiA 402 "
+                 "option code 6: the drive's ramp on its own encoder, then it holds)"},
+                s.quick_stop_time);
         v.section(
             "functions",
             "the stop function of each fault, per axis: warn (report only), ss2 (ramp to rest "
@@ -315,6 +319,9 @@ void visit_axis_plant(V& v, sim::AxisPlantParams& a) {
   v.field({"brake_force", "N", "[0, 1e5]; 0: none", "holding force of the brake (drive side)"},
           a.brake_force);
   v.field({"brake_delay", "s", "[0, 1]", "engage and release time of the brake"}, a.brake_delay);
+  v.field({"quick_stop_deceleration", "m/s²", "(0, 1e3]",
+           "the drive's quick-stop ramp (CiA 402 0x6085), on its own encoder"},
+          a.quick_stop_deceleration);
 }
 
 template <class V>

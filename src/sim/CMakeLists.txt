@@ -1,5 +1,6 @@
 add_library(iad_sim
   faults.cpp
+  drive_quick_stop.cpp
   excitation.cpp
   operators.cpp
   plant.cpp

@@ -30,6 +30,9 @@ void AxisPlantParams::validate(Validator& v) const {
   v.finite("initial_position", initial_position);
   v.in_range("brake_force", brake_force, 0.0, 1e5);
   v.in_range("brake_delay", brake_delay, 0.0, 1.0);
+  v.check(quick_stop_deceleration > 0.0 && quick_stop_deceleration <= 1e3,
+          "quick_stop_deceleration",
+          "must be in (0, 1e3] (got " + format_number(quick_stop_deceleration) + ")");
 }
 
 AxisPlantParams default_axis_plant(int axis) noexcept {
@@ -41,6 +44,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.coulomb = 51.0;
       p.mode_frequency_hz = 10.0;
       p.initial_position = 1.075;
+      p.quick_stop_deceleration = 2.4;
       break;
     case 2:  // z: placeholder M_Z = 150 kg, ball-screw drive, gravity
       p.mass = 150.0;
@@ -51,6 +55,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.gravity = 9.81;
       p.brake_force = 4000.0;  // 1.5 times the weight at full payload, (150 + 113) g
       p.initial_position = 0.26;
+      p.quick_stop_deceleration = 3.0;
       break;
     case 3:  // theta: placeholder J = 30 kg m^2 + m_p r_p^2, r_p = 0.3 m
       p.mass = 30.0;
@@ -61,6 +66,7 @@ AxisPlantParams default_axis_plant(int axis) noexcept {
       p.force_constant = 5.0;
       p.payload_inertia = 0.09;
       p.initial_position = 0.0;
+      p.quick_stop_deceleration = 1.6;
       break;
     default:
       break;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <string>
 
 namespace iad::sim {
@@ -71,10 +72,12 @@ void SimulatedDeviceParams::validate(Validator& v) const {
   }
 }
 
-SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed,
+SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes,
+                                 std::array<DriveQuickStop, 4> quick_stop, std::uint64_t seed,
                                  std::unique_ptr<PlantEngine> engine)
     : params_(p),
       axes_(axes),
+      quick_stop_(quick_stop),
       engine_(std::move(engine)),
       rng_(Rng::derive(seed, 1)),
       drift_rng_(Rng::derive(seed, 3)) {
@@ -109,26 +112,51 @@ Expected<SimulatedDevice> SimulatedDevice::create(const Params& params, std::uin
                                                         built[i].error().message);
     }
   }
+  // each drive's own quick stop, tuned to the axis at zero payload
+  std::array<std::optional<DriveQuickStop>, 4> drives;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const AxisPlantParams& a = params.plant.axes[i];
+    DriveQuickStopParams q;
+    q.deceleration = a.quick_stop_deceleration;
+    q.mass = a.mass;
+    q.force_constant = a.force_constant;
+    q.current_max = a.current_max;
+    q.period = params.period;
+    auto d = DriveQuickStop::create(q);
+    if (!d) {
+      return unexpected(
+          ErrorCode::InvalidArgument,
+          "simulated device: plant." + std::string(kIadAxisNames[i]) + ": " + d.error().message);
+    }
+    drives[i].emplace(*d);
+  }
   std::unique_ptr<PlantEngine> e;
   if (engine) {
     auto made = engine(params);
     if (!made) return unexpected(made.error());
     e = std::move(*made);
   }
-  return SimulatedDevice(params, {*built[0], *built[1], *built[2], *built[3]}, seed, std::move(e));
+  return SimulatedDevice(params, {*built[0], *built[1], *built[2], *built[3]},
+                         {*drives[0], *drives[1], *drives[2], *drives[3]}, seed, std::move(e));
+}
+
+double SimulatedDevice::encoder(int i, double x1) const noexcept {
+  // incremental encoder on the drive side: counts = floor(x_1 / q)
+  const double q = params_.sensors.axes[static_cast<std::size_t>(i)].encoder_resolution;
+  return q > 0.0 ? q * std::floor(x1 / q) : x1;
 }
 
 SensorFrame<4> SimulatedDevice::read() noexcept {
   SensorFrame<4> f;
   f.time = time_;
   f.has_velocity = false;
+  f.has_current = true;  // the drives' actual current, as a CiA 402 drive's torque actual
   for (int i = 0; i < 4; ++i) {
     const auto a = static_cast<std::size_t>(i);
     const AxisSensorParams& s = params_.sensors.axes[a];
-    // incremental encoder on the drive side: counts = floor(x_1 / q)
-    const double x1 = axis_state(i).drive_position;
-    const double q = s.encoder_resolution;
-    f.position[i] = q > 0.0 ? q * std::floor(x1 / q) : x1;
+    const AxisState st = axis_state(i);
+    f.position[i] = encoder(i, st.drive_position);
+    f.current[i] = st.current;
     // force sensor: true force + bias + drift + white noise, then resolution
     const double raw = operator_force_[i] + s.force_bias + drift_[i] + noise_[i];
     const double r = s.force_resolution;
@@ -138,6 +166,7 @@ SensorFrame<4> SimulatedDevice::read() noexcept {
 }
 
 void SimulatedDevice::write(const CommandFrame<4>& command) noexcept {
+  quick_stop_written_ = command.quick_stop;
   for (int i = 0; i < 4; ++i) {
     const double u = command.current[i];
     written_[i] = std::isfinite(u) ? u : 0.0;
@@ -159,16 +188,30 @@ void SimulatedDevice::advance() noexcept {
   const int delay = params_.plant.command_delay;
   for (int j = delay; j > 0; --j) {
     delay_line_[static_cast<std::size_t>(j)] = delay_line_[static_cast<std::size_t>(j - 1)];
+    quick_stop_line_[static_cast<std::size_t>(j)] =
+        quick_stop_line_[static_cast<std::size_t>(j - 1)];
   }
   delay_line_[0] = written_;
+  quick_stop_line_[0] = quick_stop_written_;
   const Vec<4>& u = delay_line_[static_cast<std::size_t>(delay)];
+  const AxisMask quick = quick_stop_line_[static_cast<std::size_t>(delay)];
 
-  // physics: the axes are decoupled; their substeps run interleaved
+  // physics: the axes are decoupled; their substeps run interleaved. A drive in its quick stop
+  // gives its own current, from its own encoder (drive_quick_stop.hpp)
   std::array<double, 4> reference{}, force{};
+  quick_stop_active_ = AxisMask{};
   for (int i = 0; i < 4; ++i) {
     const auto a = static_cast<std::size_t>(i);
     const double imax = axes_[a].params().current_max;
-    reference_[i] = clamp(u[i], -imax, imax);
+    const AxisState st = axis_state(i);
+    DriveQuickStop::Input qi;
+    qi.engage = quick.test(i);
+    qi.position = encoder(i, st.drive_position);
+    qi.velocity = st.drive_velocity;
+    qi.current = st.current;
+    const auto qs = quick_stop_[a].step(qi);
+    if (qs.active) quick_stop_active_.set(i);
+    reference_[i] = clamp(qs.active ? qs.current : u[i], -imax, imax);
     reference[a] = reference_[i];
     force[a] = operator_force_[i];
   }
@@ -215,6 +258,7 @@ PlantState SimulatedDevice::state() const noexcept {
     s.axes[static_cast<std::size_t>(i)] = axis_state(i);
   s.operator_force = operator_force_;
   s.current_reference = reference_;
+  s.quick_stop = quick_stop_active_;
   return s;
 }
 

@@ -2,6 +2,7 @@ iad_add_test(sim_tests
   SOURCES
     closed_loop_test.cpp
     device_test.cpp
+    drive_quick_stop_test.cpp
     fault_injector_test.cpp
     fault_parse_test.cpp
     operators_test.cpp

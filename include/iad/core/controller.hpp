@@ -13,7 +13,8 @@
 ///                                                                              → v_d, a_d
 ///   PayloadSupervisor             the model's payload, the standstill window on z
 ///   velocity controller (open loop, PID, computed torque) → CommandLimits      → the current
-///   PowerStage                    STO, unmeasured axes, the current ramps, the brakes (SBC)
+///   PowerStage                    STO, unmeasured axes, the current ramps, the brakes (SBC),
+///                                 the drives' quick stop for an axis unmeasured too long
 /// </pre>
 /// Each stage owns its parameters and its state; what the chain carries from one period to
 /// the next that no stage owns is ControllerState<N>. Every period it reports, per axis, which
@@ -24,6 +25,7 @@
 /// a valid position. RT-safe: step() is noexcept and never allocates, locks, throws or does I/O.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <variant>
 
@@ -163,13 +165,16 @@ class Controller {
   void supervise_payload(const Measurement<N>& m, const Vec<N>& force, double dt) noexcept;
   /// The velocity controller and the command limits: the current, into out.
   void command(const Measurement<N>& m, const Motion& mo, CommandFrame<N>& out) noexcept;
-  /// STO, the current ramps of unpowered axes, SBC and the report: the frame to send.
+  /// STO, the current ramps of unpowered axes, SBC, the drives' quick stop (drive_current: the
+  /// drives' own, NaN where unknown) and the report: the frame to send.
   void power(const Measurement<N>& m, const typename SafeStop<N>::Output& stop, double dt,
-             CommandFrame<N>& out) noexcept;
+             CommandFrame<N>& out, const Vec<N>& drive_current) noexcept;
   /// A period that measured nothing: the command ramps to the safe state.
   CommandFrame<N> unmeasured(const Measurement<N>& m, double dt) noexcept;
   /// The current each axis falls back to without measurement: the model's gravity or 0.
   Vec<N> safe_current(const Vec<N>& position) const noexcept;
+
+  static inline const Vec<N> kUnknown{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
 
   Params params_;
   ClonePtr<DynamicsModel<N>> model_;

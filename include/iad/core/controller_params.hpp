@@ -82,8 +82,9 @@ struct ControllerParams {
   /// SS1, SS2, SOS: the safety section's times and windows; the braked axes, and the
   /// weight-carrying ones without a brake (their SS1 ends in SOS).
   SafeStopParams<N> safe_stop() const noexcept;
-  /// STO, the current ramps and SBC: Δ_safe = I_max T / invalid_frame_ramp_time,
-  /// Δ_up = max(Δ_safe, (M + p m_p,max) J_stop T / K_f).
+  /// STO, the current ramps, SBC and the drive's quick stop: Δ_safe = I_max T /
+  /// invalid_frame_ramp_time, Δ_up = max(Δ_safe, (M + p m_p,max) J_stop T / K_f), t_qs =
+  /// quick_stop_time, v_ss = standstill_velocity.
   PowerStageParams<N> power() const noexcept;
   /// The payload online: its section, the model, the drive and the standstill windows.
   PayloadSupervisorParams<N> payload() const;

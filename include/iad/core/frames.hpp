@@ -23,8 +23,12 @@ struct SensorFrame {
   Vec<N> position_age{Vec<N>::Zero()};
   double force_age{0.0};  ///< how old the force sample is at `time` [s] (0: sampled at `time`)
   AxisMask drive_fault;   ///< the axis's drive has left Operation enabled by itself (its Fault)
-  bool estop{false};      ///< the emergency-stop input is pressed
-  bool enabling{true};    ///< the enabling (dead-man) input is held
+  /// The drives' actual motor current [A] (a CiA 402 drive's torque actual over K_f), if
+  /// has_current: where the controller takes an axis back from its drive's quick stop
+  Vec<N> current{Vec<N>::Zero()};
+  bool has_current{false};  ///< false: the device does not report it
+  bool estop{false};        ///< the emergency-stop input is pressed
+  bool enabling{true};      ///< the enabling (dead-man) input is held
 };
 
 /// What the controller sends to the drives, with what it computed on the way.
@@ -39,6 +43,9 @@ struct CommandFrame {
   Status status{Status::Ok};                    ///< worst axis status
   Cause frame_cause{Cause::None};               ///< a cause that concerns the whole frame (time)
   AxisMask brake;                               ///< engage the axis's holding brake
+  /// the axis is handed to its drive's quick stop: its ramp, then it holds (CiA 402 Quick stop
+  /// active, option code 6; docs/safety.md#the-drives-quick-stop); the current is not followed
+  AxisMask quick_stop;
   double payload_estimate{0.0};  ///< the model's payload [kg]: the online estimate when it is on
   std::array<AxisReport, N> axes{};  ///< per-axis trace of limits and faults
   SafetyReport safety{};             ///< the safety monitor's mode and faults

@@ -9,15 +9,31 @@
 ///   with v̂ known:              u = u[k-1] + clamp(u - u[k-1], ±Δ_up)       brake wanted
 ///   SafeStop's brake:                                                        brake wanted
 ///   the brakes: BrakeControl (SBC) on the wanted axes
+///
+///   the drive's quick stop (CiA 402 Quick stop active, option code 6):
+///     on   an axis, not in STO, unmeasured for t_qs while enabled
+///     while on, measured and the drive reports its current i_d:
+///                              u = u[k-1] + clamp(i_d - u[k-1], ±Δ_up)      brake wanted
+///     while on otherwise:      as an unmeasured axis                         brake wanted
+///     off  (the hand-back) once measured, normal (the controller's own stop is over: none
+///          was requested, or the faults were reset), at rest (|v̂| <= v_ss) and
+///          |u[k-1] - i_d| <= Δ_up; once measured if i_d is not reported (nothing to meet:
+///          the drive's current steps to u); at STO
 /// </pre>
 /// u is the current the command limits give, u_safe the safe state of the axis (the model's
 /// gravity over K_f on a weight-carrying axis, else 0). Δ_safe = I_max T / t_ramp takes any
 /// current to the safe state within t_ramp = safety.invalid_frame_ramp_time; Δ_up =
 /// max(Δ_safe, (M + p m_p,max) J_stop T / K_f) brings it back no slower than a stop ramp's jerk
 /// changes it. A brake opens only once the drive holds (the ramp is over), so that a weight
-/// never drops at enable. Units: A, s. RT-safe: step() is noexcept and allocation-free.
+/// never drops at enable. An axis the controller cannot measure is handed to its drive's own
+/// quick stop, which brakes it on the drive's ramp with the drive's own encoder and holds it
+/// there until the controller's own stop is over (the fault reset); while the drive holds it,
+/// the command follows the drive's reported current, so that taking the axis back steps
+/// nothing: the power-up ramp goes on from that current (docs/safety.md#the-drives-quick-stop).
+/// Units: A, s, m/s. RT-safe: step() is noexcept and allocation-free.
 
 #include <array>
+#include <limits>
 
 #include "iad/core/brake_control.hpp"
 #include "iad/core/expected.hpp"
@@ -33,6 +49,9 @@ struct PowerStageParams {
   Vec<N> resume_step{Vec<N>::Constant(0.6)};  ///< Δ_up [A per period], >= Δ_safe
   AxisMask brake;                             ///< the axes with a holding brake
   double brake_engage_time{0.05};             ///< t_b [s], in [0, 1] (BrakeControl)
+  /// t_qs [s], >= 0: an axis unmeasured this long is handed to its drive's quick stop; 0: never
+  Vec<N> quick_stop_time{Vec<N>::Zero()};
+  Vec<N> standstill_velocity{Vec<N>::Constant(0.005)};  ///< v_ss [m/s], >= 0: at rest
 };
 
 template <int N>
@@ -49,13 +68,17 @@ class PowerStage {
     Vec<N> last_current{Vec<N>::Zero()};  ///< u[k-1]: what was sent last period [A]
     Vec<N> safe_current{Vec<N>::Zero()};  ///< u_safe [A]
     bool fresh{true};                     ///< the frame was measured (else no brake opens)
-    double dt{0.0};                       ///< the time since the last step [s]
+    bool enabled{true};                   ///< enabled (before, no axis goes to a quick stop)
+    /// i_d: the current the drive reports [A]; NaN: not reported, or not trusted this period
+    Vec<N> drive_current{Vec<N>::Constant(std::numeric_limits<double>::quiet_NaN())};
+    double dt{0.0};  ///< the time since the last step [s]
   };
   struct Output {
-    Vec<N> current;     ///< what the drives get [A]
-    AxisMask brake;     ///< the brake commands
-    AxisMask holds;     ///< brakes that hold (commanded for t_b)
-    AxisMask released;  ///< brakes that are open (released for t_b), and axes without one
+    Vec<N> current;       ///< what the drives get [A]
+    AxisMask brake;       ///< the brake commands
+    AxisMask holds;       ///< brakes that hold (commanded for t_b)
+    AxisMask released;    ///< brakes that are open (released for t_b), and axes without one
+    AxisMask quick_stop;  ///< axes handed to their drive's quick stop
   };
 
   static Expected<PowerStage> create(const Params& params);
@@ -71,6 +94,8 @@ class PowerStage {
   AxisMask holds() const noexcept { return holds_; }
   /// The axes free to move last period: brake open, or none.
   AxisMask released() const noexcept { return released_; }
+  /// The axes handed to their drive's quick stop last period.
+  AxisMask quick_stop() const noexcept { return quick_stop_; }
   const Params& params() const noexcept { return params_; }
 
  private:
@@ -80,6 +105,8 @@ class PowerStage {
   AxisMask ramping_;
   AxisMask holds_;
   AxisMask released_;
+  AxisMask quick_stop_;
+  Vec<N> unmeasured_{Vec<N>::Zero()};  // how long each axis has been unmeasured [s]
 };
 
 }  // namespace iad

@@ -204,6 +204,9 @@ struct SafetyParams {
   /// stop holds; at enable, released only once the drive holds the model's gravity.
   std::array<bool, N> brake{};
   double brake_engage_time{0.05};  ///< brake command to brake holding [s], in [0, 1]
+  /// An axis unmeasured this long is handed to its drive's quick stop (CiA 402, option code 6:
+  /// the drive's ramp on its own encoder, then it holds) [s], >= 0; 0: never
+  Vec<N> quick_stop_time{Vec<N>::Constant(0.02)};
   /// The stop function of each fault per axis (kFaultTable order).
   std::array<StopFunctions<N>, kFaultCount> functions{default_functions()};
 

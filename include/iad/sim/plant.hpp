@@ -59,6 +59,8 @@ struct AxisPlantParams {
   double initial_position{1.65};       ///< x_1 = x_2 at start [m], finite
   double brake_force{0.0};   ///< F_b, holding force of the brake [N], in [0, 1e5]; 0: none
   double brake_delay{0.03};  ///< engage and release time of the brake [s], in [0, 1]
+  /// The drive's quick-stop ramp (CiA 402 0x6085) [m/s²], in (0, 1e3]: drive_quick_stop.hpp
+  double quick_stop_deceleration{1.8};
 
   void validate(Validator& v) const;
 };

@@ -9,10 +9,15 @@
 ///   frame = read()                      encoder  x̃ = q ⌊x_1 / q⌋               (quantised)
 ///                                       force    f̃ = r round((f_H + b + β(t) + n_k) / r)
 ///   command = controller.step(frame)
-///   write(command)                      u[k] enters the drives' delay line
+///   write(command)                      u[k] enters the drives' delay line, and with it
+///                                       the command's quick-stop bits
 ///   advance()                           integrates [t_k, t_{k+1}) in S substeps of T/S with
-///                                       i_ref = sat(u[k − D], ±I_max), f_H[k] held (ZOH)
+///                                       i_ref = sat(u[k − D], ±I_max), f_H[k] held (ZOH);
+///                                       a drive whose bit (of k − D) is set runs its own
+///                                       quick stop instead (drive_quick_stop.hpp)
 /// </pre>
+/// read() reports the drives' actual currents (SensorFrame::current), as a CiA 402 drive's
+/// torque actual value does.
 /// n_k ~ N(0, σ²) white per period, β(t) = drift_rate t + random walk of drift_noise [N/√s],
 /// b a constant bias, r the resolution, q the encoder quantum. D = command_delay periods
 /// ((S4): D = 1). Noise is drawn when the period starts, so read() may be called
@@ -26,6 +31,7 @@
 #include "iad/core/expected.hpp"
 #include "iad/core/types.hpp"
 #include "iad/core/validation.hpp"
+#include "iad/sim/drive_quick_stop.hpp"
 #include "iad/sim/plant.hpp"
 #include "iad/sim/plant_engine.hpp"
 #include "iad/sim/random.hpp"
@@ -83,6 +89,7 @@ struct PlantState {
   std::array<AxisState, 4> axes{};           ///< x, y, z, θ
   Vec<4> operator_force{Vec<4>::Zero()};     ///< f_H applied over the current period [N, N·m]
   Vec<4> current_reference{Vec<4>::Zero()};  ///< i_ref of the last advance() [A], saturated
+  AxisMask quick_stop;                       ///< the drives in their quick stop (last advance())
 };
 
 class SimulatedDevice final : public Device<4> {
@@ -122,11 +129,18 @@ class SimulatedDevice final : public Device<4> {
   const AxisPlant& axis(int i) const noexcept { return axes_[static_cast<std::size_t>(i)]; }
   /// The engine, or nullptr on the project's plant.
   const PlantEngine* engine() const noexcept { return engine_.get(); }
+  /// The quick stop of axis i's drive.
+  const DriveQuickStop& drive_quick_stop(int i) const noexcept {
+    return quick_stop_[static_cast<std::size_t>(i)];
+  }
   const Params& params() const noexcept { return params_; }
 
  private:
-  SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes, std::uint64_t seed,
+  SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes,
+                  std::array<DriveQuickStop, 4> quick_stop, std::uint64_t seed,
                   std::unique_ptr<PlantEngine> engine);
+  /// The encoder's reading of a drive-side position: q ⌊x_1 / q⌋.
+  double encoder(int i, double x1) const noexcept;
   AxisState axis_state(int i) const noexcept {
     return engine_ ? engine_->state(i) : axes_[static_cast<std::size_t>(i)].state();
   }
@@ -134,6 +148,7 @@ class SimulatedDevice final : public Device<4> {
 
   Params params_;
   std::array<AxisPlant, 4> axes_;
+  std::array<DriveQuickStop, 4> quick_stop_;
   std::unique_ptr<PlantEngine> engine_;
   Rng rng_;        // white force noise
   Rng drift_rng_;  // random-walk drift
@@ -143,6 +158,9 @@ class SimulatedDevice final : public Device<4> {
   Vec<4> written_{Vec<4>::Zero()};
   Vec<4> reference_{Vec<4>::Zero()};
   std::array<Vec<4>, kMaxCommandDelay + 1> delay_line_{};  // [0]: newest
+  std::array<AxisMask, kMaxCommandDelay + 1> quick_stop_line_{};
+  AxisMask quick_stop_written_;
+  AxisMask quick_stop_active_;
   Vec<4> noise_{Vec<4>::Zero()};
   Vec<4> drift_{Vec<4>::Zero()};
 };
