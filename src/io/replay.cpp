@@ -31,7 +31,8 @@ void fill(const CommandFrame<4>& c, std::vector<double>& v) {
   v[j++] = static_cast<double>(static_cast<int>(c.safety.mode));
   v[j++] = static_cast<double>(c.safety.active.bits);
   v[j++] = static_cast<double>(c.safety.latched.bits);
-  v[j] = c.payload_estimate;
+  v[j++] = c.payload_estimate;
+  v[j] = static_cast<double>(c.quick_stop.bits);
 }
 
 }  // namespace
@@ -62,7 +63,7 @@ Expected<Replayer> Replayer::create(std::span<const std::string> input_names,
   Replayer r(std::move(*controller));
 
   const std::vector<std::string> computed = recomputed_names();
-  if (computed.size() != 4 * 7 + 5) {
+  if (computed.size() != 4 * 7 + 6) {
     return unexpected(ErrorCode::InvalidArgument,
                       "internal: the replay's columns do not match the log schema");
   }

@@ -315,7 +315,8 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     row[j++] = static_cast<double>(cmd.safety.active.bits);
     row[j++] = static_cast<double>(cmd.safety.latched.bits);
     row[j++] = cmd.payload_estimate;
-    row[j] = st.payload;
+    row[j++] = st.payload;
+    row[j] = static_cast<double>(cmd.quick_stop.bits);
     if (stream) {
       options.row_sink(row);
     } else {

@@ -54,7 +54,7 @@ struct Column {
 };
 
 /// Every column, in canonical order within its kind (global or per axis).
-inline constexpr std::array<Column, 25> kColumns{{
+inline constexpr std::array<Column, 26> kColumns{{
     {"time", false, "s", "s", Source::Sensor, "the frame's timestamp (SensorFrame::time)"},
     {"force", true, "N", "N·m", Source::Sensor, "handle force (torque on theta), as measured"},
     {"position", true, "m", "rad", Source::Sensor, "encoder position, as measured"},
@@ -93,6 +93,9 @@ inline constexpr std::array<Column, 25> kColumns{{
      "the payload the controller's model carries: its online estimate "
      "(controller.payload_estimation), else model.payload"},
     {"payload", false, "kg", "kg", Source::Plant, "the payload the simulated device carries"},
+    {"quick_stop", false, "bits", "bits", Source::Controller,
+     "bit i set while axis i is handed to its drive's quick stop (CiA 402 Quick stop active; "
+     "docs/safety.md#the-drives-quick-stop)"},
     // the fit of identify --out (one table per identification, not a log of a run)
     {"command_filtered", true, "A", "A", Source::Controller,
      "identify --out: the measured command after the zero-phase filter"},
@@ -101,7 +104,7 @@ inline constexpr std::array<Column, 25> kColumns{{
 }};
 
 /// The columns of a run's log (every column but the identification's and the reserved ones).
-inline constexpr std::size_t kRunColumns = 23;
+inline constexpr std::size_t kRunColumns = 24;
 static_assert(kColumns[kRunColumns].name == "command_filtered");
 
 /// The names of the run-log columns whose source is one of `sources`, in canonical order:

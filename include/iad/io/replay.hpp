@@ -20,9 +20,9 @@ std::vector<std::string> replay_required_columns();
 /// The controller over a log, row by row. Its output has the input's columns and the log
 /// schema's controller columns (docs/log_format.md): those it recomputes (per axis velocity,
 /// velocity_desired, acceleration_desired, position_reference, command, brake_command, stop;
-/// status, safety_mode, faults_active, faults_latched, payload_estimate) replace the input's, the
-/// others (sensor, plant, unknown) pass through; canonical order, unknown columns last, never a
-/// name twice. The safety functions run on the logged encoder columns.
+/// status, safety_mode, faults_active, faults_latched, payload_estimate, quick_stop) replace the
+/// input's, the others (sensor, plant, unknown) pass through; canonical order, unknown columns
+/// last, never a name twice. The safety functions run on the logged encoder columns.
 class Replayer {
  public:
   /// Errors: a required column missing, invalid controller params.

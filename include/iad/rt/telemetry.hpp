@@ -37,6 +37,7 @@ struct TelemetryRecord {
   std::uint32_t brake{0};                        ///< CommandFrame::brake (bit i: axis i)
   double payload_estimate{0.0};                  ///< CommandFrame::payload_estimate [kg]
   std::array<AxisStop, N> stop{};                ///< each axis's stop (axis_stop())
+  std::uint32_t quick_stop{0};                   ///< CommandFrame::quick_stop (bit i: axis i)
 };
 
 static_assert(std::is_trivially_copyable_v<TelemetryRecord<4>>);
@@ -69,14 +70,15 @@ TelemetryRecord<N> make_record(std::int64_t period, double loop_time, double wak
   r.faults_latched = out.safety.latched.bits;
   r.brake = out.brake.bits;
   r.payload_estimate = out.payload_estimate;
+  r.quick_stop = out.quick_stop.bits;
   return r;
 }
 
 /// The record as a row of the log's sensor and controller columns (log_schema::log_columns(
 /// {Source::Sensor, Source::Controller}), in that order: time; per axis force, position,
 /// velocity, velocity_desired, acceleration_desired, position_reference, current, brake, stop;
-/// status, safety_mode, faults_active, faults_latched, payload_estimate). `row` holds at least
-/// 1 + 9 N + 5 values.
+/// status, safety_mode, faults_active, faults_latched, payload_estimate, quick_stop). `row`
+/// holds at least 1 + 9 N + 6 values.
 template <int N>
 void fill_log_row(const TelemetryRecord<N>& r, double* row) noexcept {
   std::size_t j = 0;
@@ -96,7 +98,8 @@ void fill_log_row(const TelemetryRecord<N>& r, double* row) noexcept {
   row[j++] = static_cast<double>(static_cast<int>(r.safety_mode));
   row[j++] = r.faults_active;
   row[j++] = r.faults_latched;
-  row[j] = r.payload_estimate;
+  row[j++] = r.payload_estimate;
+  row[j] = r.quick_stop;
 }
 
 }  // namespace iad::rt

@@ -95,7 +95,7 @@ struct Recording {
 };
 
 /// The columns of a Recording: time, 16 per axis, 6 global.
-inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 6;
+inline constexpr std::size_t kRecordingColumns = 1 + 4 * 16 + 7;
 
 struct ScenarioInfo {
   std::string_view name;
