@@ -1,5 +1,6 @@
-/// iadctl emulate drives --config F [--port P] [--watchdog-periods N] [--abort KIND]: four
-/// CiA 402 drives over UDP (CAN frames in datagrams) with the simulated device behind them.
+/// iadctl emulate drives --config F [--port P] [--watchdog-periods N] [--abort KIND]
+/// [--quick-stop-option 2|6]: four CiA 402 drives over UDP (CAN frames in datagrams) with the
+/// simulated device behind them.
 /// iadctl emulate netft [--bind ADDR] [--port P] [--rate HZ] [--force FX,FY,FZ,TX,TY,TZ |
 /// --force-log CSV] [--counts-per-force C] [--counts-per-torque C] [--status S] [--seconds S]:
 /// an ATI Net F/T sensor's RDT server (UDP) as a separate process, for testing the client and
@@ -58,6 +59,7 @@ struct Options {
   std::string config{iadctl::kDefaultConfig};
   int watchdog_periods{50};
   std::string abort{"quick-stop"};
+  int quick_stop_option{6};  // drives: 0x605A, 2 (ramp, then Switch on disabled) or 6 (and stay)
   std::vector<int> nodes{1, 2, 3, 4};
   double counts_per_unit{1e5};
   bool nodes_given{false}, counts_given{false};  // else the config's hardware section's
@@ -234,9 +236,12 @@ int run(const Options& o) {
 
 /// The simulated device behind four CiA 402 drives: each period (the config's, in real time)
 /// the newest command datagram's RPDOs go through each node's drive state machine; in
-/// Operation enabled the target torque drives the plant; a quick stop or fault reaction ramps
-/// the axis to rest by velocity feedback, then removes torque; out of Operation enabled the
-/// holding brakes engage. No command for --watchdog-periods: the abort connection reaction.
+/// Operation enabled the target torque drives the plant; in Quick stop active and Fault
+/// reaction active the simulated device's own drive model (sim::DriveQuickStop, its ramp on
+/// its encoder, then its hold) gives the current: option code 2 and the fault reaction end
+/// at rest (Switch on disabled, Fault: no torque), option code 6 stays and holds; out of
+/// those states and Operation enabled the holding brakes engage. No command for
+/// --watchdog-periods: the abort connection reaction.
 int run_drives(const Options& o) {
   namespace c4 = iad::device::cia402;
   const auto config = iad::io::load_config(o.config);
@@ -281,13 +286,21 @@ int run_drives(const Options& o) {
                  o.abort.c_str());
     return iadctl::kExitBadInput;
   }
+  if (o.quick_stop_option != 2 && o.quick_stop_option != 6) {
+    std::fprintf(stderr, "iadctl emulate drives: --quick-stop-option must be 2 or 6 (got %d)\n",
+                 o.quick_stop_option);
+    return iadctl::kExitBadInput;
+  }
+  const auto qs_option = static_cast<c4::QuickStopOption>(o.quick_stop_option);
   auto device = iad::sim::SimulatedDevice::create(config->simulation->device, o.seed);
   if (!device) return iadctl::fail("emulate drives", device.error());
   const auto& plant = config->simulation->device.plant;
   const int fd = open_socket("drives", o);
   if (fd < 0) return iadctl::kExitFailed;
 
-  std::array<c4::DriveStateMachine, 4> drives{};
+  std::array<c4::DriveStateMachine, 4> drives{
+      c4::DriveStateMachine(qs_option), c4::DriveStateMachine(qs_option),
+      c4::DriveStateMachine(qs_option), c4::DriveStateMachine(qs_option)};
   std::array<c4::State, 4> reported{};
   reported.fill(c4::State::Unknown);
   std::array<c4::DriveCommand, 4> commands{};
@@ -384,11 +397,10 @@ int run_drives(const Options& o) {
         current = commands[a].target_torque * rated / 1000.0 / ax.force_constant;
       } else if (drives[a].state() == c4::State::QuickStopActive ||
                  drives[a].state() == c4::State::FaultReactionActive) {
-        // the quick-stop ramp: velocity feedback to rest, holding gravity
-        const double mass = ax.mass + plant.payload;
-        current = (-mass * v / 0.05 + device->axis(i).hold_current() * ax.force_constant) /
-                  ax.force_constant;
-        if (std::fabs(v) < 0.002) {
+        // the quick-stop ramp on the drive's own encoder, then its hold: the simulated
+        // device's drive model (the fault reaction, 0x605E 2, takes the same ramp)
+        out.quick_stop.set(i);
+        if (device->drive_quick_stop(i).holding() && std::fabs(v) < 0.002) {
           if (drives[a].state() == c4::State::QuickStopActive) drives[a].on_quick_stop_done();
           if (drives[a].state() == c4::State::FaultReactionActive)
             drives[a].on_fault_reaction_done();
@@ -425,8 +437,9 @@ int run_drives(const Options& o) {
         c4::DriveFeedback f;
         f.statusword = drives[a].statusword();
         f.mode_display = static_cast<std::int8_t>(commands[a].mode);
-        f.torque_actual = static_cast<std::int16_t>(
-            std::lround(1000.0 * out.current[i] * ax.force_constant / rated_torque[i]));
+        // the motor's actual current (in a quick stop, the drive's own)
+        f.torque_actual = static_cast<std::int16_t>(std::lround(
+            1000.0 * device->state().axes[a].current * ax.force_constant / rated_torque[i]));
         f.position_actual =
             static_cast<std::int32_t>(std::lround(frame.position[i] * counts_per_unit[i]));
         f.velocity_actual = static_cast<std::int32_t>(
@@ -486,6 +499,10 @@ const iadctl::Register reg{
       sub.add_option("--abort", o->abort,
                      "drives: the abort connection option (0x6007): quick-stop, fault, "
                      "disable-voltage or none")
+          ->capture_default_str();
+      sub.add_option("--quick-stop-option", o->quick_stop_option,
+                     "drives: the quick stop option code (0x605A): 6 ramps to rest and stays in "
+                     "Quick stop active, holding; 2 ramps to rest, then Switch on disabled")
           ->capture_default_str();
       sub.add_option("--nodes", o->nodes,
                      "drives: node ids of x, y, z, theta (default: the config's hardware.nodes, "

@@ -131,7 +131,11 @@ void DriveStateMachine::on_controlword(std::uint16_t cw) noexcept {
       }
       break;
     case State::QuickStopActive:
-      if (disable_voltage) state_ = State::SwitchOnDisabled;  // 12 (option code 2: no 16)
+      if (disable_voltage) {
+        state_ = State::SwitchOnDisabled;  // 12
+      } else if (enable && quick_stop_ == QuickStopOption::RampAndStay) {
+        state_ = State::OperationEnabled;  // 16 (option codes 5 to 8 only)
+      }
       break;
     case State::FaultReactionActive:
       break;  // 14 comes when the reaction is over (on_fault_reaction_done)
@@ -153,7 +157,8 @@ void DriveStateMachine::on_fault_reaction_done() noexcept {
 }
 
 void DriveStateMachine::on_quick_stop_done() noexcept {
-  if (state_ == State::QuickStopActive) state_ = State::SwitchOnDisabled;  // 12
+  if (state_ == State::QuickStopActive && quick_stop_ == QuickStopOption::RampThenDisable)
+    state_ = State::SwitchOnDisabled;  // 12 (option code 6: it stays, holding)
 }
 
 void DriveStateMachine::on_abort_connection(AbortConnection code) noexcept {
@@ -209,7 +214,9 @@ std::uint16_t DriveMaster::controlword(std::uint16_t statusword) noexcept {
         case State::OperationEnabled:
           return cw::kEnableOperation;  // 4, then hold
         case State::QuickStopActive:
-          return cw::kQuickStop;  // finish the quick stop; re-enable from Switch on disabled
+          // 16 (option code 6); option code 2 ignores it and ends its ramp in Switch on
+          // disabled, whence the sequence goes on
+          return cw::kEnableOperation;
         case State::FaultReactionActive:
         case State::Fault:
           break;

@@ -117,6 +117,16 @@ Vec<4> Cia402Drives::velocity() const noexcept {
   return v;
 }
 
+Vec<4> Cia402Drives::current() const noexcept {
+  Vec<4> u;
+  for (int i = 0; i < 4; ++i) {
+    const double torque =
+        feedback_[static_cast<std::size_t>(i)].torque_actual * params_.rated_torque[i] / 1000.0;
+    u[i] = torque / params_.force_constant[i];
+  }
+  return u;
+}
+
 cia402::State Cia402Drives::state(int axis) const noexcept {
   return cia402::decode_state(feedback_[static_cast<std::size_t>(axis)].statusword);
 }

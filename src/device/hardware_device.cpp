@@ -80,6 +80,8 @@ SensorFrame<4> HardwareDevice::read() noexcept {
   f.position = drives_.position();
   f.velocity = drives_.velocity();
   f.has_velocity = true;
+  f.current = drives_.current();  // torque actual: where a quick stop is taken back from
+  f.has_current = true;
   double oldest = 0.0;
   for (int i = 0; i < 4; ++i) {
     f.position_age[i] = drives_.feedback_age(i, t);  // infinite before the first
@@ -112,13 +114,16 @@ void HardwareDevice::write(const CommandFrame<4>& command) noexcept {
   // an axis in STO, or whose brake the controller engaged and whose current it has removed
   // (SBC, then STO), is disabled: no torque is left on (in CSV the drive's own velocity loop
   // would make some), and a holding brake takes the load. CSV's target velocity is 0 where the
-  // controller does not measure the axis (its v_d is the last one, not a command)
+  // controller does not measure the axis (its v_d is the last one, not a command). An axis
+  // handed to its drive's quick stop gets the quick stop command (STO overrides it)
   std::array<cia402::Request, 4> request{};
   Vec<4> velocity = command.velocity_desired;
   for (int i = 0; i < 4; ++i) {
     const bool off =
         command.safety.torque_off.test(i) || (command.brake.test(i) && command.current[i] == 0.0);
-    request[static_cast<std::size_t>(i)] = off ? cia402::Request::Disable : cia402::Request::Enable;
+    request[static_cast<std::size_t>(i)] = off                          ? cia402::Request::Disable
+                                           : command.quick_stop.test(i) ? cia402::Request::QuickStop
+                                                                        : cia402::Request::Enable;
     if (off || command.safety.unmeasured.test(i)) velocity[i] = 0.0;
   }
   request_ = request;

@@ -1,8 +1,11 @@
 // Four CiA 402 drives over UDP against the drive emulator, a separate process (`iadctl emulate
 // drives`) with the simulated device behind it: the master enables them by the profile's
 // sequence, a torque command moves the device, and a silent master makes the drives' watchdog
-// quick-stop them to rest and remove torque (abort connection option 3), measured on the
-// emulator's feedback; a backlog larger than the caller's span comes whole. Bounded loops only.
+// quick-stop them to rest and remove torque (abort connection option 3, quick stop option code
+// 2), measured on the emulator's feedback; the master's quick stop of one drive with option
+// code 6 stops it on its ramp and holds it in Quick stop active, whatever torque is sent, until
+// enable operation takes it back (transition 16); a backlog larger than the caller's span comes
+// whole. Bounded loops only.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -16,14 +19,15 @@
 #include "emulator_process.hpp"
 #include "iad/core/paper_params.hpp"
 #include "iad/device/cia402_drives.hpp"
+#include "iad/sim/plant.hpp"
 
 namespace {
 
 namespace c4 = iad::device::cia402;
 
 TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent) {
-  Emulator e("drives",
-             {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--watchdog-periods", "25"});
+  Emulator e("drives", {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml", "--watchdog-periods", "25",
+                        "--quick-stop-option", "2"});
   ASSERT_GT(e.port, 0) << "the emulator printed no port";
   // the paper's controller's drives (configs/iad4.yaml), rated K_f I_max as the emulator's
   const iad::ControllerParams<4> paper = iad::paper_controller_params();
@@ -89,6 +93,92 @@ TEST(Cia402Link, TheEmulatedDrivesEnableMoveAndQuickStopWhenTheMasterFallsSilent
   EXPECT_LT(std::fabs(d->velocity()[0]), 0.002);
   EXPECT_LT(seconds_since(t0) - silent_from, 1.0);
   EXPECT_LT(std::fabs(d->position()[2] - z_before), 0.01) << "z on its brake";
+}
+
+// the controller hands x to its drive's quick stop (option code 6, the emulator's default):
+// Quick stop active, the drive's own ramp to rest on its encoder, then it holds there with the
+// target torque still 10 A; enable operation takes it back (16, never through Switch on
+// disabled) and the torque drives x again
+TEST(Cia402Link, OptionCodeSixHoldsInQuickStopActiveUntilEnableOperation) {
+  Emulator e("drives", {"--config", IAD_SOURCE_DIR "/configs/iad4.yaml"});
+  ASSERT_GT(e.port, 0) << "the emulator printed no port";
+  const iad::ControllerParams<4> paper = iad::paper_controller_params();
+  iad::device::Cia402DriveParams p;
+  p.force_constant = paper.drive.force_constant;
+  p.rated_torque = paper.drive.force_constant.cwiseProduct(paper.drive.current_max);
+  auto t = iad::device::UdpCanTransport::create("127.0.0.1", e.port);
+  ASSERT_TRUE(t) << t.error().message;
+  auto d = iad::device::Cia402Drives::create(p, std::move(*t));
+  ASSERT_TRUE(d) << d.error().message;
+  const iad::Vec<4> hold(0.0, 0.0, paper.model.mass[2] * 9.81 / paper.drive.force_constant[2], 0.0);
+  ASSERT_TRUE(e.process.wait_for("listening", 0.5));
+  d->start_nodes();
+  ASSERT_TRUE(e.process.wait_for("node 4 nmt operational", 1.0)) << e.process.output();
+  using R = c4::Request;
+  const auto t0 = Clock::now();
+  const auto cycle = [&](const iad::Vec<4>& current, std::array<R, 4> request) {
+    const double now = seconds_since(t0);
+    d->poll(now);
+    d->send(current, request, now);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  iad::Vec<4> push = hold;
+  push[0] = 10.0;  // 500 N on x
+  double enabled_at = -1.0;
+  while (seconds_since(t0) < 3.0) {
+    if (enabled_at < 0.0 && d->enabled()) enabled_at = seconds_since(t0);
+    if (enabled_at >= 0.0 && seconds_since(t0) - enabled_at > 0.8) break;
+    cycle(enabled_at >= 0.0 ? push : hold, {R::Enable, R::Enable, R::Enable, R::Enable});
+  }
+  ASSERT_GE(enabled_at, 0.0) << "the drives never reached Operation enabled";
+  const double v0 = d->velocity()[0];
+  const double x0 = d->position()[0];
+  ASSERT_GT(v0, 0.2) << "500 N for 0.8 s moves x";
+  // the quick stop of x, the target torque unchanged
+  const double qs_from = seconds_since(t0);
+  bool left = false;
+  double x_rest = 0.0, rest_at = -1.0, i_rest = 0.0;
+  while (seconds_since(t0) < qs_from + 2.0) {
+    cycle(push, {R::QuickStop, R::Enable, R::Enable, R::Enable});
+    const auto st = d->state(0);
+    if (seconds_since(t0) > qs_from + 0.05) left = left || st != c4::State::QuickStopActive;
+    if (rest_at < 0.0 && std::fabs(d->velocity()[0]) < 0.002 && seconds_since(t0) > qs_from + 0.1) {
+      rest_at = seconds_since(t0);
+      x_rest = d->position()[0];
+    }
+    i_rest = d->current()[0];
+  }
+  EXPECT_EQ(d->state(0), c4::State::QuickStopActive) << "it stays (option code 6)";
+  EXPECT_FALSE(left) << "never out of Quick stop active";
+  ASSERT_GE(rest_at, 0.0) << "at rest on its ramp";
+  const auto& ax = iad::sim::default_axis_plant(0);
+  // the ramp's distance and the command's way (the link's cycles: 20 ms at v0)
+  EXPECT_LT(x_rest - x0, v0 * v0 / (2.0 * ax.quick_stop_deceleration) + v0 * 0.02 + 0.01);
+  EXPECT_LT(std::fabs(d->velocity()[0]), 0.002) << "held at rest, the 10 A not followed";
+  EXPECT_LT(std::fabs(d->position()[0] - x_rest), 0.005) << "where it stopped";
+  EXPECT_LT(std::fabs(i_rest), 5.0) << "its own current (torque actual), not the 10 A sent";
+  // taken back: Operation enabled again by transition 16, and the 10 A moves x
+  const double back_from = seconds_since(t0);
+  double back_at = -1.0;
+  while (seconds_since(t0) < back_from + 1.0) {
+    cycle(push, {R::Enable, R::Enable, R::Enable, R::Enable});
+    EXPECT_NE(d->state(0), c4::State::SwitchOnDisabled) << "not through Switch on disabled";
+    if (back_at < 0.0 && d->state(0) == c4::State::OperationEnabled) back_at = seconds_since(t0);
+    if (back_at >= 0.0 && seconds_since(t0) > back_at + 0.5) break;
+  }
+  ASSERT_GE(back_at, 0.0) << "Operation enabled again";
+  EXPECT_LT(back_at - back_from, 0.1);
+  EXPECT_GT(d->velocity()[0], 0.05) << "the target torque is followed again";
+  const std::string out = e.process.output();
+  const auto qs = out.find("node 1 quick-stop-active");
+  ASSERT_NE(qs, std::string::npos) << out;
+  EXPECT_NE(out.find("node 1 operation-enabled", qs), std::string::npos) << out;
+  EXPECT_EQ(out.find("node 1 switch-on-disabled", qs), std::string::npos) << out;
+  std::printf(
+      "quick stop at %.3f m/s: at rest %.3f m on after %.3f s (ramp %.3f m), held with "
+      "%.2f A; enabled again %.3f s after the request\n",
+      v0, x_rest - x0, rest_at - qs_from, v0 * v0 / (2.0 * ax.quick_stop_deceleration), i_rest,
+      back_at - back_from);
 }
 
 TEST(Cia402Link, BadParametersAreRefused) {

@@ -107,6 +107,61 @@ TEST(Cia402, TheMasterEnablesTheDriveInFourCycles) {
   EXPECT_FALSE(drive.torque_on());
 }
 
+// quick stop option code 6 (0x605A): the ramp, then the drive stays in Quick stop active and
+// holds; enable operation leaves it (transition 16), disable voltage too (12); the master's
+// Enable asks for 16, and an option-2 drive ignores it until its ramp has ended in Switch on
+// disabled, whence the enable sequence goes on
+TEST(Cia402, OptionCodeSixStaysInQuickStopActiveUntilEnableOperation) {
+  namespace cw = c4::controlword;
+  c4::DriveStateMachine drive(c4::QuickStopOption::RampAndStay);
+  EXPECT_EQ(drive.quick_stop_option(), c4::QuickStopOption::RampAndStay);
+  c4::DriveMaster master;
+  master.request(c4::Request::Enable);
+  for (int k = 0; k < 5; ++k)
+    drive.on_controlword(master.controlword(drive.statusword()));
+  ASSERT_TRUE(drive.follows_target());
+  master.request(c4::Request::QuickStop);
+  drive.on_controlword(master.controlword(drive.statusword()));  // 11
+  EXPECT_EQ(drive.state(), State::QuickStopActive);
+  EXPECT_EQ(drive.statusword() & 0x006F, 0x0007);  // "Quick stop active"
+  drive.on_quick_stop_done();                      // at rest: it stays, holding
+  for (int k = 0; k < 5; ++k)
+    drive.on_controlword(master.controlword(drive.statusword()));
+  EXPECT_EQ(drive.state(), State::QuickStopActive);
+  EXPECT_TRUE(drive.torque_on());
+  EXPECT_FALSE(drive.follows_target()) << "the target torque is not followed";
+  // taken back: enable operation, transition 16, in one cycle
+  master.request(c4::Request::Enable);
+  EXPECT_EQ(master.controlword(drive.statusword()), cw::kEnableOperation);
+  drive.on_controlword(cw::kEnableOperation);
+  EXPECT_EQ(drive.state(), State::OperationEnabled);
+  EXPECT_TRUE(drive.follows_target());
+  // 12 from Quick stop active with option code 6
+  drive.on_controlword(cw::kQuickStop);
+  ASSERT_EQ(drive.state(), State::QuickStopActive);
+  drive.on_controlword(cw::kDisableVoltage);
+  EXPECT_EQ(drive.state(), State::SwitchOnDisabled);
+
+  // option code 2, asked to enable while it ramps: enable operation is ignored; once the ramp
+  // ends in Switch on disabled the sequence walks it back to Operation enabled
+  c4::DriveStateMachine two;
+  c4::DriveMaster m2;
+  m2.request(c4::Request::Enable);
+  for (int k = 0; k < 5; ++k)
+    two.on_controlword(m2.controlword(two.statusword()));
+  two.on_controlword(cw::kQuickStop);
+  ASSERT_EQ(two.state(), State::QuickStopActive);
+  two.on_controlword(m2.controlword(two.statusword()));
+  EXPECT_EQ(two.state(), State::QuickStopActive);
+  two.on_quick_stop_done();
+  EXPECT_EQ(two.state(), State::SwitchOnDisabled);
+  int cycles = 0;
+  for (; cycles < 10 && !two.follows_target(); ++cycles)
+    two.on_controlword(m2.controlword(two.statusword()));
+  EXPECT_TRUE(two.follows_target());
+  EXPECT_EQ(cycles, 3);  // shutdown, switch on, enable operation
+}
+
 TEST(Cia402, AFaultIsResetOnlyWhenAskedByOneRisingEdge) {
   c4::DriveStateMachine drive;
   c4::DriveMaster master;

@@ -77,10 +77,10 @@ TEST(HardwareRun, AKilledSensorEndsInADeviceAtRestAndACompleteLog) {
   EXPECT_LT(final_peak(v), 0.01) << "at rest at the end, measured by the drives";
 }
 
-// the controller dies mid-run: the drives' watchdog (abort connection: quick stop) stops them
-// within its timeout and removes torque, as the drive emulator reports
+// the controller dies mid-run: the drives' watchdog (abort connection: quick stop, option code
+// 2) stops them within its timeout and removes torque, as the drive emulator reports
 TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
-  Rig rig({"--force", "40,0,0,0,0,0"});
+  Rig rig({"--force", "40,0,0,0,0,0"}, rig_config(), {"--quick-stop-option", "2"});
   ASSERT_GT(rig.drives.port, 0);
   const std::string out = out_path("controller_killed");
   Process run(rig.run_args(out, 5.0));

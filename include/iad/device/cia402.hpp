@@ -57,6 +57,12 @@ enum class Mode : std::int8_t {
   CyclicSynchronousTorque = 10,
 };
 
+/// Quick stop option code 0x605A: what the drive does on a quick stop (the two modelled here).
+enum class QuickStopOption : std::int16_t {
+  RampThenDisable = 2,  ///< slow down on the quick stop ramp, then Switch on disabled
+  RampAndStay = 6,      ///< slow down on the quick stop ramp and stay in Quick stop active
+};
+
 /// Abort connection option code 0x6007: what the drive does when its master goes silent.
 enum class AbortConnection : std::int16_t {
   NoAction = 0,
@@ -67,12 +73,14 @@ enum class AbortConnection : std::int16_t {
 
 /// The drive's side of the state machine (transitions 0 to 16), as a drive runs it: fed the
 /// controlword each cycle and told of faults and of the end of a quick stop. Quick stop option
-/// code 2 (quick-stop ramp, then Switch on disabled). Fault reset only on the rising edge of
-/// bit 7, in Fault.
+/// code 2 (quick-stop ramp, then Switch on disabled; no transition 16) or 6 (quick-stop ramp,
+/// then the drive holds in Quick stop active until enable operation, transition 16, or disable
+/// voltage, 12). Fault reset only on the rising edge of bit 7, in Fault.
 class DriveStateMachine {
  public:
   /// Power-on: Not ready to switch on, then Switch on disabled at the first cycle.
-  DriveStateMachine() = default;
+  explicit DriveStateMachine(QuickStopOption quick_stop = QuickStopOption::RampThenDisable)
+      : quick_stop_(quick_stop) {}
 
   /// One cycle with the master's controlword.
   void on_controlword(std::uint16_t cw) noexcept;
@@ -81,12 +89,14 @@ class DriveStateMachine {
   void on_fault() noexcept;
   /// The fault reaction is over (transition 14): Fault, torque off.
   void on_fault_reaction_done() noexcept;
-  /// The quick-stop ramp has brought the motor to rest (transition 12).
+  /// The quick-stop ramp has brought the motor to rest: option code 2, transition 12 (6: the
+  /// drive stays in Quick stop active and holds).
   void on_quick_stop_done() noexcept;
   /// The master went silent: the reaction of `code` (0x6007).
   void on_abort_connection(AbortConnection code) noexcept;
 
   State state() const noexcept { return state_; }
+  QuickStopOption quick_stop_option() const noexcept { return quick_stop_; }
   std::uint16_t statusword() const noexcept { return statusword_of(state_); }
   /// The power stage follows the torque target (Operation enabled).
   bool follows_target() const noexcept { return state_ == State::OperationEnabled; }
@@ -94,6 +104,7 @@ class DriveStateMachine {
   bool torque_on() const noexcept;
 
  private:
+  QuickStopOption quick_stop_{QuickStopOption::RampThenDisable};
   State state_{State::NotReadyToSwitchOn};
   std::uint16_t last_cw_{0};
 };
@@ -102,13 +113,16 @@ class DriveStateMachine {
 enum class Request : std::uint8_t {
   Disable,    ///< Switch on disabled, no torque
   Enable,     ///< Operation enabled, following the target
-  QuickStop,  ///< stop by the drive's quick-stop ramp
+  QuickStop,  ///< stop by the drive's quick-stop ramp (option code 6: and hold there)
 };
 
 /// The master's side: the controlword for each cycle from the drive's statusword, walking the
 /// enable sequence (Switch on disabled -> shutdown -> Ready -> switch on -> Switched on ->
-/// enable operation -> Operation enabled). A drive in Fault stays there: it is reset only when
-/// reset_fault() is called (the rising edge of bit 7 is sent once), never automatically.
+/// enable operation -> Operation enabled). Enable asked of a drive in Quick stop active sends
+/// enable operation: transition 16 for option code 6 (the controller takes the axis back), and
+/// nothing for option code 2 until its ramp ends in Switch on disabled, whence the sequence
+/// goes on. A drive in Fault stays there: it is reset only when reset_fault() is called (the
+/// rising edge of bit 7 is sent once), never automatically.
 class DriveMaster {
  public:
   void request(Request r) noexcept { request_ = r; }

@@ -63,6 +63,8 @@ class Cia402Drives {
   double feedback_age(int axis, double now) const noexcept;
   Vec<4> position() const noexcept;  ///< [m, rad]
   Vec<4> velocity() const noexcept;  ///< [m/s, rad/s]
+  /// The motor current from each drive's torque actual value (TPDO1): ‰ of rated over K_f [A].
+  Vec<4> current() const noexcept;
   cia402::State state(int axis) const noexcept;
   /// Every drive is in Operation enabled.
   bool enabled() const noexcept;

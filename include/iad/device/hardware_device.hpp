@@ -10,7 +10,11 @@
 /// a drive in Fault is reset only by reset_drive_faults(), never by itself.
 /// write() sends the current to the drives (CST), asking them to stay enabled; an axis the
 /// controller has braked and taken the current from (SBC, then STO) is disabled, so that its
-/// drive's holding brake holds it.
+/// drive's holding brake holds it; an axis the controller hands to its drive's quick stop
+/// (CommandFrame::quick_stop) is sent the quick stop command (its drive configured with quick
+/// stop option code 6, 0x605A: it ramps to rest on its own encoder and holds in Quick stop
+/// active), and enable operation again when the controller takes it back (transition 16).
+/// read() reports each drive's current from its torque actual value.
 ///
 /// RT-safe: read() and write() are noexcept and allocation-free.
 
