@@ -1,6 +1,7 @@
 #include "iad/core/power_stage.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include "iad/core/validation.hpp"
 
@@ -32,49 +33,75 @@ Expected<PowerStage<N>> PowerStage<N>::create(const Params& params) {
 }
 
 template <int N>
+AxisMask PowerStage<N>::hand_over(const Input& in) noexcept {
+  // the drive's quick stop: on once unmeasured for t_qs (never over STO); handed back once
+  // measured, the controller's own stop over (normal: never stopped, or reset), at rest and
+  // the command at the drive's current (at once when the drive does not report its current:
+  // there is nothing to meet). The axes whose command meets the drive's current
+  AxisMask meet;
+  counting_ = false;
+  for (int i = 0; i < N; ++i) {
+    const AxisStop st = in.stop[static_cast<std::size_t>(i)];
+    const std::uint32_t bit = 1u << i;
+    if (!in.measured.test(i)) {
+      unmeasured_[i] += in.dt;
+      counting_ = true;
+      const double t_qs = params_.quick_stop_time[i];
+      if (st != AxisStop::TorqueOff && in.enabled && t_qs > 0.0 &&
+          unmeasured_[i] >= t_qs * (1.0 - 1e-9)) {
+        quick_stop_.bits |= bit;
+      }
+    } else {
+      unmeasured_[i] = 0.0;
+    }
+    if (st == AxisStop::TorqueOff) {
+      quick_stop_.bits &= ~bit;
+    } else if ((quick_stop_.bits & bit) && in.measured.test(i)) {
+      const double drive = in.drive_current[i];
+      const double last = in.last_current[i];
+      if (!std::isfinite(drive) ||
+          (st == AxisStop::Normal && std::fabs(in.velocity[i]) <= params_.standstill_velocity[i] &&
+           std::fabs(last - drive) <= params_.resume_step[i])) {
+        quick_stop_.bits &= ~bit;  // the hand-back: the power-up ramp goes on from here
+      } else {
+        meet.bits |= bit;
+      }
+    }
+  }
+  return meet;
+}
+
+template <int N>
 typename PowerStage<N>::Output PowerStage<N>::step(const Input& in) noexcept {
   Output out;
   out.current = in.current;
   AxisMask wanted;
+  constexpr std::uint32_t kAll = (1u << N) - 1u;
+  const AxisMask meet = (in.measured.bits & kAll) != kAll || quick_stop_.any() || counting_
+                            ? hand_over(in)
+                            : AxisMask{};
   for (int i = 0; i < N; ++i) {
     const AxisStop st = in.stop[static_cast<std::size_t>(i)];
     double& u = out.current[i];
     const double last = in.last_current[i];
     const double step = params_.safe_step[i];
-    const double up = params_.resume_step[i];
-    const bool measured = in.measured.test(i);
-    // the drive's quick stop: on once unmeasured for t_qs (never over STO); handed back once
-    // measured, the controller's own stop over (normal: never stopped, or reset), at rest and
-    // the command at the drive's current (at once when the drive does not report its current:
-    // there is nothing to meet)
-    unmeasured_[i] = measured ? 0.0 : unmeasured_[i] + in.dt;
-    const double drive = in.drive_current[i];
-    const bool known = std::isfinite(drive);
-    if (st == AxisStop::TorqueOff) {
-      quick_stop_.bits &= ~(1u << i);
-    } else if (!measured) {
-      const double t_qs = params_.quick_stop_time[i];
-      if (in.enabled && t_qs > 0.0 && unmeasured_[i] >= t_qs * (1.0 - 1e-9)) quick_stop_.set(i);
-    } else if (!known || (st == AxisStop::Normal &&
-                          std::fabs(in.velocity[i]) <= params_.standstill_velocity[i] &&
-                          std::fabs(last - drive) <= up)) {
-      quick_stop_.bits &= ~(1u << i);  // the hand-back: the power-up ramp goes on from here
-    }
     if (st == AxisStop::TorqueOff) {
       u = 0.0;  // STO: no current that can produce motion
       ramping_.set(i);
       wanted.set(i);
-    } else if (quick_stop_.test(i) && measured && known) {
-      u = last + clamp(drive - last, -up, up);  // the command meets what the drive gives
+    } else if (meet.test(i)) {
+      const double up = params_.resume_step[i];
+      u = last + clamp(in.drive_current[i] - last, -up, up);  // meets what the drive gives
       ramping_.set(i);
       wanted.set(i);
-    } else if (!measured) {
+    } else if (!in.measured.test(i)) {
       u = last + clamp(in.safe_current[i] - last, -step, step);  // to the safe state
       ramping_.set(i);
       wanted.set(i);
     } else if (ramping_.test(i)) {
       // from unpowered to the computed current, at a bounded rate (and not before the
       // feedback has a velocity to act on)
+      const double up = params_.resume_step[i];
       if (std::fabs(u - last) > up || !std::isfinite(in.velocity[i])) {
         u = last + clamp(u - last, -up, up);
         wanted.set(i);  // a brake opens only once the drive holds

@@ -100,6 +100,9 @@ class PowerStage {
 
  private:
   PowerStage(const Params& p, BrakeControl<N> brakes);
+  /// The quick stop's bookkeeping (only while an axis is, or just was, unmeasured, or handed
+  /// over): the axes whose command meets the drive's current this period.
+  AxisMask hand_over(const Input& in) noexcept;
   Params params_;
   BrakeControl<N> brakes_;
   AxisMask ramping_;
@@ -107,6 +110,7 @@ class PowerStage {
   AxisMask released_;
   AxisMask quick_stop_;
   Vec<N> unmeasured_{Vec<N>::Zero()};  // how long each axis has been unmeasured [s]
+  bool counting_{false};               // some axis was unmeasured last period
 };
 
 }  // namespace iad
