@@ -65,8 +65,10 @@ struct Rig {
     device.emplace(std::move(*client), std::move(*set), 0.002);
     device->write({});  // the drives' peer learns the master's address from its first datagram
   }
-  /// One record of force (fx N) from the sensor, feedback from the drives (x at `x` m).
-  void send(std::uint32_t k, double fx, double x, std::uint16_t y_statusword = 0x0027) {
+  /// One record of force (fx N) from the sensor, feedback from the drives (x at `x` m, its
+  /// statusword and torque actual [‰] as given).
+  void send(std::uint32_t k, double fx, double x, std::uint16_t y_statusword = 0x0027,
+            std::uint16_t x_statusword = 0x0027, std::int16_t x_torque = 0) {
     rdt::Record r;
     r.rdt_sequence = r.ft_sequence = k;
     r.counts[0] = static_cast<std::int32_t>(std::lround(fx * 1e6));
@@ -74,7 +76,8 @@ struct Rig {
     std::array<c4::CanFrame, 8> frames{};
     for (int node = 1; node <= 4; ++node) {
       c4::DriveFeedback f;
-      f.statusword = node == 2 ? y_statusword : 0x0027;  // Operation enabled
+      f.statusword = node == 2 ? y_statusword : node == 1 ? x_statusword : 0x0027;
+      f.torque_actual = node == 1 ? x_torque : 0;
       f.mode_display = 10;
       f.position_actual = node == 1 ? static_cast<std::int32_t>(std::lround(x * 1e5)) : 0;
       const auto fr = c4::encode_feedback(node, f);
@@ -84,6 +87,26 @@ struct Rig {
     std::array<std::uint8_t, c4::kMaxDatagram> buf{};
     const std::size_t n = c4::encode_datagram(k, frames, buf);
     drives.send(std::span<const std::uint8_t>(buf.data(), n));
+  }
+  /// x's controlword in the newest command the drives' peer received (0xFFFF: none).
+  std::uint16_t x_controlword() {
+    std::uint16_t cw = 0xFFFF;
+    std::array<std::uint8_t, c4::kMaxDatagram> buf{};
+    for (;;) {
+      const ssize_t n = recv(drives.fd, buf.data(), buf.size(), MSG_DONTWAIT);
+      if (n <= 0) break;
+      std::array<c4::CanFrame, c4::kMaxFrames> frames{};
+      const auto d =
+          c4::decode_datagram(std::span<const std::uint8_t>(buf.data(), std::size_t(n)), frames);
+      for (std::size_t f = 0; d && f < d->frames; ++f) {
+        const auto id = c4::pdo_id(frames[f].id);
+        c4::DriveCommand c;
+        if (id && id->node == 1 && id->function == c4::kRpdo1 &&
+            c4::apply_command_frame(frames[f], c))
+          cw = c.controlword;
+      }
+    }
+    return cw;
   }
   Peer sensor, drives;
   std::optional<iad::device::HardwareDevice> device;
@@ -163,6 +186,52 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   }
   f = rig.device->read();
   EXPECT_GE(f.position_age[0], 0.024);
+}
+
+// an axis the controller hands to its drive's quick stop is sent quick stop (0x0002); in Quick
+// stop active, asked for, it is no drive fault; the frame carries each drive's current from its
+// torque actual value (100 ‰ of 1500 N over 50 N/A: 3 A); taken back, it is sent enable
+// operation (transition 16, option code 6)
+TEST(HardwareDevice, AnAxisHandedToItsDriveIsSentQuickStopAndEnableOperationWhenTakenBack) {
+  Rig rig;
+  ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
+  ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
+  iad::CommandFrame<4> cmd;
+  iad::SensorFrame<4> f;
+  for (std::uint32_t k = 1; k < 4; ++k) {
+    rig.send(k, 10.0, 1.0, 0x0027, 0x0027, 100);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+    rig.device->write(cmd);
+  }
+  EXPECT_TRUE(f.has_current);
+  EXPECT_DOUBLE_EQ(f.current[0], 3.0);
+  EXPECT_EQ(f.current[1], 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  (void)rig.x_controlword();  // the commands so far: enable operation
+  cmd.quick_stop.set(0);
+  rig.device->write(cmd);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kQuickStop);
+  const std::uint16_t quick = c4::statusword_of(c4::State::QuickStopActive);
+  for (std::uint32_t k = 4; k < 8; ++k) {
+    rig.send(k, 10.0, 1.0, 0x0027, quick, -50);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+    rig.device->write(cmd);
+  }
+  EXPECT_FALSE(f.drive_fault.any()) << "in Quick stop active as asked";
+  EXPECT_DOUBLE_EQ(f.current[0], -1.5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kQuickStop);
+  cmd.quick_stop = iad::AxisMask{};
+  rig.device->write(cmd);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kEnableOperation);
+  rig.send(8, 10.0, 1.0, 0x0027, quick, -50);  // one cycle on its way back
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  f = rig.device->read();
+  EXPECT_FALSE(f.drive_fault.any()) << "not a fault while it goes back to Operation enabled";
 }
 
 }  // namespace

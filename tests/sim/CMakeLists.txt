@@ -11,6 +11,6 @@ iad_add_test(sim_tests
 
 # fault injection against the shipped config (needs io to read it)
 iad_add_test(sim_fault_tests SOURCES fault_test.cpp safety_closed_loop_test.cpp payload_estimation_test.cpp
-             variable_admittance_closed_loop_test.cpp
+             variable_admittance_closed_loop_test.cpp quick_stop_test.cpp
              LIBS iad::sim iad::io)
 iad_add_test(sim_hostile_tests SOURCES hostile_test.cpp LIBS iad::sim iad::io)
