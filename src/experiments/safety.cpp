@@ -29,7 +29,7 @@ constexpr Case kCases[] = {
     {"force_stuck", "stuck-force@1.5", 150.0, "force-stuck after force_stuck_time: SS2"},
     {"encoder_jump", "encoder-glitch@1.5", 150.0, "encoder-jump: SS2 from the re-acquired state"},
     {"stale_frame", "dropout@1.5:0.1", 150.0,
-     "frames frozen: current to 0 in 0.1 s, then SS2 from the measured state"},
+     "frames frozen 0.1 s: the drives' quick stop after quick_stop_time; SS2 latched"},
     {"time_jump", "time-jump@1.5", 150.0, "one frame 1 s ahead: SS2"},
     {"overrun", "overrun@1.5", 150.0, "25 missed periods: SS2"},
     {"weak_drive", "current-limit@1.5", 150.0, "30 % of the current: following error, SS2"},
@@ -39,6 +39,8 @@ constexpr Case kCases[] = {
     {"enabling", "enabling-release@1.5", 150.0, "the enabling input let go: SS2, not latched"},
     {"hands_off", "release@1.5", 150.0, "the operator lets go: hands-off ramp, not latched"},
     {"speed_limit", "", 449.0, "SLS: a 449 N push drives the device past 1.1 v_sat: SS2"},
+    {"lost_axis", "dropout@1.5:5", 150.0,
+     "frames frozen to the end: the drives' quick stop after quick_stop_time, then they hold"},
 };
 
 }  // namespace
@@ -142,6 +144,12 @@ Expected<Result> run_safety(const Context& ctx) {
     }
     r.metrics.set(key + ".z_moved", z_moved);
     r.metrics.set(key + ".z_brake_after", z_brake);
+    if (k_end < n) {
+      // after x's STO (an emergency stop's SS1): the push moves the unpowered axis
+      r.metrics.set(key + ".after_sto_distance", xd[n - 1] - xd[k_end]);
+      r.metrics.set(key + ".after_sto_time", time[n - 1] - time[k_end]);
+      r.metrics.set(key + ".after_sto_speed", v[n - 1]);
+    }
     // the velocity around the stop's first period, from 0.3 s before to 2 s after
     std::vector<double> around;
     for (long j = -150; j <= 1000; ++j) {
@@ -165,7 +173,9 @@ Expected<Result> run_safety(const Context& ctx) {
       "ControllerParams::stopping_distance at the speed and acceleration of that period, "
       "without and with the push (the ramp's deceleration less it); a blind or weakened "
       "device goes further. An emergency stop's travel ends with its STO (the push then moves "
-      "the unpowered axis, as configured).");
+      "the unpowered axis, as configured: after_sto_distance in after_sto_time, at "
+      "after_sto_speed at the end). lost_axis: the frames never come back; the drives stop "
+      "and hold x on their own encoders (docs/safety.md#the-drives-quick-stop).");
   return r;
 }
 
