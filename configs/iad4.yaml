@@ -20,6 +20,12 @@ controller:
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T, (C30)
     force_age_max: 0.02                      # s: a force sample 10 periods old is no force (links)
+    acceleration_max: [10, 12, 70, 15]       # a_max >= (K_f I_max + f_c + f_max + |g|(M + m_p))/M + 2q/T²:
+                                             #   x 4.1 + 5, y 5.8 + 5, z 61 + 5, theta 8.5 + 5 (the 10 µm
+                                             #   quantum); z's brake grabs at 38 (docs/safety.md#frames-that-cannot-be-trusted)
+    sample_time_jitter: 0                    # s: the simulated device samples when it stamps
+    rejections_max: 10                       # encoder samples rejected within the window: encoder-jump
+    rejection_window: 1.0                    # s: a glitch is 1 to 6 rejections; a failing encoder more
 
   force:                        # force pre-processing (docs/control_law.md#force-conditioning)
     tare_samples: 0             # no tare: the sensor bias below is used
@@ -341,3 +347,5 @@ hardware:                       # a real device for `iadctl run --device hw` (do
   counts_per_unit: 100000       # encoder counts per m (rad): 10 µm
   rated_torque: 0               # 0x6076: K_f I_max of controller.drive (1500 N on x)
   bring_up_time: 2              # s for Operation enabled and the sensor's first record
+  sample_time_jitter: 0.004     # s: a poll stamps what it reads: up to a period late, and the loop's
+                                #   lateness (2 ms suffices on loopback: tests/device/hardware_run_test.cpp)

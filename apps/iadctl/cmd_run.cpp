@@ -8,6 +8,7 @@
 /// (a signal included), 1 a latched fault or a loop that missed most of its periods, 2 bad
 /// usage or input. The log has the log schema's sensor and controller columns; beside it go the
 /// effective config and LOG.meta.json; --rotate S starts a new part every S seconds of the run.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -208,7 +209,14 @@ int run(const Options& o) {
                  config->controller.period);
     return iadctl::kExitBadInput;
   }
-  auto controller = iad::Controller<4>::create(config->controller);
+  // a real device's samples are stamped when its links read them
+  iad::ControllerParams<4> params = config->controller;
+  if (hardware) {
+    const double tj = config->hardware ? config->hardware->sample_time_jitter
+                                       : iad::io::HardwareConfig{}.sample_time_jitter;
+    params.input.sample_time_jitter = std::max(params.input.sample_time_jitter, tj);
+  }
+  auto controller = iad::Controller<4>::create(params);
   iad::rt::LoopOptions lo;
   lo.duration = o.seconds;
   lo.realtime = o.realtime;

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -416,7 +417,14 @@ int serve(const Options& o) {
     std::fprintf(stderr, "iadctl serve: %s has no 'simulation' section\n", o.config.c_str());
     return iadctl::kExitBadInput;
   }
-  auto controller = iad::Controller<4>::create(config->controller);
+  // a real device's samples are stamped when its links read them
+  iad::ControllerParams<4> params = config->controller;
+  if (hardware) {
+    const double tj = config->hardware ? config->hardware->sample_time_jitter
+                                       : iad::io::HardwareConfig{}.sample_time_jitter;
+    params.input.sample_time_jitter = std::max(params.input.sample_time_jitter, tj);
+  }
+  auto controller = iad::Controller<4>::create(params);
   iad::rt::LoopOptions lo;
   lo.duration = o.seconds > 0.0 ? o.seconds : 1e8;
   lo.realtime = o.realtime;  // a browser shares the machine: asked by default

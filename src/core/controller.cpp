@@ -125,7 +125,8 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   command(m, mo, out);
 
   // power: STO, unmeasured axes, the brakes, and the report
-  out.safety = safety_report(sf.decision, sf.stop.state, s_.monitor.first(), sf.decision.hands_off);
+  out.safety = safety_report(sf.decision, sf.stop.state, s_.monitor.first(), sf.decision.hands_off,
+                             m.measured);
   power(m, sf.stop, dt, out);
   return out;
 }
@@ -147,11 +148,7 @@ void Controller<N>::enable(const Measurement<N>& m) noexcept {
   s_.detectors.reset();
   // re-enabled while a fault is latched: the stops go on from the measured state (an axis in
   // STO stays there, its brake on); otherwise every axis starts normal
-  if (s_.monitor.latched().empty()) {
-    s_.stop.reset();
-  } else {
-    s_.stop.interrupt();
-  }
+  s_.monitor.latched().empty() ? s_.stop.reset() : s_.stop.interrupt();
   // every axis starts unpowered: its current ramps to the computed one, and a braked axis
   // is released only once its drive holds
   s_.power.power_up();
@@ -163,9 +160,13 @@ void Controller<N>::enable(const Measurement<N>& m) noexcept {
 
 template <int N>
 void Controller<N>::resync(const Measurement<N>& m) noexcept {
-  s_.stop.interrupt();  // stops restart from the measured state
+  // an axis measured again after a loss restarts the stops from the measured state; one on a new
+  // track moves its references with it (the hold terms kept)
+  if (m.rebased || (m.reacquired.bits & ~m.shifted.bits) != 0) s_.stop.interrupt();
+  s_.stop.shift(m.shifted, m.shift);
   for (int i = 0; i < N; ++i) {
-    if (m.reacquired.test(i)) s_.limits.resync(i, m.position[i]);
+    const double x = m.shifted.test(i) ? s_.limits.reference()[i] + m.shift[i] : m.position[i];
+    if (m.reacquired.test(i)) s_.limits.resync(i, x);
   }
 }
 
@@ -426,7 +427,6 @@ void Controller<N>::power(const Measurement<N>& m, const typename SafeStop<N>::O
   out.velocity_measured = m.velocity;
   for (int i = 0; i < N; ++i) {
     if (!std::isfinite(out.velocity_measured[i])) out.velocity_measured[i] = 0.0;
-    if (!m.measured.test(i)) out.safety.unmeasured.set(i);
     if (out.safety.stopped() || !m.measured.test(i)) {
       out.axes[i].status = worst_of(out.axes[i].status, Status::Fault);
     }
@@ -471,7 +471,7 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
   Measurement<N> none = m;
   none.measured = AxisMask{};
   none.accepted = AxisMask{};
-  out.safety = safety_report(d, stop.state, s_.monitor.first(), false);
+  out.safety = safety_report(d, stop.state, s_.monitor.first(), false, AxisMask{});
   for (int i = 0; i < N; ++i) {
     out.axes[i].fault(Stage::Input,
                       m.cause[i] != Cause::None ? m.cause[i] : Cause::PositionNotFinite);

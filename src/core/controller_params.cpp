@@ -129,6 +129,17 @@ void ControllerParams<N>::validate(Validator& v) const {
                    format_number(acceleration.accel[i]) + ")");
       }
     }
+    // the encoder's plausible acceleration holds what the drive, the push and the weight can do
+    const double a_dev = (kfi + model.coulomb[i] + input.force_max[i] +
+                          std::fabs(model.gravity[i]) * (m0 + model.payload_max)) /
+                         m0;
+    if (input.acceleration_max[i] > 0.0 && input.acceleration_max[i] < a_dev) {
+      v.fail(Validator::indexed("input.acceleration_max", i),
+             "must be >= " + format_number(a_dev) +
+                 " m/s², what the drive, the friction, the largest force and the weight can give "
+                 "the axis ((K_f I_max + f_c + force_max + |g| (M + m_p,max)) / M; got " +
+                 format_number(input.acceleration_max[i]) + ")");
+    }
     // SLS must leave room for the saturation, or normal operation trips it
     if (saturation.shape != SaturationShape::None && safety.speed_limit[i] <= saturation.limit[i]) {
       v.fail(Validator::indexed("safety.speed_limit", i),

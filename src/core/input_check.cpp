@@ -15,6 +15,12 @@ void InputLimitsParams<N>::validate(Validator& v, double period) const {
   v.positive("velocity_max", velocity_max);
   v.cutoff("velocity_filter_hz", velocity_filter_hz, period);
   v.positive("force_age_max", force_age_max);
+  v.non_negative("acceleration_max", acceleration_max);
+  v.non_negative("sample_time_jitter", sample_time_jitter);
+  v.check(rejections_max >= 1 && rejections_max <= InputCheck<N>::kRejectionsMax, "rejections_max",
+          "must be in [1, " + std::to_string(InputCheck<N>::kRejectionsMax) + "] (got " +
+              std::to_string(rejections_max) + ")");
+  v.positive("rejection_window", rejection_window);
   for (int i = 0; i < N; ++i) {
     if (!(position_min[i] < position_max[i])) {
       v.fail(Validator::indexed("position_max", i), "must be > position_min " +
@@ -26,7 +32,14 @@ void InputLimitsParams<N>::validate(Validator& v, double period) const {
 
 template <int N>
 InputCheck<N>::InputCheck(const Params& p, int missed_max, double period)
-    : params_(p), period_(period), gap_max_((missed_max + 1.5) * period) {}
+    : params_(p), period_(period), gap_max_((missed_max + 1.5) * period) {
+  for (int i = 0; i < N; ++i) {
+    const double fv = p.velocity_filter_hz[i];
+    tau_v_[i] = fv > 0.0 ? 1.0 / (2.0 * std::numbers::pi * fv) : 0.0;
+  }
+  for (auto& r : rejections_)
+    r.fill(-std::numeric_limits<double>::infinity());
+}
 
 template <int N>
 Expected<InputCheck<N>> InputCheck<N>::create(const Params& params, int missed_periods_max,
@@ -44,9 +57,43 @@ template <int N>
 void InputCheck<N>::reset() noexcept {
   started_ = false;
   candidate_count_ = 0;
-  have_velocity_ = acquired_ = ever_acquired_ = AxisMask{};
+  have_velocity_ = frame_velocity_ = acquired_ = ever_acquired_ = unpredicted_ = AxisMask{};
   acquire_count_.fill(0);
   velocity_.setZero();
+  for (auto& r : rejections_)
+    r.fill(-std::numeric_limits<double>::infinity());
+  rejection_head_.fill(0);
+}
+
+template <int N>
+double InputCheck<N>::window(int i, double since) const noexcept {
+  const double a = params_.acceleration_max[i];
+  if (!(a > 0.0)) return params_.velocity_max[i] * period_;  // off: v_max alone
+  const double tj = params_.sample_time_jitter;
+  const double v = have_velocity_.test(i) ? std::fabs(velocity_[i]) : 0.0;
+  const double d = since + tj;
+  // the sample's time off by t_j, and a differenced v̂ (over at least T, of samples each off
+  // by t_j) off by 2 |v̂| t_j / T over Δ
+  const double lead = frame_velocity_.test(i) ? 1.0 : 1.0 + 2.0 * since / period_;
+  return 0.5 * a * d * (d + period_ + 2.0 * tau_v_[i]) + v * tj * lead;
+}
+
+template <int N>
+bool InputCheck<N>::count_rejection(int i, double t) noexcept {
+  auto& ring = rejections_[static_cast<std::size_t>(i)];
+  int& head = rejection_head_[static_cast<std::size_t>(i)];
+  ring[static_cast<std::size_t>(head)] = t;
+  head = (head + 1) % params_.rejections_max;
+  // the oldest of the last rejections_max rejections, this one included
+  return t - ring[static_cast<std::size_t>(head)] <= params_.rejection_window;
+}
+
+template <int N>
+void InputCheck<N>::take(int i, double x, double ts, double t) noexcept {
+  accepted_position_[i] = x;
+  accepted_time_[i] = ts;
+  accepted_read_[i] = t;
+  acquire_count_[i] = 0;
 }
 
 template <int N>
@@ -96,10 +143,15 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     m.force_silent.set(i);
     reject(Cause::ForceStale);
     m.force[i] = nan;
-  } else if (!std::isfinite(f) || std::fabs(f) > params_.force_max[i]) {
+  } else if (!std::isfinite(f)) {
     m.force_invalid.set(i);
-    reject(std::isfinite(f) ? Cause::ForceOutOfRange : Cause::ForceNotFinite);
+    reject(Cause::ForceNotFinite);
     m.force[i] = nan;
+  } else if (std::fabs(f) > params_.force_max[i]) {
+    // beyond the range: saturated, not absurd (a noisy push); timed by the monitor
+    m.force_clamped.set(i);
+    reject(Cause::ForceOutOfRange);
+    m.force[i] = std::copysign(params_.force_max[i], f);
   } else {
     m.force[i] = f;
   }
@@ -114,9 +166,9 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     reject(Cause::PositionStale);
   }
 
-  // the position sample: plausible, and consistent with the last accepted state. Beyond the
-  // travel a sample is invalid (a fault), but one that continues the axis's measured motion
-  // is where the device is: it is still taken, so that the stop can act on it
+  // the position sample: judged by the motion it implies. Beyond the travel a sample is
+  // invalid (a fault), but it is judged like any other: where it continues the measured
+  // motion, the device is there, and the stop acts on it
   const bool in_range =
       std::isfinite(x) && x >= params_.position_min[i] && x <= params_.position_max[i];
   if (!in_range && !stale) {
@@ -128,6 +180,7 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
   }
   const double since = elapsed(ts - accepted_time_[i]);
   const bool predicted = have_velocity_.test(i);
+  const double prediction = accepted_position_[i] + (predicted ? velocity_[i] * since : 0.0);
   if (std::isfinite(x) && acquired_.test(i) && since <= kSameSample && x == accepted_position_[i]) {
     // the accepted sample again (the link brought nothing new this period): predicted
     m.measured.set(i);
@@ -137,23 +190,93 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     m.velocity[i] = predicted ? velocity_[i] : nan;
     return;
   }
-  bool accept = false;
-  if (std::isfinite(x) && acquired_.test(i)) {
-    const double deviation =
-        predicted ? x - (accepted_position_[i] + velocity_[i] * since) : x - accepted_position_[i];
-    // near the prediction, and never implying a speed above v_max since the last accepted
-    // sample (the window around x_a + v̂ (t - t_a) alone admits up to v̂ + v_max T / (t - t_a)),
-    // over at least one period: samples stamped on arrival may come closer together than they
-    // were taken (a sender that was late sends two at once), and within a period the window
-    // v_max T bounds the step anyway
-    const double span = std::max(since, period_);
-    accept = since > kSameSample && std::fabs(deviation) <= vmax * (predicted ? period_ : span) &&
-             std::fabs(x - accepted_position_[i]) <= vmax * span;
-    if (!accept && in_range) {
-      m.encoder_jump.set(i);
-      reject(Cause::PositionJump);
+  // the velocity of the frame, when it has a valid one
+  bool frame_velocity = false;
+  if (frame.has_velocity) {
+    const double v = frame.velocity[i];
+    if (std::isfinite(v) && std::fabs(v) <= vmax) {
+      frame_velocity = true;
+    } else {
+      reject(std::isfinite(v) ? Cause::VelocityOutOfRange : Cause::VelocityNotFinite);
     }
-  } else if (in_range) {
+  }
+  // the jump threshold: farther from the prediction than the motion and one period at v_max
+  const auto beyond_jump = [&](double xs, double since_a) {
+    return std::fabs(xs - (accepted_position_[i] + (predicted ? velocity_[i] * since_a : 0.0))) >
+           vmax * period_ + window(i, since_a);
+  };
+
+  if (std::isfinite(x) && acquired_.test(i)) {
+    // over at least a period: samples stamped on arrival may come closer together than they
+    // were taken (a sender that was late sends two at once)
+    const double span = std::max(since, period_);
+    const bool accept = since > kSameSample &&
+                        std::fabs(x - accepted_position_[i]) <= vmax * span &&
+                        (!predicted || std::fabs(x - prediction) <= window(i, since));
+    if (accept) {
+      double v = velocity_[i];
+      if (frame_velocity) {
+        v = frame.velocity[i];
+      } else {
+        const double raw = (x - accepted_position_[i]) / span;
+        const double fc = params_.velocity_filter_hz[i];
+        if (!predicted) {
+          v = raw;
+        } else {
+          const double g = fc > 0.0 ? one_minus_exp_neg(2.0 * std::numbers::pi * fc * since) : 1.0;
+          // no faster than the device can accelerate in the time since the last frame (at
+          // least a period: frames that come in bursts)
+          const double a = params_.acceleration_max[i];
+          const double dv = g * (raw - velocity_[i]);
+          const double dv_max = a * std::max(m.dt, period_);
+          v = velocity_[i] + (a > 0.0 ? clamp(dv, -dv_max, dv_max) : dv);
+        }
+      }
+      velocity_[i] = v;
+      have_velocity_.set(i);
+      if (frame_velocity) {
+        frame_velocity_.set(i);
+      } else {
+        frame_velocity_.bits &= ~(1u << i);
+      }
+      take(i, x, ts, t);
+      m.accepted.set(i);
+      m.measured.set(i);
+      m.position[i] = x;
+      m.velocity[i] = v;
+      return;
+    }
+    // rejected: counted, and a candidate of a new track (the encoder's offset changed)
+    const double run = ts - acquire_time_[i];
+    const bool repeat = acquire_count_[i] > 0 && run <= kSameSample && x == acquire_position_[i];
+    if (!repeat) {
+      m.rejected.set(i);
+      reject(Cause::PositionJump);
+      if (count_rejection(i, t)) m.encoder_jump.set(i);
+      const double vc = predicted ? velocity_[i] : 0.0;
+      const bool consistent =
+          acquire_count_[i] > 0 && run > kSameSample &&
+          std::fabs(x - acquire_position_[i]) <= vmax * std::max(run, period_) &&
+          (!predicted || std::fabs(x - (acquire_position_[i] + vc * run)) <= window(i, run));
+      acquire_count_[i] = consistent ? acquire_count_[i] + 1 : 1;
+      acquire_position_[i] = x;
+      acquire_time_[i] = ts;
+      if (acquire_count_[i] >= kResyncFrames) {
+        // the new track: adopted with its velocity; beyond the jump threshold it is a fault
+        if (beyond_jump(x, since)) m.encoder_jump.set(i);
+        m.shifted.set(i);
+        m.shift[i] = x - prediction;
+        if (frame_velocity) velocity_[i] = frame.velocity[i];
+        take(i, x, ts, t);
+        m.reacquired.set(i);
+        m.accepted.set(i);
+        m.measured.set(i);
+        m.position[i] = x;
+        m.velocity[i] = predicted || frame_velocity ? velocity_[i] : nan;
+        return;
+      }
+    }
+  } else if (std::isfinite(x)) {
     // (re-)acquisition: the first sample ever, or kResyncFrames consistent samples after a loss
     const double run = ts - acquire_time_[i];
     // the last candidate again (not renewed this period): it neither adds nor restarts
@@ -167,63 +290,32 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     }
     const int needed = ever_acquired_.test(i) ? kResyncFrames : 1;
     if (!repeat && acquire_count_[i] >= needed) {
+      if (ever_acquired_.test(i)) {
+        m.reacquired.set(i);
+        // far from where the last accepted state predicts it: the encoder is not trusted
+        if (!unpredicted_.test(i) && beyond_jump(x, since)) m.encoder_jump.set(i);
+      }
       acquired_.set(i);
-      if (ever_acquired_.test(i)) m.reacquired.set(i);
       ever_acquired_.set(i);
+      unpredicted_.bits &= ~(1u << i);
       have_velocity_.bits &= ~(1u << i);
-      accepted_position_[i] = x;
-      accepted_time_[i] = ts;
-      accepted_read_[i] = t;
-      acquire_count_[i] = 0;
+      take(i, x, ts, t);
       m.accepted.set(i);
       m.measured.set(i);
       m.position[i] = x;
       m.velocity[i] = nan;
-      if (frame.has_velocity && std::isfinite(frame.velocity[i]) &&
-          std::fabs(frame.velocity[i]) <= vmax) {
+      if (frame_velocity) {
         velocity_[i] = m.velocity[i] = frame.velocity[i];
         have_velocity_.set(i);
+        frame_velocity_.set(i);
       }
       return;
     }
   }
-
-  // the velocity: the frame's when valid, else the difference over the real elapsed time
-  bool frame_velocity = false;
-  if (frame.has_velocity) {
-    const double v = frame.velocity[i];
-    if (std::isfinite(v) && std::fabs(v) <= vmax) {
-      frame_velocity = true;
-    } else {
-      reject(std::isfinite(v) ? Cause::VelocityOutOfRange : Cause::VelocityNotFinite);
-    }
-  }
-  if (accept) {
-    if (frame_velocity) {
-      velocity_[i] = frame.velocity[i];
-    } else {
-      // over at least a period: samples stamped on arrival may come closer than taken
-      const double raw = (x - accepted_position_[i]) / std::max(since, period_);
-      const double fc = params_.velocity_filter_hz[i];
-      const double g = fc > 0.0 && have_velocity_.test(i)
-                           ? one_minus_exp_neg(2.0 * std::numbers::pi * fc * since)
-                           : 1.0;
-      velocity_[i] = have_velocity_.test(i) ? velocity_[i] + g * (raw - velocity_[i]) : raw;
-    }
-    have_velocity_.set(i);
-    accepted_position_[i] = x;
-    accepted_time_[i] = ts;
-    accepted_read_[i] = t;
-    m.accepted.set(i);
-    m.measured.set(i);
-    m.position[i] = x;
-    m.velocity[i] = velocity_[i];
-    return;
-  }
   if (acquired_.test(i)) {
-    // a rejected sample within the allowance: predicted from the last accepted state
+    // no sample to take within the allowance: predicted from the last accepted state
     m.measured.set(i);
-    m.position[i] = accepted_position_[i] + (predicted ? velocity_[i] * since : 0.0);
+    m.position[i] = prediction;
     m.velocity[i] = frame_velocity ? frame.velocity[i] : (predicted ? velocity_[i] : nan);
   } else {
     m.position[i] = accepted_position_[i];  // last known
@@ -260,7 +352,10 @@ Measurement<N> InputCheck<N>::step(const SensorFrame<N>& frame) noexcept {
     if (m.rebased) {
       // the old samples' times mean nothing on the new clock: every axis is re-acquired
       acquired_ = AxisMask{};
+      unpredicted_.bits = (1u << N) - 1u;
       acquire_count_.fill(0);
+      for (auto& r : rejections_)
+        r.fill(-std::numeric_limits<double>::infinity());
     }
   } else {
     m.dt = elapsed(t - last_time_);

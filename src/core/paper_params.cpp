@@ -13,6 +13,10 @@ ControllerParams<4> paper_controller_params() {
   p.input.position_max = V(3.35, 2.2, 0.57, 1.1);
   p.input.velocity_max = V(5, 5, 5, 8);
   p.input.velocity_filter_hz.setZero();
+  p.input.acceleration_max = V(10, 12, 70, 15);
+  p.input.sample_time_jitter = 0.0;
+  p.input.rejections_max = 10;
+  p.input.rejection_window = 1.0;
 
   p.force.tare_samples = 0;
   p.force.bias.setZero();

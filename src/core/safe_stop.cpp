@@ -81,6 +81,7 @@ typename SafeStop<N>::Output SafeStop<N>::step(const Input& in) noexcept {
           }
           break;
         case AxisStop::TorqueOff:
+        case AxisStop::Unmeasured:  // a report's state, never the stop's
           break;
       }
       // SS1 ends in STO once SOS is engaged, a braked axis when its brake holds; an axis that

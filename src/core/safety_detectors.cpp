@@ -25,7 +25,9 @@ template <int N>
 void SafetyDetectors<N>::observe(const Measurement<N>& m, const CommandFrame<N>& last, double dt,
                                  SafetyObservation<N>& obs) noexcept {
   const SafetyParams<N>& p = params_;
-  // the force: saturation, hands-off, a reading that does not change
+  // the force: beyond its range (clamped), saturation, hands-off, a reading that does not
+  // change
+  obs.force_clamped = m.force_clamped;
   bool hands_off = true;
   for (int i = 0; i < N; ++i) {
     const double f = m.force[i];

@@ -77,6 +77,10 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
   }
   FaultSet now;
   if (obs.force_invalid.any()) now.add(Fault::ForceInvalid);
+  if (obs.fresh) clamped_time_ = obs.force_clamped.any() ? clamped_time_ + dt : 0.0;
+  if (obs.force_clamped.any() && clamped_time_ >= params_.force_saturation_time - 1e-9) {
+    now.add(Fault::ForceInvalid);
+  }
   if (obs.force_silent.any()) now.add(Fault::ForceSilent);
   if (obs.drive_fault.any()) now.add(Fault::DriveFault);
   if (obs.fresh) saturation_time_ = obs.force_saturated.any() ? saturation_time_ + dt : 0.0;
@@ -148,7 +152,7 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     const auto seen = [&](Fault f, AxisMask m) {
       if (now.has(f)) out.axes[static_cast<std::size_t>(f)] = static_cast<std::uint8_t>(m.bits);
     };
-    seen(Fault::ForceInvalid, obs.force_invalid);
+    seen(Fault::ForceInvalid, AxisMask{obs.force_invalid.bits | obs.force_clamped.bits});
     seen(Fault::ForceSilent, obs.force_silent);
     seen(Fault::DriveFault, obs.drive_fault);
     seen(Fault::ForceSaturated, obs.force_saturated);
@@ -181,7 +185,7 @@ void SafetyMonitor<N>::reset() noexcept {
   active_ = latched_ = FaultSet{};
   stale_count_ = 0;
   following_time_ = saturated_time_ = hands_off_time_ = stuck_time_ = window_time_ = 0.0;
-  saturation_time_ = 0.0;
+  saturation_time_ = clamped_time_ = 0.0;
   overruns_in_window_ = pending_overruns_ = 0;
 }
 

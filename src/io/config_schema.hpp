@@ -39,6 +39,21 @@ void visit_controller(V& v, P& p) {
                  "a force sample older than this is none (force-silent): a device behind a link "
                  "stamps its samples' age"},
                 p.input.force_age_max);
+        v.field({"acceleration_max", "m/s²",
+                 "0: off, else >= (K_f I_max + f_c + force_max + |g| (M + m_p,max)) / M",
+                 "a_max: an encoder sample farther from the prediction than this acceleration "
+                 "allows is rejected (counted, predicted over), and the velocity estimate "
+                 "changes no faster; the encoder's quantum included"},
+                p.input.acceleration_max);
+        v.field({"sample_time_jitter", "s", ">= 0",
+                 "t_j: how far a sample's time may be from when it was taken (a link that "
+                 "stamps on arrival); widens the window by |v̂| t_j"},
+                p.input.sample_time_jitter);
+        v.field({"rejections_max", "samples", "[1, 32]",
+                 "M: this many encoder samples rejected within rejection_window are encoder-jump"},
+                p.input.rejections_max);
+        v.field({"rejection_window", "s", "> 0", "the window of rejections_max"},
+                p.input.rejection_window);
       });
   v.section("force", "force conditioning (docs/control_law.md#force-conditioning)", [&] {
     v.field({"tare_samples", "samples", ">= 0; 0: off",
@@ -476,6 +491,10 @@ void visit_hardware(V& v, HardwareConfig& h) {
   v.field({"bring_up_time", "s", "[0.1, 60]",
            "for the drives to reach Operation enabled and the sensor to stream"},
           h.bring_up_time);
+  v.field({"sample_time_jitter", "s", "[0, 1]",
+           "how far the links' stamps (taken when a poll reads a sample) may be from when it was "
+           "taken: the controller's input.sample_time_jitter on this device, where larger"},
+          h.sample_time_jitter);
 }
 
 }  // namespace iad::io::schema

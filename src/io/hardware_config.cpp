@@ -70,6 +70,7 @@ void HardwareConfig::validate(Validator& v) const {
       v.fail(Validator::indexed("rated_torque", i), "must be >= 0 (0: K_f I_max)");
   }
   v.in_range("bring_up_time", bring_up_time, 0.1, 60.0);
+  v.in_range("sample_time_jitter", sample_time_jitter, 0.0, 1.0);
 }
 
 Eigen::Matrix<double, 4, 6> HardwareConfig::axis_map() const {

@@ -210,11 +210,11 @@ std::string log_reference() {
     os << "| " << static_cast<int>(s) << " | " << to_string(s) << " |\n";
   os << "\n`safety_mode`:\n\n| code | name |\n|---|---|\n";
   for (const SafetyMode m : {SafetyMode::Normal, SafetyMode::HandsOff, SafetyMode::Holding,
-                             SafetyMode::Stopping, SafetyMode::Stopped})
+                             SafetyMode::Stopping, SafetyMode::Stopped, SafetyMode::Unmeasured})
     os << "| " << static_cast<int>(m) << " | " << to_string(m) << " |\n";
   os << "\n`A_stop`:\n\n| code | name |\n|---|---|\n";
-  for (const AxisStop s :
-       {AxisStop::Normal, AxisStop::Ramping, AxisStop::Holding, AxisStop::TorqueOff})
+  for (const AxisStop s : {AxisStop::Normal, AxisStop::Ramping, AxisStop::Holding,
+                           AxisStop::TorqueOff, AxisStop::Unmeasured})
     os << "| " << static_cast<int>(s) << " | " << to_string(s) << " |\n";
   os << "\n`faults_active`, `faults_latched`: bit i (value 2^i) for fault i:\n\n"
      << "| bit | fault | meaning |\n|---|---|---|\n";

@@ -22,6 +22,7 @@ iad::ControllerParams<4> paper_params(iad::ControllerType type) {
   p.input.position_min = Vec<4>(-0.2, -0.2, -0.2, -1.3);
   p.input.position_max = Vec<4>(3.5, 2.35, 0.72, 1.3);
   p.input.force_max.setConstant(500.0);
+  p.input.acceleration_max.setZero();  // off: 500 N·m on theta is not the device's
   p.jerk = {};
   p.virtual_limits = {};
   p.safety = {};

@@ -119,29 +119,81 @@ TEST(SafetyFunctions, NanForceLatchesAnSs2RampWithinItsJerkThenSosAndAResetResum
   EXPECT_GE(static_cast<int>(r.last.status), 0);  // ok or saturated: running
 }
 
-TEST(SafetyFunctions, ARejectedEncoderSampleEntersNoStateAndStopsTheDevice) {
-  auto p = params();
-  p.safety.functions[static_cast<std::size_t>(Fault::EncoderJump)].fill(StopFunction::SS1);
-  Rig r(p);
+// one sample far from the prediction (y 0.5 m off for one period) is rejected: it enters no
+// state and is predicted over, counted, not a fault
+TEST(SafetyFunctions, ARejectedEncoderSampleEntersNoStateAndIsNoStop) {
+  Rig r(params());
   for (int i = 0; i < 500; ++i)
     r.step(100.0);
   const double y = r.f.position[1];
   r.f.position[1] += 0.5;  // y jumps 0.5 m in one period
   r.f.time = r.k++ * kT;
-  auto out = r.c.step(r.f);
-  EXPECT_TRUE(out.safety.latched.has(Fault::EncoderJump));
+  const auto out = r.c.step(r.f);
+  EXPECT_FALSE(out.safety.active.has(Fault::EncoderJump));
+  EXPECT_FALSE(out.safety.any_latched());
   EXPECT_EQ(out.axes[1].cause, iad::Cause::PositionJump);
   EXPECT_NEAR(out.position_reference[1], y, 1e-12) << "the glitch is not the new reference";
-  EXPECT_EQ(out.safety.mode, SafetyMode::Stopping);
+  EXPECT_EQ(out.safety.mode, SafetyMode::Normal);
   r.f.position[1] = y;  // the next samples are right again
-  r.settle(100.0);
   for (int i = 0; i < 100; ++i)
     r.step(100.0);
+  EXPECT_FALSE(r.last.safety.any_latched());
+  EXPECT_GT(r.last.velocity_desired[0], 0.3) << "the operator still drives x";
+}
+
+// the encoder goes on 0.5 m off (its offset changed): after kResyncFrames consistent samples
+// the new track is taken, 0.5 m from the prediction, beyond the jump threshold: encoder-jump,
+// and the axis is stopped and held where it was re-acquired (SS1 here: then STO)
+TEST(SafetyFunctions, AnEncoderOnANewTrackFarFromThePredictionStopsTheDevice) {
+  auto p = params();
+  p.safety.functions[static_cast<std::size_t>(Fault::EncoderJump)].fill(StopFunction::SS1);
+  Rig r(p);
+  for (int i = 0; i < 500; ++i)
+    r.step(100.0);
+  const double y = r.f.position[1] + 0.5;  // y at rest, read 0.5 m off from here on
+  const auto step = [&](double fx) {
+    r.f.time = r.k++ * kT;
+    r.f.force = Vec<4>(fx, 0, 0, 0);
+    r.f.position[1] = y;
+    r.last = r.c.step(r.f);
+    r.f.position = r.last.position_reference;
+    r.f.velocity = r.last.velocity_desired;
+    return r.last;
+  };
+  for (int k = 1; k < iad::InputCheck<4>::kResyncFrames; ++k) {
+    const auto out = step(100.0);
+    EXPECT_FALSE(out.safety.any_latched()) << "a rejected sample, predicted over";
+    EXPECT_EQ(out.axes[1].cause, iad::Cause::PositionJump);
+  }
+  const auto out = step(100.0);
+  EXPECT_TRUE(out.safety.latched.has(Fault::EncoderJump));
+  EXPECT_EQ(out.safety.mode, SafetyMode::Stopping);
+  EXPECT_NEAR(out.position_reference[1], y, 1e-12) << "held where it was re-acquired";
+  for (int i = 0; i < 1500; ++i)
+    step(100.0);
   EXPECT_EQ(r.last.safety.mode, SafetyMode::Stopped);
   EXPECT_EQ(r.last.current, Vec<4>::Zero());
   EXPECT_TRUE(r.c.reset_faults());
-  r.step(0.0);
+  step(0.0);
   EXPECT_EQ(r.c.safety().mode, SafetyMode::Normal);
+}
+
+// an encoder that keeps giving samples the motion cannot explain (every other one 5 mm off):
+// input.rejections_max of them within input.rejection_window is encoder-jump
+TEST(SafetyFunctions, EncoderSamplesRejectedTooOftenAreEncoderJump) {
+  auto p = params();
+  p.input.rejections_max = 4;
+  Rig r(p);
+  for (int i = 0; i < 200; ++i)
+    r.step(100.0);
+  int rejected = 0;
+  for (int i = 0; i < 20 && !r.last.safety.any_latched(); ++i) {
+    if (i % 2 == 0) r.f.position[1] += 0.02;
+    r.step(100.0);
+    rejected += r.last.axes[1].cause == iad::Cause::PositionJump;
+  }
+  EXPECT_TRUE(r.last.safety.latched.has(Fault::EncoderJump));
+  EXPECT_EQ(rejected, p.input.rejections_max);
 }
 
 TEST(SafetyFunctions, ResetIsRefusedWhileTheCausePersists) {
@@ -422,7 +474,9 @@ TEST(SafetyFunctions, StandstillStopsAnAxisThatMovesByItselfAndBrakesItAtOnce) {
 TEST(SafetyFunctions, NeitherAStaleFrameNorAReEnableReleasesABrakedStop) {
   Rig r(braked_z());
   power_up(r);
-  r.f.position[1] += 0.5;  // a stop: z's is SS1 (brake, then STO)
+  r.f.force[1] = std::nan("");  // a stop: z's is SS1 (brake, then STO)
+  r.f.time = r.k++ * kT;
+  r.last = r.c.step(r.f);
   r.settle(0.0);
   for (int i = 0; i < 200; ++i)
     r.step(0.0);
@@ -462,7 +516,7 @@ TEST(SafetyFunctions, Ss1BrakesAWeightCarryingAxisBeforeItsCurrentIsRemoved) {
     power_up(r);
     for (int i = 0; i < 300; ++i)
       r.step(80.0);
-    r.f.position[1] += 0.5;  // y jumps: a stop
+    r.f.force[1] = std::nan("");  // no force on y: a stop
     r.f.time = r.k++ * kT;
     r.last = r.c.step(r.f);
     ASSERT_EQ(r.last.safety.mode, SafetyMode::Stopping);

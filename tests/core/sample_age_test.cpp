@@ -19,9 +19,12 @@ namespace {
 
 constexpr double kT = 0.002;
 
-iad::InputCheck<1> check() {
+/// jitter: how far a sample's time may be from when it was taken (sample_time_jitter).
+iad::InputCheck<1> check(double jitter = 0.0) {
   iad::InputLimitsParams<1> p;
-  p.velocity_max.setConstant(5.0);  // the window: v_max T = 10 mm
+  p.velocity_max.setConstant(5.0);  // v_max T = 10 mm
+  p.acceleration_max.setConstant(30.0);
+  p.sample_time_jitter = jitter;
   return *iad::InputCheck<1>::create(p, 10, kT);
 }
 
@@ -49,7 +52,7 @@ LateReads read_late(bool stamp_ages) {
     f.position[0] = 2.0 * sampled;
     f.position_age[0] = stamp_ages ? read - sampled : 0.0;
     const auto m = c.step(f);
-    out.jumps += m.encoder_jump.test(0);
+    out.jumps += m.rejected.test(0);
     out.repeated += m.repeated.test(0);
     if (m.accepted.test(0) && k > 0 && std::isfinite(m.velocity[0])) {
       ++out.accepted;
@@ -69,14 +72,15 @@ TEST(SampleAge, ALoopThatReadsLateSeesNoJumpWhenTheSamplesCarryTheirAge) {
   EXPECT_LT(aged.velocity_error, 1e-9) << "the difference over the samples' own times";
   // the counterfactual: the same samples placed at the read times
   const LateReads unaged = read_late(false);
-  EXPECT_GT(unaged.jumps, 10);
-  EXPECT_GT(unaged.velocity_error, 1.0);
+  EXPECT_GT(unaged.jumps, 10) << "samples rejected: the motion they imply is impossible";
+  EXPECT_GT(unaged.velocity_error, 0.2);
 }
 
 // a sender that is late sends two samples at once: stamped on arrival, they come closer
-// together than they were taken (here up to 3 ms of sender delay at 0.7 m/s); no jump
+// together than they were taken (here up to 3 ms of sender delay at 0.7 m/s, the
+// sample_time_jitter); no sample is rejected
 TEST(SampleAge, SamplesThatArriveInBurstsAreNoJump) {
-  auto c = check();
+  auto c = check(0.003);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> late(0.0, 0.003);
   double last_arrival = 0.0;
@@ -92,7 +96,7 @@ TEST(SampleAge, SamplesThatArriveInBurstsAreNoJump) {
     f.has_velocity = true;
     f.position_age[0] = f.time - arrival;
     const auto m = c.step(f);
-    jumps += m.encoder_jump.test(0);
+    jumps += m.rejected.test(0);
     accepted += m.accepted.test(0);
   }
   EXPECT_EQ(jumps, 0);
@@ -101,13 +105,15 @@ TEST(SampleAge, SamplesThatArriveInBurstsAreNoJump) {
 
 // the same without a frame velocity: the difference is taken over at least a period, so a
 // pair stamped 20 µs apart gives no absurd velocity (it gave 70 m/s, then every sample after
-// it was a jump)
+// it was a jump); the velocity estimate, a difference of samples stamped up to 3 ms off, is
+// itself off, and the rare sample whose stamp makes it look like an impossible motion is
+// predicted over: rejected, never often enough to be encoder-jump
 TEST(SampleAge, SamplesThatArriveInBurstsGiveNoAbsurdVelocityWithoutAFrameVelocity) {
-  auto c = check();
+  auto c = check(0.003);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> late(0.0, 0.003);
   double last_arrival = 0.0, worst = 0.0;
-  int jumps = 0;
+  int rejected = 0, faults = 0;
   for (int k = 0; k < 3000; ++k) {
     const double taken = k * kT;
     const double arrival = std::max(taken + late(rng), last_arrival + 2e-5);
@@ -117,11 +123,15 @@ TEST(SampleAge, SamplesThatArriveInBurstsGiveNoAbsurdVelocityWithoutAFrameVeloci
     f.position[0] = 0.7 * taken;
     f.position_age[0] = f.time - arrival;
     const auto m = c.step(f);
-    jumps += m.encoder_jump.test(0);
+    rejected += m.rejected.test(0);
+    faults += m.encoder_jump.test(0);
     if (k > 0 && std::isfinite(m.velocity[0])) worst = std::max(worst, std::fabs(m.velocity[0]));
   }
-  EXPECT_EQ(jumps, 0);
+  EXPECT_EQ(faults, 0);
+  EXPECT_LT(rejected, 30) << "under 1 % of the samples";
   EXPECT_LT(worst, 2 * 0.7) << "never far above the true 0.7 m/s";
+  std::printf("bursts without a frame velocity: %d of 3000 samples rejected, fastest v̂ %.3f\n",
+              rejected, worst);
 }
 
 // lost, then renewed only every other period: the repeats neither count nor restart the

@@ -212,6 +212,7 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
     p.input.position_min.setConstant(-1e3);
     p.input.position_max.setConstant(1e3);
     p.input.force_max.setConstant(500.0);
+    p.input.acceleration_max.setZero();  // off: 500 N·m on theta is not the device's
     iad::test::IdealRig<4> rig(p, Vec<4>(1.6, 1.0, 0.26, 0.0));
     const auto& c = rig.c;
     const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);

@@ -9,3 +9,6 @@ iad_add_test(mujoco_fault_tests SOURCES ../sim/fault_test.cpp LIBS iad::mujoco i
 # the payload estimate's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_payload_tests SOURCES ../sim/payload_estimation_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_PAYLOAD_MUJOCO)
+# the input check's closed-loop figures, on MuJoCo
+iad_add_test(mujoco_input_tests SOURCES ../sim/input_closed_loop_test.cpp
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_INPUT_MUJOCO)

@@ -17,17 +17,31 @@
 ///            stale). A position sample no newer than the last accepted one is the same sample
 ///            again: no new information, neither accepted nor rejected; the position is
 ///            predicted x_a + v̂ (t - r_a) (r_a: the frame time x_a was accepted at).
-///   position accepted when finite, in [position_min, position_max] and
-///            |x - (x_a + v̂ (t_s - t_a))| <= v_max T       (x_a, t_a: the last accepted sample)
-///            and |x - x_a| <= v_max max(t_s - t_a, T)
-///            (|x - x_a| <= v_max (t - t_a) while there is no velocity estimate). A rejected
-///            sample is replaced by the prediction x_a + v̂ (t - t_a). A finite sample beyond
-///            the travel that continues the measured motion is taken (the device is there) and
-///            flagged position-invalid; after more than n_max
-///            periods without an accepted sample the axis is unmeasured and is re-acquired only
-///            after kResyncFrames mutually consistent samples.
+///   force    finite and |f| <= force_max: taken; finite beyond: clamped to ±force_max and
+///            flagged force_clamped (the monitor times it: force-invalid once it lasts
+///            safety.force_saturation_time); not finite: none (NaN, force-invalid at once).
+///   position judged by the motion it implies (Δ = t_s - t_a; x_a, t_a: the last accepted
+///            sample; a_max = acceleration_max, t_j = sample_time_jitter, τ_v = 1/(2π f_v)):
+///              accepted when |x - (x_a + v̂ Δ)| <= w(Δ) and |x - x_a| <= v_max max(Δ, T),
+///              w(Δ) = ½ a_max (Δ + t_j)(Δ + t_j + T + 2 τ_v) + |v̂| t_j (1 + 2 Δ/T)
+///            (the last term |v̂| t_j when v̂ is the frame's; a_max = 0: w = v_max T)
+///            (|x - x_a| <= v_max max(Δ, T) alone while there is no v̂). A rejected sample is
+///            counted and predicted over (x_a + v̂ (t - t_a)); encoder-jump when
+///            rejections_max of them fall within rejection_window. kResyncFrames rejected
+///            samples consistent with each other (each within w of the last one's prediction
+///            at v̂) are the encoder's new track: it is adopted (re-acquired, v̂ kept), and an
+///            offset from the prediction beyond the jump threshold v_max T + w(Δ) is
+///            encoder-jump (the axis is stopped and held where it was re-acquired). After more
+///            than n_max periods without an accepted sample the axis is unmeasured; it is
+///            re-acquired after kResyncFrames samples consistent at v_max (wherever they are:
+///            beyond the travel too), judged against the same jump threshold (not after a
+///            re-based clock, whose old times predict nothing). A finite sample beyond
+///            [position_min, position_max] is taken like any other and flagged
+///            position-invalid, so that the stop acts on it.
 ///   velocity v̂ = v of the frame when it has a valid one, else
-///            v̂ <- v̂ + g ((x - x_a)/(t - t_a) - v̂),  g = 1 - e^{-2π f_v (t - t_a)}  (g = 1: off)
+///            v̂ <- v̂ + clamp(g ((x - x_a)/max(Δ, T) - v̂), ±a_max max(dt, T)),
+///            g = 1 - e^{-2π f_v Δ} (g = 1: off; a_max = 0: no clamp), dt the real time since the
+///            last frame: no sample moves v̂ faster than the device can accelerate
 /// </pre>
 /// Units: s, m, m/s, N (rad, rad/s, N·m). RT-safe: step() is noexcept and allocation-free.
 
@@ -51,6 +65,15 @@ struct InputLimitsParams {
   Vec<N> velocity_max{Vec<N>::Constant(10.0)};  ///< |v| above this is invalid [m/s], > 0
   Vec<N> velocity_filter_hz{Vec<N>::Zero()};    ///< 1st-order low-pass on v̂ [Hz], 0: off
   double force_age_max{0.02};  ///< a force sample older than this is no force [s], > 0
+  /// a_max: the largest acceleration of the encoder's side, the drive, the push, the weight and
+  /// the encoder's quantum (2 q / T²) included [m/s²], >= 0; 0: off (a sample is judged by
+  /// v_max alone: within v_max T of the prediction, and v̂ is not rate-limited)
+  Vec<N> acceleration_max{Vec<N>::Zero()};
+  /// t_j: how far a sample's time may be from when it was taken (a link that stamps on
+  /// arrival) [s], >= 0; 0: sampled when stamped
+  double sample_time_jitter{0.0};
+  int rejections_max{10};        ///< M: rejected samples within the window: encoder-jump, [1, 32]
+  double rejection_window{1.0};  ///< [s], > 0
 
   void validate(Validator& v, double period) const;
 };
@@ -94,15 +117,21 @@ struct Measurement {
   AxisMask accepted;                ///< the position sample was accepted
   AxisMask measured;                ///< a position is known (accepted or predicted)
   AxisMask repeated;                ///< the accepted sample again (no new one): predicted
-  AxisMask reacquired;              ///< measured again after being unmeasured: re-sync references
-  AxisMask force_invalid;           ///< not finite or beyond force_max
-  AxisMask force_silent;            ///< the force sample older than force_age_max
-  AxisMask drive_fault;             ///< the frame's: the drive has faulted
-  AxisMask position_invalid;        ///< not finite or outside [position_min, position_max]
-  AxisMask encoder_jump;            ///< finite and in range, but far from the prediction
-  bool estop{false};                ///< the emergency-stop input is pressed
-  bool enabling{true};              ///< the enabling (dead-man) input is held
-  std::array<Cause, N> cause{};     ///< the first reason an input of the axis was rejected
+  AxisMask reacquired;  ///< measured again after a loss, or on a new track: re-sync references
+  AxisMask shifted;     ///< re-acquired on a new track while measured: the references move by
+                        ///< `shift` (the hold terms are kept)
+  Vec<N> shift{Vec<N>::Zero()};  ///< the new track's offset from the prediction [m]
+  AxisMask force_invalid;        ///< not finite (no force)
+  AxisMask force_clamped;        ///< finite beyond force_max: clamped to ±force_max
+  AxisMask force_silent;         ///< the force sample older than force_age_max
+  AxisMask drive_fault;          ///< the frame's: the drive has faulted
+  AxisMask position_invalid;     ///< not finite or outside [position_min, position_max]
+  AxisMask rejected;             ///< the sample implies an impossible motion: predicted over
+  AxisMask encoder_jump;         ///< rejections_max rejections in the window, or a new track
+                                 ///< beyond the jump threshold (the fault)
+  bool estop{false};             ///< the emergency-stop input is pressed
+  bool enabling{true};           ///< the enabling (dead-man) input is held
+  std::array<Cause, N> cause{};  ///< the first reason an input of the axis was rejected
 
   bool fresh() const noexcept { return time == FrameTime::Fresh; }
   bool all_measured() const noexcept { return measured.bits == (1u << N) - 1u; }
@@ -117,6 +146,8 @@ class InputCheck {
   /// Samples whose times differ by no more than this [s] are one sample (its age, stamped
   /// again a period later, differs only by rounding).
   static constexpr double kSameSample = 1e-6;
+  /// The largest rejections_max (the ring of rejection times per axis).
+  static constexpr int kRejectionsMax = 32;
 
   /// missed_periods_max: periods that may be missing between two fresh frames, >= 1.
   static Expected<InputCheck> create(const Params& params, int missed_periods_max, double period);
@@ -133,6 +164,12 @@ class InputCheck {
   FrameTime classify(double t) noexcept;
   double elapsed(double dt) const noexcept;
   void measure_axis(int i, const SensorFrame<N>& frame, double t, Measurement<N>& m) noexcept;
+  /// w(Δ): how far from the prediction the motion allows a sample [m].
+  double window(int i, double since) const noexcept;
+  /// Counts a rejected sample at t; true when it is the rejections_max-th in the window.
+  bool count_rejection(int i, double t) noexcept;
+  /// Takes x at t_s (frame time t) as the axis's last accepted sample.
+  void take(int i, double x, double ts, double t) noexcept;
 
   Params params_;
   double period_;
@@ -146,11 +183,17 @@ class InputCheck {
   Vec<N> accepted_read_{Vec<N>::Zero()};      // r_a, the frame time it was accepted at
   Vec<N> velocity_{Vec<N>::Zero()};           // v̂
   AxisMask have_velocity_;
-  AxisMask acquired_;  // has an accepted sample within the allowance
+  AxisMask frame_velocity_;  // v̂ is the frame's, not a difference
+  AxisMask acquired_;        // has an accepted sample within the allowance
   AxisMask ever_acquired_;
-  std::array<int, N> acquire_count_{};
+  AxisMask unpredicted_;  // re-based clock: the old samples predict nothing
+  std::array<int, N>
+      acquire_count_{};  // consistent candidates of a new track (or a re-acquisition)
   Vec<N> acquire_position_{Vec<N>::Zero()};
   Vec<N> acquire_time_{Vec<N>::Zero()};
+  Vec<N> tau_v_{Vec<N>::Zero()};  // 1/(2π f_v), 0 when the filter is off
+  std::array<std::array<double, kRejectionsMax>, N> rejections_{};  // times, a ring per axis
+  std::array<int, N> rejection_head_{};
 };
 
 }  // namespace iad

@@ -71,7 +71,8 @@ inline constexpr std::array<Column, 25> kColumns{{
     {"brake_command", true, "0/1", "0/1", Source::Controller,
      "1 while the controller asks the axis's holding brake to act"},
     {"stop", true, "code", "code", Source::Controller,
-     "the axis's stop: 0 normal, 1 ramping, 2 holding (SOS), 3 torque off (STO)"},
+     "the axis's stop: 0 normal, 1 ramping, 2 holding (SOS), 3 torque off (STO), 4 unmeasured "
+     "(its current ramps to the safe state: neither ramped nor held)"},
     {"drive_position", true, "m", "rad", Source::Plant, "true position of the drive side"},
     {"drive_velocity", true, "m/s", "rad/s", Source::Plant, "true velocity of the drive side"},
     {"structure_position", true, "m", "rad", Source::Plant,
@@ -84,7 +85,8 @@ inline constexpr std::array<Column, 25> kColumns{{
     {"status", false, "code", "code", Source::Controller,
      "the frame's worst status: 0 ok, 1 saturated, -1 invalid input, -2 fault"},
     {"safety_mode", false, "code", "code", Source::Controller,
-     "0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped (docs/safety.md)"},
+     "0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped, 5 unmeasured (an axis not in "
+     "STO is not measured; docs/safety.md)"},
     {"faults_active", false, "bits", "bits", Source::Controller,
      "bit i set while fault i is detected (the fault numbers of docs/safety.md)"},
     {"faults_latched", false, "bits", "bits", Source::Controller,

@@ -31,7 +31,9 @@
 
 namespace iad {
 
-enum class AxisStop : std::uint8_t { Normal, Ramping, Holding, TorqueOff };
+/// The stop of an axis. Unmeasured is a report's state only (axis_stop()): an axis without a
+/// measurement is neither ramped nor held, whatever its stop, until it is measured again.
+enum class AxisStop : std::uint8_t { Normal, Ramping, Holding, TorqueOff, Unmeasured };
 
 constexpr const char* to_string(AxisStop s) noexcept {
   switch (s) {
@@ -43,16 +45,20 @@ constexpr const char* to_string(AxisStop s) noexcept {
       return "holding";
     case AxisStop::TorqueOff:
       return "torque-off";
+    case AxisStop::Unmeasured:
+      return "unmeasured";
   }
   return "unknown";
 }
 
-/// The stop state of axis i in a frame's safety report.
+/// The stop state of axis i in a frame's safety report (an axis in STO is torque-off, measured
+/// or not; an unmeasured one is neither ramping nor holding).
 constexpr AxisStop axis_stop(const SafetyReport& r, int i) noexcept {
-  return r.torque_off.test(i) ? AxisStop::TorqueOff
-         : r.holding.test(i)  ? AxisStop::Holding
-         : r.ramping.test(i)  ? AxisStop::Ramping
-                              : AxisStop::Normal;
+  return r.torque_off.test(i)   ? AxisStop::TorqueOff
+         : r.unmeasured.test(i) ? AxisStop::Unmeasured
+         : r.holding.test(i)    ? AxisStop::Holding
+         : r.ramping.test(i)    ? AxisStop::Ramping
+                                : AxisStop::Normal;
 }
 
 template <int N>
@@ -95,6 +101,13 @@ class SafeStop {
 
   /// Frames were invalid: the next measured step restarts the ramps of stopping axes.
   void interrupt() noexcept { restart_.bits = (1u << N) - 1u; }
+  /// The measurement of `axes` moved by `by` (an encoder on a new track): x_stop moves with it,
+  /// so that SOS holds the same place.
+  void shift(AxisMask axes, const Vec<N>& by) noexcept {
+    for (int i = 0; i < N; ++i) {
+      if (axes.test(i)) hold_position_[i] += by[i];
+    }
+  }
   /// Every axis back to normal (a full re-enable).
   void reset() noexcept;
 
@@ -114,19 +127,26 @@ class SafeStop {
 };
 
 /// The safety part of a command frame: the monitor's decision, the stop state of each axis and
-/// the mode they add up to (a ramp anywhere: stopping; else SOS anywhere: holding; else STO
-/// anywhere: stopped; else hands-off or normal).
+/// the mode they add up to (an axis not measured and not in STO anywhere: unmeasured; else a
+/// ramp anywhere: stopping; else SOS anywhere: holding; else STO anywhere: stopped; else
+/// hands-off or normal). An axis that is not measured is never reported ramping or holding:
+/// its stop does not act while nothing measures it.
 template <int N>
 SafetyReport safety_report(const SafetyDecision<N>& d,
                            const std::type_identity_t<std::array<AxisStop, N>>& state, Fault first,
-                           bool hands_off) noexcept {
+                           bool hands_off, AxisMask measured) noexcept {
   SafetyReport r;
   r.active = d.active;
   r.latched = d.latched;
   r.axes = d.axes;
   r.first = first;
   for (int i = 0; i < N; ++i) {
-    switch (state[static_cast<std::size_t>(i)]) {
+    const AxisStop s = state[static_cast<std::size_t>(i)];
+    if (!measured.test(i) && s != AxisStop::TorqueOff) {
+      r.unmeasured.set(i);
+      continue;
+    }
+    switch (s) {
       case AxisStop::Ramping:
         r.ramping.set(i);
         break;
@@ -137,10 +157,12 @@ SafetyReport safety_report(const SafetyDecision<N>& d,
         r.torque_off.set(i);
         break;
       case AxisStop::Normal:
+      case AxisStop::Unmeasured:
         break;
     }
   }
-  r.mode = r.ramping.any()      ? SafetyMode::Stopping
+  r.mode = r.unmeasured.any()   ? SafetyMode::Unmeasured
+           : r.ramping.any()    ? SafetyMode::Stopping
            : r.holding.any()    ? SafetyMode::Holding
            : r.torque_off.any() ? SafetyMode::Stopped
            : hands_off          ? SafetyMode::HandsOff

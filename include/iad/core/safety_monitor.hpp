@@ -47,10 +47,10 @@ constexpr const char* to_string(StopFunction e) noexcept {
 }
 
 enum class Fault : std::uint8_t {
-  ForceInvalid,      ///< force not finite or beyond the plausibility limit
+  ForceInvalid,      ///< force not finite, or beyond the plausibility limit for a time
   ForceSaturated,    ///< force at the sensor's range
   PositionInvalid,   ///< position not finite or out of range
-  EncoderJump,       ///< a position sample far from the prediction (rejected)
+  EncoderJump,       ///< encoder samples rejected too often, or a new track far from the prediction
   TimeInvalid,       ///< timestamp not finite
   StaleFrame,        ///< timestamp not advancing for stale_frames_max frames
   TimeJump,          ///< a frame more than missed_periods_max periods ahead of the last
@@ -80,12 +80,14 @@ struct FaultInfo {
 };
 
 inline constexpr FaultInfo kFaultTable[kFaultCount] = {
-    {Fault::ForceInvalid, "force-invalid", "force_invalid", "force not finite or absurd"},
+    {Fault::ForceInvalid, "force-invalid", "force_invalid",
+     "force not finite, or beyond input.force_max for safety.force_saturation_time"},
     {Fault::ForceSaturated, "force-saturated", "force_saturated", "force at the sensor's range"},
     {Fault::PositionInvalid, "position-invalid", "position_invalid",
      "position not finite or absurd"},
     {Fault::EncoderJump, "encoder-jump", "encoder_jump",
-     "a position sample far from the prediction"},
+     "input.rejections_max encoder samples rejected within input.rejection_window, or a new "
+     "track far from the prediction"},
     {Fault::TimeInvalid, "time-invalid", "time_invalid", "timestamp not finite"},
     {Fault::StaleFrame, "stale-frame", "stale_frame", "time not advancing"},
     {Fault::TimeJump, "time-jump", "time_jump", "a frame time far ahead of the last"},
@@ -130,6 +132,9 @@ enum class SafetyMode : std::uint8_t {
   Holding,   ///< stopped with power on: every stopped axis in SOS (or braking)
   Stopping,  ///< a stop ramp runs on at least one axis
   Stopped,   ///< the stopped axes have no torque (STO)
+  /// an axis that is not torque-off is not measured: its current ramps to the safe state and
+  /// its brake engages; nothing holds it (never reported as holding)
+  Unmeasured,
 };
 
 constexpr const char* to_string(SafetyMode m) noexcept {
@@ -144,6 +149,8 @@ constexpr const char* to_string(SafetyMode m) noexcept {
       return "stopping";
     case SafetyMode::Stopped:
       return "stopped";
+    case SafetyMode::Unmeasured:
+      return "unmeasured";
   }
   return "unknown";
 }
@@ -157,7 +164,8 @@ struct SafetyReport {
   AxisMask ramping;                  ///< axes in a stop ramp (SS1 or SS2)
   AxisMask holding;                  ///< axes in SOS: at rest, position held with power on
   AxisMask torque_off;               ///< axes in STO
-  AxisMask unmeasured;               ///< axes whose command ramps to the safe state
+  AxisMask unmeasured;  ///< axes not measured: the command ramps to the safe state (neither
+                        ///< ramping nor holding, whatever their stop)
   /// The axes on which each active fault was seen this period (0: the whole device, as for a
   /// frame's time or an overrun).
   std::array<std::uint8_t, kFaultCount> axes{};
@@ -230,7 +238,10 @@ struct SafetyObservation {
   bool time_frozen{false};  ///< equal to the last valid frame's
   bool time_jump{false};    ///< far ahead of the last valid frame
   bool time_reverse{false};
-  AxisMask force_invalid;
+  AxisMask force_invalid;  ///< a force not finite
+  /// a finite force beyond input.force_max (clamped): force-invalid once it lasts
+  /// force_saturation_time
+  AxisMask force_clamped;
   AxisMask force_silent;  ///< the force sample too old (the sensor link is silent)
   AxisMask drive_fault;   ///< the device says the axis's drive has faulted
   AxisMask force_saturated;
@@ -293,6 +304,7 @@ class SafetyMonitor {
   double following_time_{0.0};
   double saturated_time_{0.0};
   double saturation_time_{0.0};  // force at the sensor's range [s]
+  double clamped_time_{0.0};     // force beyond input.force_max [s]
   double hands_off_time_{0.0};
   double stuck_time_{0.0};
   int overruns_in_window_{0};

@@ -67,6 +67,9 @@ struct HardwareConfig {
   Vec<4> counts_per_unit{Vec<4>::Constant(1e5)};  ///< encoder counts per m (rad)
   Vec<4> rated_torque{Vec<4>::Zero()};  ///< 0x6076 [N, N·m]; 0: K_f I_max of controller.drive
   double bring_up_time{2.0};            ///< [s] for the drives to come up and the sensor to stream
+  /// [s] how far the links' stamps (taken when a poll reads a sample) may be from when it was
+  /// taken: controller.input.sample_time_jitter for this device, where larger
+  double sample_time_jitter{0.004};
 
   void validate(Validator& v) const;
   /// The 4 x 6 map from the sensor's wrench (Fx Fy Fz Tx Ty Tz) to the device's axes.
