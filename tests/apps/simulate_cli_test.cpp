@@ -113,7 +113,8 @@ TEST(SimulateCli, PrintsTheSafetyOutcomeAndReplayToo) {
       "--fault encoder-glitch@2/y=0.05 --out '" +
       out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("2.000 s  encoder-jump      on y, latched"), std::string::npos)
+  // the offset is taken as a new track on its third sample, 50 mm from the prediction
+  EXPECT_NE(r.output.find("2.004 s  encoder-jump      on y, latched"), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("at the end: holding"), std::string::npos) << r.output;
   const std::string replayed = cli::binary("sim_cli_safety_replay.csv");
