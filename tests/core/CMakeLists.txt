@@ -20,6 +20,7 @@ iad_add_test(core_tests
     safety_detectors_test.cpp
     safety_stages_test.cpp
     sample_age_test.cpp
+    input_motion_test.cpp
     velocity_controllers_test.cpp
     velocity_saturation_test.cpp
     virtual_limits_test.cpp
