@@ -536,3 +536,26 @@ TEST(SafetyMonitor, AnEmergencyStopLatchesSs1AndTheDeviceWordsCountWithoutAValid
   EXPECT_EQ(d.request[0], StopFunction::SS1);
   EXPECT_EQ(m.first(), Fault::TimeInvalid);  // the table's order within one period
 }
+
+// docs/safety.md#frames-that-cannot-be-trusted: an axis that is not measured is reported
+// unmeasured, never holding or ramping (nothing holds it), unless it is in STO
+TEST(SafetyReport, AnAxisThatIsNotMeasuredIsNeverReportedHolding) {
+  iad::SafetyDecision<3> d;
+  const std::array<AxisStop, 3> state{AxisStop::Holding, AxisStop::Ramping, AxisStop::TorqueOff};
+  AxisMask measured;
+  measured.set(0);
+  measured.set(1);
+  measured.set(2);
+  auto r = iad::safety_report<3>(d, state, Fault::EncoderJump, false, measured);
+  EXPECT_EQ(r.mode, iad::SafetyMode::Stopping);
+  EXPECT_EQ(iad::axis_stop(r, 0), AxisStop::Holding);
+  AxisMask none;
+  r = iad::safety_report<3>(d, state, Fault::EncoderJump, false, none);
+  EXPECT_EQ(r.mode, iad::SafetyMode::Unmeasured);
+  EXPECT_EQ(iad::axis_stop(r, 0), AxisStop::Unmeasured);
+  EXPECT_EQ(iad::axis_stop(r, 1), AxisStop::Unmeasured);
+  EXPECT_EQ(iad::axis_stop(r, 2), AxisStop::TorqueOff) << "STO holds whether measured or not";
+  EXPECT_FALSE(r.holding.any());
+  EXPECT_FALSE(r.ramping.any());
+  EXPECT_EQ(r.unmeasured.bits, 0b011u);
+}

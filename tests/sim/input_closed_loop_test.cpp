@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
@@ -214,6 +215,14 @@ TEST(InputClosedLoop, FramesLostNearTheBoundEndAtRestOnceReacquired) {
       "ends at %.4f m, %.4f m/s\n",
       kDevice, xs[r.at(at)], xd[back], v[back], xd[end], v[end]);
   EXPECT_LT(std::fabs(v[end]), 0.01) << "at rest";
+  // while it is not measured the axis moves, and it never says it holds
+  const auto& stop = r["x_stop"];
+  for (std::size_t k = r.at(at); k < back; ++k) {
+    if (std::fabs(v[k]) > 0.05) {
+      ASSERT_NE(stop[k], static_cast<double>(iad::AxisStop::Holding))
+          << "at " << static_cast<double>(k) * kT << " s";
+    }
+  }
   // stopped from the re-acquired state: no farther than the speed it had allows
   EXPECT_LE(xd[end] - xd[back], std::max(0.0, v[back]) * 0.5 + 0.05);
 }
