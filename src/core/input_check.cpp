@@ -35,7 +35,7 @@ InputCheck<N>::InputCheck(const Params& p, int missed_max, double period)
     : params_(p), period_(period), gap_max_((missed_max + 1.5) * period) {
   for (int i = 0; i < N; ++i) {
     const double fv = p.velocity_filter_hz[i];
-    tau_v_[i] = fv > 0.0 ? 1.0 / (2.0 * std::numbers::pi * fv) : 0.0;
+    window_span_[i] = period + (fv > 0.0 ? 2.0 / (2.0 * std::numbers::pi * fv) : 0.0);
   }
   for (auto& r : rejections_)
     r.fill(-std::numeric_limits<double>::infinity());
@@ -70,12 +70,13 @@ double InputCheck<N>::window(int i, double since) const noexcept {
   const double a = params_.acceleration_max[i];
   if (!(a > 0.0)) return params_.velocity_max[i] * period_;  // off: v_max alone
   const double tj = params_.sample_time_jitter;
-  const double v = have_velocity_.test(i) ? std::fabs(velocity_[i]) : 0.0;
   const double d = since + tj;
+  const double w = 0.5 * a * d * (d + window_span_[i]);
+  if (!(tj > 0.0) || !have_velocity_.test(i)) return w;
   // the sample's time off by t_j, and a differenced v̂ (over at least T, of samples each off
   // by t_j) off by 2 |v̂| t_j / T over Δ
   const double lead = frame_velocity_.test(i) ? 1.0 : 1.0 + 2.0 * since / period_;
-  return 0.5 * a * d * (d + period_ + 2.0 * tau_v_[i]) + v * tj * lead;
+  return w + std::fabs(velocity_[i]) * tj * lead;
 }
 
 template <int N>
@@ -175,7 +176,8 @@ void InputCheck<N>::measure_axis(int i, const SensorFrame<N>& frame, double t,
     m.position_invalid.set(i);
     reject(std::isfinite(x) ? Cause::PositionOutOfRange : Cause::PositionNotFinite);
   }
-  if (acquired_.test(i) && elapsed(t - accepted_time_[i]) > gap_max_) {
+  // (no rounding to whole periods: gap_max_ lies half a period from any of them)
+  if (acquired_.test(i) && t - accepted_time_[i] > gap_max_) {
     acquired_.bits &= ~(1u << i);  // lost: the newest accepted sample is too old
   }
   const double since = elapsed(ts - accepted_time_[i]);

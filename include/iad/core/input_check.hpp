@@ -191,7 +191,7 @@ class InputCheck {
       acquire_count_{};  // consistent candidates of a new track (or a re-acquisition)
   Vec<N> acquire_position_{Vec<N>::Zero()};
   Vec<N> acquire_time_{Vec<N>::Zero()};
-  Vec<N> tau_v_{Vec<N>::Zero()};  // 1/(2π f_v), 0 when the filter is off
+  Vec<N> window_span_{Vec<N>::Zero()};  // T + 2 τ_v, τ_v = 1/(2π f_v) (0: the filter off)
   std::array<std::array<double, kRejectionsMax>, N> rejections_{};  // times, a ring per axis
   std::array<int, N> rejection_head_{};
 };
