@@ -3,6 +3,7 @@
 // every assertion is on the plant's state (x's drive and handle position and speed, its current):
 //   - an encoder glitch below the rejection threshold (4 and 5 mm, at v_sat) steps x's current
 //     by no more than 4 A and stops nothing: the drive keeps its speed;
+//   - the same in the hands-off ramp after a release (5 mm);
 //   - one or two force readings above force_max in a push (a noisy sensor) stop nothing; a
 //     reading that stays there for force_saturation_time does: the drive comes to rest;
 //   - an encoder that goes on 0.1 m off while the device is pushed against the +x bound keeps
@@ -52,16 +53,16 @@ struct Outcome {
   }
 };
 
-/// A fault on x from `start` for `duration` s (0: one period, < 0: to the end).
+/// A fault (on x, where it takes an axis) from `start` for `duration` s (0: one period, < 0: to the
+/// end).
 iad::sim::FaultEvent fault(iad::sim::FaultKind kind, double start, double duration,
                            double value = std::nan("")) {
   iad::sim::FaultEvent e;
   e.kind = kind;
   e.start = start;
   e.duration = duration;
-  e.axis = 0;
+  e.axis = iad::sim::fault_kind_info(kind).takes_axis ? 0 : iad::sim::FaultEvent::kDefaultAxis;
   e.value = value;
-  if (kind == iad::sim::FaultKind::Dropout) e.axis = iad::sim::FaultEvent::kDefaultAxis;
   return e;
 }
 
@@ -147,6 +148,33 @@ TEST(InputClosedLoop, AnEncoderGlitchBelowTheRejectionThresholdDoesNotKickTheCur
         EXPECT_LT(apart, 0.01) << "no stop: the drive keeps its speed";
       }
     }
+  }
+}
+
+// the same during the hands-off ramp after a release (the operator lets go at 1.3 s): a 5 mm
+// glitch in the ramp changes neither the current nor the way the device comes to rest
+TEST(InputClosedLoop, AnEncoderGlitchDuringTheHandsOffRampDoesNotKickTheCurrent) {
+  for (auto type : {iad::ControllerType::Pid, iad::ControllerType::ComputedTorque}) {
+    SCOPED_TRACE(iad::to_string(type));
+    const double push = push_at_vsat(type);
+    const auto release = fault(iad::sim::FaultKind::Release, 1.3, -1.0);
+    const auto clean = run(push, {release}, 2.5, type);
+    const auto r = run(push, {release, fault(iad::sim::FaultKind::EncoderGlitch, 1.45, 0.0, 0.005)},
+                       2.5, type);
+    const auto& v = r["x_drive_velocity"];
+    const auto& vc = clean["x_drive_velocity"];
+    const double step = largest_step(r, 1.44, 2.5);
+    const double clean_step = largest_step(clean, 1.44, 2.5);
+    double apart = 0.0;
+    for (std::size_t k = r.at(1.44); k <= r.at(2.5); ++k)
+      apart = std::max(apart, std::fabs(v[k] - vc[k]));
+    std::printf(
+        "[%s] %s 5 mm glitch in the hands-off ramp at %.3f m/s: largest x current step "
+        "%.2f A (%.2f A without it), drive speeds at most %.4f m/s apart\n",
+        kDevice, iad::to_string(type), v[r.at(1.45)], step, clean_step, apart);
+    EXPECT_GT(std::fabs(v[r.at(1.45)]), 0.1) << "in the ramp, still moving";
+    EXPECT_LE(step, clean_step + 4.0);
+    EXPECT_LT(apart, 0.01);
   }
 }
 
