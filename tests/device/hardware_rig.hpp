@@ -82,7 +82,8 @@ struct RunOutcome {
   iad::test::OverrunStop stop;
   /// The rows before the overrun latched: all of them when it did not.
   std::size_t rows_before_overrun() const {
-    return !log ? 0 : stop.latched ? stop.row : log->rows();
+    // the stall is the overrun's row and the one before (loaded_machine.hpp)
+    return !log ? 0 : stop.latched ? (stop.row > 0 ? stop.row - 1 : 0) : log->rows();
   }
 };
 

@@ -127,10 +127,11 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
   const auto line = o.rfind("t ", stop);
   ASSERT_NE(line, std::string::npos) << o;
   EXPECT_GT(std::atof(o.c_str() + line + 2), 0.5);
-  // and x was at rest when it left the quick stop
+  // and x was at rest when it left the quick stop: under the emulator's 2 mm/s, printed to
+  // 0.1 mm/s (so a speed just under it reads 0.0020)
   const auto v_at = o.find(" v ", sod);
   ASSERT_NE(v_at, std::string::npos) << o;
-  EXPECT_LT(std::fabs(std::atof(o.c_str() + v_at + 3)), 0.002) << o.substr(sod, 60);
+  EXPECT_LE(std::fabs(std::atof(o.c_str() + v_at + 3)), 0.002) << o.substr(sod, 60);
 }
 
 // x's drive faults 1 s after it is enabled, while the operator pushes: its fault reaction

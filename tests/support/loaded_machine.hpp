@@ -54,9 +54,11 @@ constexpr std::uint32_t bit(Fault f) {
 /// missed_periods_max periods after the last).
 inline constexpr std::uint32_t kStallFaults = bit(Fault::Overrun) | bit(Fault::TimeJump);
 /// And those a stall of the whole machine latches with them, in the stall's period: the links'
-/// newest samples too old (their senders were held up too).
+/// newest samples too old (their senders were held up too), and a drive's fault where the stall
+/// outlasted the drives' own communication watchdog (the emulator's: 25 periods; measured: a
+/// 50-period stall under `yes > /dev/null` twice).
 inline constexpr std::uint32_t kStallAgeFaults =
-    bit(Fault::ForceSilent) | bit(Fault::PositionInvalid);
+    bit(Fault::ForceSilent) | bit(Fault::PositionInvalid) | bit(Fault::DriveFault);
 
 /// "overrun, time-jump": the names of the faults in `bits`.
 inline std::string fault_names(std::uint32_t bits) {
