@@ -20,6 +20,12 @@ controller:
     velocity_max: [5, 5, 5, 8]               # about 7 v_sat: no real motion is this fast
     velocity_filter_hz: 0                    # raw difference (x[k]-x[k-1])/T, (C30)
     force_age_max: 0.02                      # s: a force sample 10 periods old is no force (links)
+    acceleration_max: [10, 12, 70, 15]       # a_max >= (K_f I_max + f_c + f_max + |g|(M + m_p))/M + 2q/T²:
+                                             #   x 4.1 + 5, y 5.8 + 5, z 61 + 5, theta 8.5 + 5 (the 10 µm
+                                             #   quantum); z's brake grabs at 38 (docs/safety.md#frames-that-cannot-be-trusted)
+    sample_time_jitter: 0                    # s: the simulated device samples when it stamps
+    rejections_max: 10                       # encoder samples rejected within the window: encoder-jump
+    rejection_window: 1.0                    # s: a glitch is 1 to 6 rejections; a failing encoder more
 
   force:                        # force pre-processing (docs/control_law.md#force-conditioning)
     tare_samples: 0             # no tare: the sensor bias below is used
@@ -81,7 +87,8 @@ controller:
     beta_gravity: 1             # full gravity compensation on z
     beta_friction: 0.9          # β_f 0.9 (paper §7.1)
     model_lowpass_hz: 10        # f_ff 10 Hz (assumption: paper says "low-pass filtered")
-    force_feedforward: false    # the paper's law: the measured push is not fed forward
+    force_feedforward: true     # the measured push fed forward (not in the paper, whose law
+                                # reproduce keeps): a hard push is no stop (docs/safety.md#a-hard-push)
 
   model:                        # identified model (paper Table 1: docs/identification.md#reference-values-paper-table-1)
     mass: [507, 356, 150, 30]   # x, y: Table 1 identified; z 150 kg, theta 30 kg·m² (placeholders)
@@ -121,7 +128,10 @@ controller:
     hands_off_force: [1.5, 1.5, 1.5, 0.15]  # above the force-sensor noise (0.3-0.5 N: docs/simulator.md#sensors)
     hands_off_time: 0.5         # s
     stop_settle_time: 0.2       # s of measured standstill that ends a stop ramp (then SOS or STO)
+    ramp_start_tolerance: [0.1, 0.1, 0.05, 0.2]  # m/s: beyond it a stop ramp starts from the
+                                # measured speed (a runaway, a push), not the command
     force_stuck_time: 0.2       # s of identical readings: a live sensor always has noise
+    quick_stop_time: 0.02       # s unmeasured (missed_periods_max T): the drive's quick stop takes the axis
     brake: [false, false, true, false]  # z has a holding brake; the others hold in SOS
     brake_engage_time: 0.05     # s from the brake command to the brake holding (plant: 0.03 s)
     functions:                  # the stop each fault requests, per axis [x, y, z, theta]:
@@ -198,6 +208,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 1.65          # mid-stroke of 3.3 m (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 1.8    # 0x6085: what x gives at 113 kg against 450 N, (1500 + 88 - 450) / 620 = 1.84
       y:
         mass: 328                       # M (Table 1, measured: 328 kg; identified 356)
         drive_fraction: 0.7             # as x
@@ -216,6 +227,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 1.075         # mid-stroke of 2.15 m (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 2.4    # as x: (1500 + 51 - 450) / 441 = 2.50
       z:
         mass: 150                       # M_Z placeholder (docs/simulator.md#the-device-and-its-units)
         drive_fraction: 0.7             # as x
@@ -234,6 +246,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 0.26          # mid-stroke of 0.52 m (paper §6)
         brake_force: 4000               # assumption: 1.5 times the weight at full payload
         brake_delay: 0.03               # assumption: a spring-applied brake
+        quick_stop_deceleration: 3      # a- of the controller (the drive gives 11.5 at 113 kg against 450 N)
       theta:
         mass: 30                        # J_θ placeholder, kg·m² (docs/simulator.md#the-device-and-its-units)
         drive_fraction: 0.7             # as x
@@ -252,6 +265,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         initial_position: 0             # middle of ±60° (paper §6)
         brake_force: 0                  # no brake: a horizontal axis stops free
         brake_delay: 0.03               # unused without a brake
+        quick_stop_deceleration: 1.6    # as x: (150 + 6 - 90) / 40.2 = 1.64 rad/s²
     sensors:
       x:
         encoder_resolution: 1e-05       # 10 µm encoder (docs/simulator.md#sensors)
@@ -353,3 +367,5 @@ hardware:                       # a real device for `iadctl run --device hw` (do
   counts_per_unit: 100000       # encoder counts per m (rad): 10 µm
   rated_torque: 0               # 0x6076: K_f I_max of controller.drive (1500 N on x)
   bring_up_time: 2              # s for Operation enabled and the sensor's first record
+  sample_time_jitter: 0.004     # s: a poll stamps what it reads: up to a period late, and the loop's
+                                #   lateness (2 ms suffices on loopback: tests/device/hardware_run_test.cpp)

@@ -13,6 +13,10 @@ ControllerParams<4> paper_controller_params() {
   p.input.position_max = V(3.35, 2.2, 0.57, 1.1);
   p.input.velocity_max = V(5, 5, 5, 8);
   p.input.velocity_filter_hz.setZero();
+  p.input.acceleration_max = V(10, 12, 70, 15);
+  p.input.sample_time_jitter = 0.0;
+  p.input.rejections_max = 10;
+  p.input.rejection_window = 1.0;
 
   p.force.tare_samples = 0;
   p.force.bias.setZero();
@@ -67,7 +71,7 @@ ControllerParams<4> paper_controller_params() {
   p.computed_torque.beta_gravity.setConstant(1.0);
   p.computed_torque.beta_friction.setConstant(0.9);
   p.computed_torque.model_lowpass_hz.setConstant(10.0);
-  p.computed_torque.force_feedforward = false;
+  p.computed_torque.force_feedforward = true;
 
   p.model.mass = V(507, 356, 150, 30);
   p.model.viscous = V(369, 32, 300, 20);
@@ -105,9 +109,11 @@ ControllerParams<4> paper_controller_params() {
   s.hands_off_force = V(1.5, 1.5, 1.5, 0.15);
   s.hands_off_time = 0.5;
   s.stop_settle_time = 0.2;
+  s.ramp_start_tolerance = V(0.1, 0.1, 0.05, 0.2);
   s.force_stuck_time = 0.2;
   s.brake = {false, false, true, false};
   s.brake_engage_time = 0.05;
+  s.quick_stop_time.setConstant(0.02);  // not in the paper: the drives' quick stop
   // every fault: SS2 on x, y, theta (a gantry that is pushed must resist), SS1 on z (its brake);
   // a stop ramp the device cannot meet only warns; the emergency stop is SS1 on every axis
   constexpr StopFunctions<4> kHoldOrBrake{StopFunction::SS2, StopFunction::SS2, StopFunction::SS1,

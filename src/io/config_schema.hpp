@@ -39,6 +39,21 @@ void visit_controller(V& v, P& p) {
                  "a force sample older than this is none (force-silent): a device behind a link "
                  "stamps its samples' age"},
                 p.input.force_age_max);
+        v.field({"acceleration_max", "m/s²",
+                 "0: off, else >= (K_f I_max + f_c + force_max + |g| (M + m_p,max)) / M",
+                 "a_max: an encoder sample farther from the prediction than this acceleration "
+                 "allows is rejected (counted, predicted over), and the velocity estimate "
+                 "changes no faster; the encoder's quantum included"},
+                p.input.acceleration_max);
+        v.field({"sample_time_jitter", "s", ">= 0",
+                 "t_j: how far a sample's time may be from when it was taken (a link that "
+                 "stamps on arrival); widens the window by |v̂| t_j"},
+                p.input.sample_time_jitter);
+        v.field({"rejections_max", "samples", "[1, 32]",
+                 "M: this many encoder samples rejected within rejection_window are encoder-jump"},
+                p.input.rejections_max);
+        v.field({"rejection_window", "s", "> 0", "the window of rejections_max"},
+                p.input.rejection_window);
       });
   v.section("force", "force conditioning (docs/control_law.md#force-conditioning)", [&] {
     v.field({"tare_samples", "samples", ">= 0; 0: off",
@@ -234,6 +249,10 @@ void visit_controller(V& v, P& p) {
         v.field({"stop_settle_time", "s", ">= 0",
                  "the measured speed at or below standstill_velocity this long ends a stop ramp"},
                 s.stop_settle_time);
+        v.field({"ramp_start_tolerance", "m/s", ">= 0",
+                 "a stop ramp starts from the command unless the measured speed exceeds the "
+                 "command's by more than this: then from the measured speed"},
+                s.ramp_start_tolerance);
         v.field(
             {"brake", "", "true, false",
              "the axis has a holding brake (SBC): engaged with STO, before a braked SS1 removes "
@@ -245,6 +264,10 @@ void visit_controller(V& v, P& p) {
         v.field({"force_stuck_time", "s", ">= 0; 0: off",
                  "identical force readings while pushed for this long: the sensor is stuck"},
                 s.force_stuck_time);
+        v.field({"quick_stop_time", "s", ">= 0; 0: never",
+                 "an axis unmeasured this long is handed to its drive's quick stop (CiA 402 "
+                 "option code 6: the drive's ramp on its own encoder, then it holds)"},
+                s.quick_stop_time);
         v.section(
             "functions",
             "the stop function of each fault, per axis: warn (report only), ss2 (ramp to rest "
@@ -354,6 +377,9 @@ void visit_axis_plant(V& v, sim::AxisPlantParams& a) {
   v.field({"brake_force", "N", "[0, 1e5]; 0: none", "holding force of the brake (drive side)"},
           a.brake_force);
   v.field({"brake_delay", "s", "[0, 1]", "engage and release time of the brake"}, a.brake_delay);
+  v.field({"quick_stop_deceleration", "m/s²", "(0, 1e3]",
+           "the drive's quick-stop ramp (CiA 402 0x6085), on its own encoder"},
+          a.quick_stop_deceleration);
 }
 
 template <class V>
@@ -515,6 +541,10 @@ void visit_hardware(V& v, HardwareConfig& h) {
   v.field({"bring_up_time", "s", "[0.1, 60]",
            "for the drives to reach Operation enabled and the sensor to stream"},
           h.bring_up_time);
+  v.field({"sample_time_jitter", "s", "[0, 1]",
+           "how far the links' stamps (taken when a poll reads a sample) may be from when it was "
+           "taken: the controller's input.sample_time_jitter on this device, where larger"},
+          h.sample_time_jitter);
 }
 
 }  // namespace iad::io::schema

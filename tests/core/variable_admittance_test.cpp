@@ -212,6 +212,7 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
     p.input.position_min.setConstant(-1e3);
     p.input.position_max.setConstant(1e3);
     p.input.force_max.setConstant(500.0);
+    p.input.acceleration_max.setZero();  // off: 500 N·m on theta is not the device's
     iad::test::IdealRig<4> rig(p, Vec<4>(1.6, 1.0, 0.26, 0.0));
     const auto& c = rig.c;
     const auto acc = *iad::AccelerationLimits<4>::create(p.acceleration);
@@ -230,6 +231,7 @@ TEST(VariableAdmittance, ControllerWithItNeverExceedsTheVelocityAccelerationAndJ
       if (left-- <= 0) {
         for (int i = 0; i < 4; ++i)
           push[i] = force(rng);
+        push[3] *= 0.1;                  // θ's torque range is a tenth of the force's
         if (k % 7 == 0) push.setZero();  // let go now and then: the stops
         left = hold(rng);
       }

@@ -1,7 +1,8 @@
 // HardwareDevice over real loopback sockets, the two peers played by this test: read() and
 // write() allocate nothing with traffic on both links; the frame carries the sensor's force
 // and the drives' positions with their ages (since the kernel received them); a drive that
-// reports Fault is the frame's drive_fault.
+// reports Fault is the frame's drive_fault. What the peers send is awaited in the device's
+// sockets (bounded) before the test reads or lets time pass.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -11,10 +12,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "iad/device/hardware_device.hpp"
 #include "no_alloc.hpp"
+#include "socket_queue.hpp"
 
 namespace {
 
@@ -42,10 +45,13 @@ struct Peer {
     socklen_t len = sizeof other;
     return recvfrom(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&other), &len) > 0;
   }
-  void drain() {
+  /// Reads every datagram waiting: how many there were.
+  int drain() {
     std::array<std::uint8_t, 512> buf{};
-    while (recv(fd, buf.data(), buf.size(), MSG_DONTWAIT) > 0) {
-    }
+    int n = 0;
+    while (recv(fd, buf.data(), buf.size(), MSG_DONTWAIT) > 0)
+      ++n;
+    return n;
   }
   void send(std::span<const std::uint8_t> bytes) {
     sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&other), sizeof other);
@@ -65,8 +71,10 @@ struct Rig {
     device.emplace(std::move(*client), std::move(*set), 0.002);
     device->write({});  // the drives' peer learns the master's address from its first datagram
   }
-  /// One record of force (fx N) from the sensor, feedback from the drives (x at `x` m).
-  void send(std::uint32_t k, double fx, double x, std::uint16_t y_statusword = 0x0027) {
+  /// One record of force (fx N) from the sensor, feedback from the drives (x at `x` m, its
+  /// statusword and torque actual [‰] as given).
+  void send(std::uint32_t k, double fx, double x, std::uint16_t y_statusword = 0x0027,
+            std::uint16_t x_statusword = 0x0027, std::int16_t x_torque = 0) {
     rdt::Record r;
     r.rdt_sequence = r.ft_sequence = k;
     r.counts[0] = static_cast<std::int32_t>(std::lround(fx * 1e6));
@@ -74,7 +82,8 @@ struct Rig {
     std::array<c4::CanFrame, 8> frames{};
     for (int node = 1; node <= 4; ++node) {
       c4::DriveFeedback f;
-      f.statusword = node == 2 ? y_statusword : 0x0027;  // Operation enabled
+      f.statusword = node == 2 ? y_statusword : node == 1 ? x_statusword : 0x0027;
+      f.torque_actual = node == 1 ? x_torque : 0;
       f.mode_display = 10;
       f.position_actual = node == 1 ? static_cast<std::int32_t>(std::lround(x * 1e5)) : 0;
       const auto fr = c4::encode_feedback(node, f);
@@ -85,16 +94,47 @@ struct Rig {
     const std::size_t n = c4::encode_datagram(k, frames, buf);
     drives.send(std::span<const std::uint8_t>(buf.data(), n));
   }
+  /// Waits (bounded) until what send() sent is queued in the device's two sockets, so that its
+  /// stamp is older than what follows (on a loaded machine the kernel may queue a datagram late).
+  bool delivered() {
+    if (sensor_fd < 0) sensor_fd = iad::test::socket_bound_to(sensor.other);
+    if (drives_fd < 0) drives_fd = iad::test::socket_bound_to(drives.other);
+    return sensor_fd >= 0 && drives_fd >= 0 && iad::test::await_queued(sensor_fd, 1) &&
+           iad::test::await_queued(drives_fd, 1);
+  }
+  /// x's controlword in the newest command the drives' peer received (0xFFFF: none).
+  std::uint16_t x_controlword() {
+    std::uint16_t cw = 0xFFFF;
+    std::array<std::uint8_t, c4::kMaxDatagram> buf{};
+    for (;;) {
+      const ssize_t n = recv(drives.fd, buf.data(), buf.size(), MSG_DONTWAIT);
+      if (n <= 0) break;
+      std::array<c4::CanFrame, c4::kMaxFrames> frames{};
+      const auto d =
+          c4::decode_datagram(std::span<const std::uint8_t>(buf.data(), std::size_t(n)), frames);
+      for (std::size_t f = 0; d && f < d->frames; ++f) {
+        const auto id = c4::pdo_id(frames[f].id);
+        c4::DriveCommand c;
+        if (id && id->node == 1 && id->function == c4::kRpdo1 &&
+            c4::apply_command_frame(frames[f], c))
+          cw = c.controlword;
+      }
+    }
+    return cw;
+  }
   Peer sensor, drives;
   std::optional<iad::device::HardwareDevice> device;
+  int sensor_fd{-1}, drives_fd{-1};
 };
 
 TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSamplesAges) {
+  const iad::test::ReceiveStamps stamps;
+  ASSERT_TRUE(stamps.on()) << "the kernel never stamped a datagram as it came";
   Rig rig;
   ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
   ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
   rig.send(1, 10.0, 1.0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(rig.delivered());
   iad::SensorFrame<4> f = rig.device->read();  // warm up
   ASSERT_EQ(f.force[0], 10.0);
   iad::CommandFrame<4> cmd;
@@ -103,7 +143,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   for (std::uint32_t k = 2; k < 300; ++k) {
     rig.send(k, 10.0 + k * 1e-3, 1.0 + k * 1e-4);
     rig.drives.drain();  // the commands
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    ASSERT_TRUE(rig.delivered()) << k;
     const std::size_t before = iad::test::allocations_so_far();
     f = rig.device->read();
     rig.device->write(cmd);
@@ -117,6 +157,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   EXPECT_EQ(rig.device->sensor().health().accepted, 299u);
   // a sample read 20 ms after it came is 20 ms old, whatever the loop's clock says
   rig.send(300, 5.0, 1.5);
+  ASSERT_TRUE(rig.delivered());
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   f = rig.device->read();
   EXPECT_GE(f.force_age, 0.019);
@@ -132,7 +173,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   // stays so while the drive stays in Fault
   for (std::uint32_t k = 301; k < 305; ++k) {
     rig.send(k, 5.0, 1.5, 0x0008);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_TRUE(rig.delivered()) << k;
     f = rig.device->read();
     rig.device->write(cmd);
   }
@@ -147,7 +188,7 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   for (std::uint32_t k = 305; k < 309; ++k) {
     rig.device->write(sto);
     rig.send(k, 5.0, 1.5, 0x0040);
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ASSERT_TRUE(rig.delivered()) << k;
     f = rig.device->read();
   }
   EXPECT_FALSE(f.drive_fault.any());
@@ -163,6 +204,79 @@ TEST(HardwareDevice, ReadAndWriteOverRealSocketsAllocateNothingAndStampTheSample
   }
   f = rig.device->read();
   EXPECT_GE(f.position_age[0], 0.024);
+}
+
+// after the bring-up the drives get its command every period until the loop's first read(): the
+// loop's real-time setup (mlockall, its threads' stacks) takes longer than a communication
+// watchdog of 25 periods (measured: 60 to 90 ms); from the first read() on only the loop sends
+TEST(HardwareDevice, TheDrivesAreKeptFedFromTheBringUpToTheLoopsFirstRead) {
+  Rig rig;
+  ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
+  ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
+  rig.send(1, 10.0, 1.0);  // a force, and every drive in Operation enabled
+  ASSERT_TRUE(rig.delivered());
+  ASSERT_TRUE(rig.device->bring_up(iad::Vec<4>(0.0, 0.0, 7.36, 0.0), 1.0));
+  EXPECT_TRUE(rig.device->keeping());
+  rig.drives.drain();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the loop's setup
+  const int kept = rig.drives.drain();
+  std::printf("100 ms after the bring-up: %d datagrams to the drives\n", kept);
+  EXPECT_GE(kept, 10) << "the drives were fed meanwhile (50 periods)";
+  EXPECT_LE(kept, 60);
+  (void)rig.device->read();  // the loop's first period
+  EXPECT_FALSE(rig.device->keeping());
+  rig.drives.drain();  // what was on its way
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(rig.drives.drain(), 0) << "only the loop sends now";
+  rig.device->write({});
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.drives.drain(), 1);
+}
+
+// an axis the controller hands to its drive's quick stop is sent quick stop (0x0002); in Quick
+// stop active, asked for, it is no drive fault; the frame carries each drive's current from its
+// torque actual value (100 ‰ of 1500 N over 50 N/A: 3 A); taken back, it is sent enable
+// operation (transition 16, option code 6)
+TEST(HardwareDevice, AnAxisHandedToItsDriveIsSentQuickStopAndEnableOperationWhenTakenBack) {
+  Rig rig;
+  ASSERT_TRUE(rig.sensor.learn()) << "the client's start request";
+  ASSERT_TRUE(rig.drives.learn()) << "the master's first datagram";
+  iad::CommandFrame<4> cmd;
+  iad::SensorFrame<4> f;
+  for (std::uint32_t k = 1; k < 4; ++k) {
+    rig.send(k, 10.0, 1.0, 0x0027, 0x0027, 100);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+    rig.device->write(cmd);
+  }
+  EXPECT_TRUE(f.has_current);
+  EXPECT_DOUBLE_EQ(f.current[0], 3.0);
+  EXPECT_EQ(f.current[1], 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  (void)rig.x_controlword();  // the commands so far: enable operation
+  cmd.quick_stop.set(0);
+  rig.device->write(cmd);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kQuickStop);
+  const std::uint16_t quick = c4::statusword_of(c4::State::QuickStopActive);
+  for (std::uint32_t k = 4; k < 8; ++k) {
+    rig.send(k, 10.0, 1.0, 0x0027, quick, -50);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    f = rig.device->read();
+    rig.device->write(cmd);
+  }
+  EXPECT_FALSE(f.drive_fault.any()) << "in Quick stop active as asked";
+  EXPECT_DOUBLE_EQ(f.current[0], -1.5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kQuickStop);
+  cmd.quick_stop = iad::AxisMask{};
+  rig.device->write(cmd);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  EXPECT_EQ(rig.x_controlword(), c4::controlword::kEnableOperation);
+  rig.send(8, 10.0, 1.0, 0x0027, quick, -50);  // one cycle on its way back
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  f = rig.device->read();
+  EXPECT_FALSE(f.drive_fault.any()) << "not a fault while it goes back to Operation enabled";
 }
 
 }  // namespace

@@ -12,3 +12,12 @@ iad_add_test(mujoco_payload_tests SOURCES ../sim/payload_estimation_test.cpp
 # z under loads its model does not know (the brake's release, a sudden load), on MuJoCo
 iad_add_test(mujoco_weight_tests SOURCES ../sim/weight_axis_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_WEIGHT_MUJOCO)
+# the hard push and letting go, on MuJoCo
+iad_add_test(mujoco_push_tests SOURCES ../sim/push_release_test.cpp LIBS iad::mujoco iad::sim iad::io
+             PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
+# the drive's quick stop of a lost axis, judged on the plant, on MuJoCo
+iad_add_test(mujoco_quick_stop_tests SOURCES ../sim/quick_stop_test.cpp LIBS iad::mujoco iad::sim iad::io
+             PREFIX "mujoco." DEFINES IAD_QUICK_STOP_MUJOCO)
+# the input check's closed-loop figures, on MuJoCo
+iad_add_test(mujoco_input_tests SOURCES ../sim/input_closed_loop_test.cpp
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_INPUT_MUJOCO)

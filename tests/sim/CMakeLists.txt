@@ -2,6 +2,7 @@ iad_add_test(sim_tests
   SOURCES
     closed_loop_test.cpp
     device_test.cpp
+    drive_quick_stop_test.cpp
     fault_injector_test.cpp
     fault_parse_test.cpp
     operators_test.cpp
@@ -10,6 +11,9 @@ iad_add_test(sim_tests
 
 # fault injection against the shipped config (needs io to read it)
 iad_add_test(sim_fault_tests SOURCES fault_test.cpp safety_closed_loop_test.cpp payload_estimation_test.cpp
-             variable_admittance_closed_loop_test.cpp weight_axis_test.cpp
+             variable_admittance_closed_loop_test.cpp push_release_test.cpp quick_stop_test.cpp
+             weight_axis_test.cpp
              LIBS iad::sim iad::io)
 iad_add_test(sim_hostile_tests SOURCES hostile_test.cpp LIBS iad::sim iad::io)
+# the input check (encoder glitches, force beyond its range, a lost axis) in the closed loop
+iad_add_test(sim_input_tests SOURCES input_closed_loop_test.cpp LIBS iad::sim iad::io)

@@ -121,6 +121,10 @@ TEST(FaultSpec, EveryForm) {
   e = parsed("spike@1=800");
   EXPECT_EQ(e.axis, 0);
   EXPECT_EQ(e.value, 800.0);
+  e = parsed("current-limit@1/y");
+  EXPECT_EQ(e.axis, 1);
+  e = parsed("current-limit@1");
+  EXPECT_EQ(e.axis, FaultEvent::kEveryAxis);
   e = parsed("spike@1/z=800");
   EXPECT_EQ(e.axis, 2);
   EXPECT_EQ(e.value, 800.0);

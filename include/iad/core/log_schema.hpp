@@ -54,7 +54,7 @@ struct Column {
 };
 
 /// Every column, in canonical order within its kind (global or per axis).
-inline constexpr std::array<Column, 25> kColumns{{
+inline constexpr std::array<Column, 26> kColumns{{
     {"time", false, "s", "s", Source::Sensor, "the frame's timestamp (SensorFrame::time)"},
     {"force", true, "N", "N·m", Source::Sensor, "handle force (torque on theta), as measured"},
     {"position", true, "m", "rad", Source::Sensor, "encoder position, as measured"},
@@ -71,7 +71,8 @@ inline constexpr std::array<Column, 25> kColumns{{
     {"brake_command", true, "0/1", "0/1", Source::Controller,
      "1 while the controller asks the axis's holding brake to act"},
     {"stop", true, "code", "code", Source::Controller,
-     "the axis's stop: 0 normal, 1 ramping, 2 holding (SOS), 3 torque off (STO)"},
+     "the axis's stop: 0 normal, 1 ramping, 2 holding (SOS), 3 torque off (STO), 4 unmeasured "
+     "(its current ramps to the safe state: neither ramped nor held)"},
     {"drive_position", true, "m", "rad", Source::Plant, "true position of the drive side"},
     {"drive_velocity", true, "m/s", "rad/s", Source::Plant, "true velocity of the drive side"},
     {"structure_position", true, "m", "rad", Source::Plant,
@@ -84,7 +85,8 @@ inline constexpr std::array<Column, 25> kColumns{{
     {"status", false, "code", "code", Source::Controller,
      "the frame's worst status: 0 ok, 1 saturated, -1 invalid input, -2 fault"},
     {"safety_mode", false, "code", "code", Source::Controller,
-     "0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped (docs/safety.md)"},
+     "0 normal, 1 hands-off, 2 holding, 3 stopping, 4 stopped, 5 unmeasured (an axis not in "
+     "STO is not measured; docs/safety.md)"},
     {"faults_active", false, "bits", "bits", Source::Controller,
      "bit i set while fault i is detected (the fault numbers of docs/safety.md)"},
     {"faults_latched", false, "bits", "bits", Source::Controller,
@@ -93,6 +95,9 @@ inline constexpr std::array<Column, 25> kColumns{{
      "the payload the controller's model carries: its online estimate "
      "(controller.payload_estimation), else model.payload"},
     {"payload", false, "kg", "kg", Source::Plant, "the payload the simulated device carries"},
+    {"quick_stop", false, "bits", "bits", Source::Controller,
+     "bit i set while axis i is handed to its drive's quick stop (CiA 402 Quick stop active; "
+     "docs/safety.md#the-drives-quick-stop)"},
     // the fit of identify --out (one table per identification, not a log of a run)
     {"command_filtered", true, "A", "A", Source::Controller,
      "identify --out: the measured command after the zero-phase filter"},
@@ -101,7 +106,7 @@ inline constexpr std::array<Column, 25> kColumns{{
 }};
 
 /// The columns of a run's log (every column but the identification's and the reserved ones).
-inline constexpr std::size_t kRunColumns = 23;
+inline constexpr std::size_t kRunColumns = 24;
 static_assert(kColumns[kRunColumns].name == "command_filtered");
 
 /// The names of the run-log columns whose source is one of `sources`, in canonical order:
