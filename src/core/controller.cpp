@@ -398,8 +398,7 @@ void Controller<N>::command(const Measurement<N>& m, const Motion& mo,
   auto ctl = std::visit([&](auto& c) { return c.step(*model_, ci); }, s_.velocity);
   ctl.current -= mo.force_cancel.cwiseQuotient(params_.drive.force_constant);
   ctl.current +=
-      s_.load.step({m.velocity, mo.velocity, mo.correction, ctl.current, m.dt, mo.acceleration})
-          .current;
+      s_.load.step({m.velocity, mo.velocity, ctl.current, m.dt, mo.acceleration}).current;
   const auto cmd = s_.command.step(ctl.current);
   for (int i = 0; i < N; ++i) {
     if (ctl.flags.limited.test(i)) out.axes[i].limit(Stage::VelocityController);

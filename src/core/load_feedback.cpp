@@ -23,8 +23,8 @@ typename LoadFeedback<N>::Output LoadFeedback<N>::step(const Input& in) noexcept
   Output out;
   for (int i = 0; i < N; ++i) {
     const double kb = params_.gain[i];
-    if (!(kb > 0.0)) continue;  // off: never unheld
-    const double e = in.velocity_desired[i] - in.velocity[i] + in.velocity_correction[i];
+    if (!(kb > 0.0)) continue;                                 // off: never unheld
+    const double e = in.velocity_desired[i] - in.velocity[i];  // not the holds' v_c
     if (!std::isfinite(e)) {
       unheld_for_[i] = 0.0;
       unheld_.bits &= ~(1u << i);

@@ -28,11 +28,10 @@ iad::LoadFeedbackParams<2> params() {
   return p;
 }
 
-iad::LoadFeedback<2>::Input at(double vd, double v, double u = 10.0, double vc = 0.0) {
+iad::LoadFeedback<2>::Input at(double vd, double v, double u = 10.0) {
   iad::LoadFeedback<2>::Input in;
   in.velocity = Vec<2>(v, v);
   in.velocity_desired = Vec<2>(vd, vd);
-  in.velocity_correction = Vec<2>(vc, vc);
   in.current = Vec<2>(u, u);
   in.dt = kDt;
   return in;
@@ -54,9 +53,6 @@ TEST(LoadFeedback, NothingWithinTheBandTheGainBeyondIt) {
   // attached while lowering: z 0.03 m/s faster downward, 3 A more
   out = lf.step(at(-0.3, -0.33));
   EXPECT_NEAR(out.current[1], 3.0, 1e-12);
-  // the position correction joins the error: v_c 0.02, v = v_d: 1.5 A
-  out = lf.step(at(0.0, 0.0, 10.0, 0.02));
-  EXPECT_NEAR(out.current[1], 1.5, 1e-12);
 }
 
 TEST(LoadFeedback, AnAxisAtItsClampAgainstTheWeightAndBehindIsUnheldAfterItsTime) {

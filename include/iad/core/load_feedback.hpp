@@ -4,7 +4,7 @@
 /// (docs/safety.md#a-sudden-load-on-z):
 ///
 /// <pre>
-///   e = v_d - v̂ + v_c                         the velocity controller's error
+///   e = v_d - v̂                              the velocity error (no position hold's v_c)
 ///   u += K_b dz(e, e_0),   dz(e, e_0) = sign(e) max(|e| - e_0, 0)
 ///   unheld: s (u + K_b dz) >= min(I_max, (1 + c_w) I_w) and s e > e_0, s = sign(g), for t_u:
 ///           the drive gives all it can, or more than any load of the payload range needs,
@@ -14,7 +14,11 @@
 /// Within the band e_0 (above the velocity estimate's quantisation) the velocity controller's
 /// own gain acts alone, so normal operation and its noise are unchanged; a load step drives the
 /// error past it within a few periods and meets K_f (K_fb + K_b), until the payload estimate
-/// carries it. `unheld()` is the monitor's command-saturated condition on the axis
+/// carries it. The position holds' correction v_c (the virtual limits' hold, SOS) is no part of
+/// e: they keep the gain K_fb they are designed with; through K_b the limits' hold was a position
+/// loop 13 times as stiff, which made z stick and slip against its stiction near its bound, and
+/// the payload estimate took the stiction for payload (docs/safety.md#a-sudden-load-on-z).
+/// `unheld()` is the monitor's command-saturated condition on the axis
 /// (docs/safety.md#a-sudden-load-on-z): a current at its clamp against the weight cannot be a
 /// payload the drive holds. An axis with K_b = 0 is left as it is (and never unheld). Units: A,
 /// m/s, s. RT-safe: step() is noexcept and allocation-free; a non-finite v̂ gives no feedback.
@@ -58,7 +62,6 @@ class LoadFeedback {
   struct Input {
     Vec<N> velocity{Vec<N>::Zero()};              ///< v̂ [m/s]; NaN: unknown
     Vec<N> velocity_desired{Vec<N>::Zero()};      ///< v_d [m/s]
-    Vec<N> velocity_correction{Vec<N>::Zero()};   ///< v_c [m/s]
     Vec<N> current{Vec<N>::Zero()};               ///< the velocity controller's u [A]
     double dt{0.0};                               ///< [s]
     Vec<N> acceleration_desired{Vec<N>::Zero()};  ///< a_d [m/s²]
