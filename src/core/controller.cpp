@@ -178,7 +178,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
   sf.limits = s_.position.step(m.position, m.velocity, m.measured);
   obs.bound_violation = sf.limits.violation;
   obs.sos_violation = st_.sos_violation;
-  obs.weight_unheld = s_.load.unheld();
+  obs.weight_unheld.bits = s_.load.unheld().bits & ~s_.power.ramping().bits;  // its own current
 
   // the faults, then the stop of each axis
   sf.decision = s_.monitor.observe(obs, dt);
