@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -101,9 +102,12 @@ template <int N>
 double InputCheck<N>::elapsed(double dt) const noexcept {
   // whole periods within a part in 10^6 are whole periods: the timestamps' rounding (k T is
   // not exact in binary) does not enter the estimate
+  // (round half up by a conversion: libm's round is an out-of-line call, five per period;
+  // fewer than half a period, NaN or beyond 2^53 periods is no whole period)
   const double periods = dt / period_;
-  const double whole = std::round(periods);
-  return whole >= 1.0 && std::fabs(periods - whole) < 1e-6 * whole ? whole * period_ : dt;
+  if (!(periods >= 0.5 && periods < 0x1p53)) return dt;
+  const auto whole = static_cast<double>(static_cast<std::int64_t>(periods + 0.5));
+  return std::fabs(periods - whole) < 1e-6 * whole ? whole * period_ : dt;
 }
 
 template <int N>

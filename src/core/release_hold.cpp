@@ -1,6 +1,8 @@
 #include "iad/core/release_hold.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace iad {
 
@@ -38,62 +40,58 @@ double ReleaseHold<N>::start_current(int i, double safe_current) const noexcept 
 }
 
 template <int N>
-typename ReleaseHold<N>::Output ReleaseHold<N>::step(const Input& in) noexcept {
+void ReleaseHold<N>::step_axes(const Input& in, std::uint32_t todo, Output& out) noexcept {
   constexpr double eps = 1e-9;  // the timer adds up periods
-  Output out;
-  // nothing to store, start or hold (most periods): the loop below would change nothing
-  if (((in.engaged.bits | in.released.bits | active_.bits) & axes_.bits) == 0) return out;
-  for (int i = 0; i < N; ++i) {
-    if (!axes_.test(i)) continue;
-    if (in.engaged.test(i)) {
+  for (std::uint32_t bits = todo; bits != 0; bits &= bits - 1) {
+    const int i = std::countr_zero(bits);
+    const std::uint32_t bit = 1u << i;
+    if (in.engaged.bits & bit) {
       // the current that held the axis as its brake engaged; the model's gravity otherwise
       stored_[i] = stored_range(i, in.powered.test(i) ? in.last_current[i] : in.safe_current[i]);
     }
     const double v = in.velocity[i];
     const double x = in.position[i];
-    if (in.braked.test(i) || !in.measured.test(i) || !std::isfinite(v) || !std::isfinite(x)) {
-      active_.bits &= ~(1u << i);
+    if ((in.braked.bits & bit) || !(in.measured.bits & bit) || !std::isfinite(v) ||
+        !std::isfinite(x)) {
+      active_.bits &= ~bit;
       continue;
     }
-    if (in.released.test(i)) {
-      active_.set(i);
+    if (in.released.bits & bit) {
+      active_.bits |= bit;
       hold_position_[i] = x;
       integral_[i] = std::isfinite(in.current[i]) ? in.current[i] : start_current(i, 0.0);
       open_time_[i] = 0.0;
       open_charge_[i] = 0.0;
-      seeded_.bits &= ~(1u << i);
+      seeded_.bits &= ~bit;
     }
-    if (!active_.test(i)) continue;
+    if (!(active_.bits & bit)) continue;
     const double imax = params_.current_max[i];
     const double e = hold_position_[i] - x;
     integral_[i] = clamp(integral_[i] + params_.integral[i] * in.dt * e, -imax, imax);
     const double u =
         clamp(integral_[i] + params_.stiffness[i] * e - params_.damping[i] * v, -imax, imax);
     const double th = params_.time;
-    if (in.open.test(i) && open_time_[i] < th - eps) {
-      open_time_[i] += in.dt;
-      open_charge_[i] += in.dt * u;  // while the brake is open
-    } else if (in.open.test(i)) {
+    if (in.open.bits & bit) {
+      if (open_time_[i] < th - eps) open_charge_[i] += in.dt * u;  // while the brake is open
       open_time_[i] += in.dt;
     }
     const double t = open_time_[i];
-    if (t >= th - eps && !seeded_.test(i)) {
+    if (t >= th - eps && !(seeded_.bits & bit)) {
       // the mean current while the brake was open: the momentum the load gains or loses over
       // t_h (a structure that still swings on its mode) averages out of it
       out.seed[i] = t > 0.0 ? open_charge_[i] / t : u;
-      seeded_.set(i);
+      seeded_.bits |= bit;
     }
     // then the hold fades into the controller's current over another t_h
     const double w = th > 0.0 ? clamp(2.0 - t / th, 0.0, 1.0) : 0.0;
     out.current[i] = w * u + (1.0 - w) * in.current[i];
     if (w > 0.0) {
-      out.active.set(i);
+      out.active.bits |= bit;
     } else {
-      active_.bits &= ~(1u << i);
+      active_.bits &= ~bit;
       stored_[i] = std::numeric_limits<double>::quiet_NaN();  // stored anew at the next brake
     }
   }
-  return out;
 }
 
 template class ReleaseHold<1>;

@@ -22,6 +22,7 @@
 /// current reached the controller's). Units: A, m, m/s, s. RT-safe: step() is noexcept and
 /// allocation-free.
 
+#include <cstdint>
 #include <limits>
 
 #include "iad/core/expected.hpp"
@@ -79,7 +80,13 @@ class ReleaseHold {
 
   static Expected<ReleaseHold> create(const Params& params, AxisMask has_brake);
 
-  [[nodiscard]] Output step(const Input& in) noexcept;
+  [[nodiscard]] Output step(const Input& in) noexcept {
+    Output out;
+    // the axes to store, start or hold (none in most periods)
+    const std::uint32_t todo = (in.engaged.bits | in.released.bits | active_.bits) & axes_.bits;
+    if (todo != 0) step_axes(in, todo, out);
+    return out;
+  }
 
   /// I_s of axis i: what its current ramps to before its brake opens [A].
   double start_current(int i, double safe_current) const noexcept;
@@ -94,6 +101,7 @@ class ReleaseHold {
  private:
   ReleaseHold(const Params& p, AxisMask axes) : params_(p), axes_(axes) {}
   double stored_range(int i, double current) const noexcept;
+  void step_axes(const Input& in, std::uint32_t todo, Output& out) noexcept;
   Params params_;
   AxisMask axes_;
   AxisMask active_;
