@@ -18,10 +18,12 @@
 namespace iad_bench {
 
 #ifndef IAD_BENCH_BASELINE
-/// The paper's controller, and the current's rate limit it leaves off (a stage more to run).
+/// The paper's controller, and the current's rate limit and the force bias's tracking it leaves
+/// off (stages more to run; the tare is off: the operator pushes from the first period).
 inline iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   iad::ControllerParams<4> p = iad::test::paper_params(type);
   p.drive.current_rate_max.setConstant(10000.0);
+  p.force.drift_rate_max = iad::Vec<4>(0.05, 0.05, 0.05, 0.005);  // the bias's tracking
   return p;
 }
 #else

@@ -41,6 +41,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   const double t = params.period;
   const SafetyParams<N>& sp = params.safety;
   auto input = InputCheck<N>::create(params.input, sp.missed_periods_max, t);
+  auto bias = ForceBias<N>::create(params.force.bias_params(), t);
   auto detectors = SafetyDetectors<N>::create(sp, params.drive.current_max);
   auto speed = SafeSpeed<N>::create(sp.speed_limit);
   auto position = SafePosition<N>::create(params.safe_position());
@@ -64,19 +65,20 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   auto command = CommandLimits<N>::create(params.drive, t);
   auto power = PowerStage<N>::create(params.power());
   Error err;
-  if (!(take(input, err) && take(detectors, err) && take(speed, err) && take(position, err) &&
-        take(monitor, err) && take(stop, err) && take(force, err) && take(limits, err) &&
-        take(variable, err) && take(admittance, err) && take(acceleration, err) &&
-        take(saturation, err) && take(jerk, err) && take(payload, err) && take(velocity, err) &&
-        take(load, err) && take(command, err) && take(power, err))) {
+  if (!(take(input, err) && take(bias, err) && take(detectors, err) && take(speed, err) &&
+        take(position, err) && take(monitor, err) && take(stop, err) && take(force, err) &&
+        take(limits, err) && take(variable, err) && take(admittance, err) &&
+        take(acceleration, err) && take(saturation, err) && take(jerk, err) && take(payload, err) &&
+        take(velocity, err) && take(load, err) && take(command, err) && take(power, err))) {
     return unexpected(err);
   }
-  Stages stages{std::move(*input),      std::move(*detectors),    std::move(*speed),
-                std::move(*position),   std::move(*monitor),      std::move(*stop),
-                std::move(*force),      std::move(*limits),       std::move(*variable),
-                std::move(*admittance), std::move(*acceleration), std::move(*saturation),
-                std::move(*jerk),       std::move(*payload),      std::move(*velocity),
-                std::move(*load),       std::move(*command),      std::move(*power)};
+  Stages stages{std::move(*input),      std::move(*bias),       std::move(*detectors),
+                std::move(*speed),      std::move(*position),   std::move(*monitor),
+                std::move(*stop),       std::move(*force),      std::move(*limits),
+                std::move(*variable),   std::move(*admittance), std::move(*acceleration),
+                std::move(*saturation), std::move(*jerk),       std::move(*payload),
+                std::move(*velocity),   std::move(*load),       std::move(*command),
+                std::move(*power)};
   return Controller(params, std::move(model), std::move(stages));
 }
 
@@ -105,10 +107,11 @@ void Controller<N>::adopt_tuning(Controller& tuned, const Vec<N>& position) noex
 template <int N>
 CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
   // input check: the time, the accepted positions, the velocity estimate
-  const Measurement<N> m = s_.input.step(frame);
+  Measurement<N> m = s_.input.step(frame);
   const double dt = m.dt > 0.0 ? m.dt : params_.period;
   if (!m.fresh() || (!st_.enabled && !m.all_measured())) return unmeasured(m, dt);
   if (!st_.enabled) enable(m);
+  unbias(m);
   if (m.reacquired.any() || m.rebased) resync(m);
 
   // the safety functions on the measured state: the faults, the stop of each axis
@@ -133,9 +136,29 @@ CommandFrame<N> Controller<N>::step(const SensorFrame<N>& frame) noexcept {
 }
 
 template <int N>
+void Controller<N>::unbias(Measurement<N>& m) noexcept {
+  // the sensor's bias out of the force, for every stage after this one; an axis whose tare
+  // was refused has no force (force-invalid: the stop of an unknown intent)
+  const auto b = s_.bias.step(m.force);
+  m.force = b.force;
+  if (st_.reset_after_tare && !b.taring) {
+    // the tare reset_faults() retook is over: accepted, the faults are reset
+    st_.reset_after_tare = false;
+    if (!b.refused.any() && s_.monitor.reset_faults()) s_.detectors.reset();
+  }
+  for (int i = 0; i < N; ++i) {
+    if (!b.refused.test(i)) continue;
+    m.force[i] = kUnknown[i];
+    m.force_invalid.set(i);
+    if (m.cause[i] == Cause::None) m.cause[i] = Cause::ForceTareRefused;
+  }
+}
+
+template <int N>
 void Controller<N>::enable(const Measurement<N>& m) noexcept {
   // at the measured velocity where there is one (a re-enable in motion), else at rest
   const Vec<N> v = m.velocity.array().isFinite().select(m.velocity, Vec<N>::Zero());
+  s_.bias.reset();
   s_.force.reset();
   s_.admittance.reset(v);
   s_.variable.reset(v);
@@ -484,6 +507,13 @@ CommandFrame<N> Controller<N>::unmeasured(const Measurement<N>& m, double dt) no
 
 template <int N>
 bool Controller<N>::reset_faults() noexcept {
+  if (s_.bias.refused().any()) {
+    // the reading the tare refused may be gone (the hand let go): the tare is taken again,
+    // and its end, accepted, resets the faults
+    s_.bias.reset();
+    st_.reset_after_tare = true;
+    return true;
+  }
   if (!s_.monitor.reset_faults()) return false;
   s_.detectors.reset();
   return true;

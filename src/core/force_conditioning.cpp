@@ -6,9 +6,6 @@ namespace iad {
 
 template <int N>
 void ForceConditioningParams<N>::validate(Validator& v, double period) const {
-  v.check(tare_samples >= 0, "tare_samples",
-          "must be >= 0 (got " + std::to_string(tare_samples) + ")");
-  v.finite("bias", bias);
   v.non_negative("deadband", deadband);
   v.cutoff("lowpass_hz", lowpass_hz, period);
   v.check(yaw_axis == -1 || (N >= 3 && yaw_axis >= 2 && yaw_axis < N), "yaw_axis",
@@ -30,10 +27,6 @@ Expected<ForceConditioning<N>> ForceConditioning<N>::create(const Params& params
 
 template <int N>
 void ForceConditioning<N>::reset() noexcept {
-  tare_sum_.setZero();
-  tare_valid_.setZero();
-  tare_count_ = 0;
-  if (params_.tare_samples > 0) bias_ = params_.bias;
   lowpass_.reset(Vec<N>::Zero());
 }
 
@@ -50,27 +43,6 @@ typename ForceConditioning<N>::Output ForceConditioning<N>::step(const Vec<N>& f
       f[i] = 0.0;
       out.flags.invalid.set(i);
     }
-  }
-
-  // tare: average the first samples into the bias, output zero meanwhile
-  if (taring()) {
-    for (int i = 0; i < N; ++i) {
-      if (!out.flags.invalid.test(i)) {
-        tare_sum_[i] += f[i];
-        tare_valid_[i] += 1.0;
-      }
-    }
-    ++tare_count_;
-    if (!taring()) {
-      for (int i = 0; i < N; ++i) {
-        bias_[i] = tare_valid_[i] > 0.0 ? tare_sum_[i] / tare_valid_[i] : params_.bias[i];
-      }
-    }
-    out.force.setZero();
-    return out;
-  }
-  for (int i = 0; i < N; ++i) {
-    if (!out.flags.invalid.test(i)) f[i] -= bias_[i];
   }
 
   // rotate the horizontal components from the sensor frame to the base frame (C1)

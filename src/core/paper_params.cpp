@@ -20,6 +20,12 @@ ControllerParams<4> paper_controller_params() {
 
   p.force.tare_samples = 0;
   p.force.bias.setZero();
+  // not in the paper: the bias's tare and tracking, off (docs/control_law.md#the-sensors-bias)
+  p.force.offset_max = V(10, 10, 10, 1);
+  p.force.noise = V(0.5, 0.5, 0.5, 0.05);
+  p.force.drift_rate_max.setZero();
+  p.force.tracking_band = V(1.5, 1.5, 1.5, 0.15);
+  p.force.tracking_time = 2.0;
   p.force.deadband = V(1, 1, 1, 0.1);
   p.force.lowpass_hz.setConstant(20.0);
   p.force.yaw_axis = -1;

@@ -56,10 +56,24 @@ void visit_controller(V& v, P& p) {
                 p.input.rejection_window);
       });
   v.section("force", "force conditioning (docs/control_law.md#force-conditioning)", [&] {
-    v.field({"tare_samples", "samples", ">= 0; 0: off",
-             "samples averaged at enable; their mean replaces the bias"},
+    v.field({"tare_samples", "samples", "0 or >= 2; 0: off",
+             "frames averaged at enable into the bias (docs/control_law.md#the-sensors-bias); "
+             "the device is at rest meanwhile"},
             p.force.tare_samples);
-    v.field({"bias", "N", "finite", "sensor bias subtracted first"}, p.force.bias);
+    v.field({"bias", "N", "finite", "sensor bias subtracted first, before (or without) a tare"},
+            p.force.bias);
+    v.field({"offset_max", "N", "> 0", "the largest mean a tare accepts; beyond: force-invalid"},
+            p.force.offset_max);
+    v.field({"noise", "N", "> 0",
+             "σ, the sensor's noise: a tare whose readings spread beyond 3σ is refused"},
+            p.force.noise);
+    v.field({"drift_rate_max", "N/s", ">= 0; 0: off",
+             "r: the bias follows the force at most this fast while |f - b| < tracking_band"},
+            p.force.drift_rate_max);
+    v.field({"tracking_band", "N", "> 0", "f_band: beyond it the force is a push, not bias"},
+            p.force.tracking_band);
+    v.field({"tracking_time", "s", "> 0", "τ_b: the tracking's time constant (lag r τ_b)"},
+            p.force.tracking_time);
     v.field({"deadband", "N", ">= 0; 0: off", "continuous dead band f_db (C2)"}, p.force.deadband);
     v.field(
         {"lowpass_hz", "Hz", "[0, 0.5/T); 0: off", "second-order Butterworth low-pass f_f (C3)"},

@@ -9,6 +9,7 @@ iad_add_test(core_tests
     enum_names_test.cpp
     fast_math_test.cpp
     filters_test.cpp
+    force_bias_test.cpp
     force_conditioning_test.cpp
     jerk_limiter_test.cpp
     load_feedback_test.cpp

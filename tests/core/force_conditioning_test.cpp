@@ -31,24 +31,6 @@ TEST(ForceConditioning, ContinuousDeadband) {
   }
 }
 
-TEST(ForceConditioning, TareAveragesFirstSamplesAndRemovesBias) {
-  ForceConditioningParams<2> p;
-  p.tare_samples = 4;
-  auto fc = *ForceConditioning<2>::create(p, kT);
-  const double raw[4] = {2.0, 2.2, 1.8, 2.0};
-  for (double r : raw) {
-    EXPECT_TRUE(fc.taring());
-    EXPECT_EQ(fc.step(Vec<2>(r, -1.0), Vec<2>::Zero()).force, Vec<2>::Zero());
-  }
-  EXPECT_FALSE(fc.taring());
-  EXPECT_NEAR(fc.bias()[0], 2.0, 1e-15);
-  const auto out = fc.step(Vec<2>(12.0, 4.0), Vec<2>::Zero());
-  EXPECT_NEAR(out.force[0], 10.0, 1e-14);
-  EXPECT_NEAR(out.force[1], 5.0, 1e-14);
-  fc.reset();
-  EXPECT_TRUE(fc.taring());
-}
-
 TEST(ForceConditioning, RotatesSensorFrameByYaw) {
   ForceConditioningParams<4> p;
   p.yaw_axis = 3;
@@ -108,14 +90,12 @@ TEST(ForceConditioning, RejectsBadParams) {
   p.deadband[2] = -1.0;
   p.lowpass_hz[1] = 300.0;
   p.yaw_axis = 1;
-  p.tare_samples = -3;
   const auto fc = ForceConditioning<4>::create(p, kT);
   ASSERT_FALSE(fc);
   const auto& m = fc.error().message;
   EXPECT_NE(m.find("deadband[2]"), std::string::npos) << m;
   EXPECT_NE(m.find("lowpass_hz[1]"), std::string::npos) << m;
   EXPECT_NE(m.find("yaw_axis"), std::string::npos) << m;
-  EXPECT_NE(m.find("tare_samples"), std::string::npos) << m;
 }
 
 }  // namespace

@@ -14,6 +14,7 @@ iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   iad::ControllerParams<4> p = iad::test::paper_params(type);
   p.input.velocity_filter_hz.setConstant(50.0);   // the velocity filter (the paper: raw)
   p.force.tare_samples = 10;                      // the tare (the paper: a known bias)
+  p.force.drift_rate_max.setConstant(0.05);       // and the bias's tracking
   p.force.yaw_axis = 3;                           // the rotation of the forces into the base
   p.virtual_limits.stiffness.setConstant(100.0);  // the bounds' spring
   p.virtual_limits.cancel_gated_force = true;     // and eq. 62
@@ -51,6 +52,7 @@ TEST(NoAllocation, HundredThousandStepsOfEveryControllerType) {
       auto frame = frames[static_cast<std::size_t>(k) % frames.size()];
       frame.time = k * 0.002;
       sink += c.step(frame).current[0];
+      if (k % 5000 == 0) (void)c.reset_faults();  // a refused tare taken again
     }
     EXPECT_EQ(counter.count(), 0u) << "controller type " << static_cast<int>(type);
     EXPECT_TRUE(std::isfinite(sink));

@@ -18,6 +18,9 @@ iad_add_test(mujoco_push_tests SOURCES ../sim/push_release_test.cpp LIBS iad::mu
 # the drive's quick stop of a lost axis, judged on the plant, on MuJoCo
 iad_add_test(mujoco_quick_stop_tests SOURCES ../sim/quick_stop_test.cpp LIBS iad::mujoco iad::sim iad::io
              PREFIX "mujoco." DEFINES IAD_QUICK_STOP_MUJOCO)
+# the force sensor's offset and drift, on MuJoCo
+iad_add_test(mujoco_force_bias_tests SOURCES ../sim/force_bias_closed_loop_test.cpp
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the input check's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_input_tests SOURCES ../sim/input_closed_loop_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_INPUT_MUJOCO)

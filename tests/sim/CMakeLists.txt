@@ -17,3 +17,5 @@ iad_add_test(sim_fault_tests SOURCES fault_test.cpp safety_closed_loop_test.cpp 
 iad_add_test(sim_hostile_tests SOURCES hostile_test.cpp LIBS iad::sim iad::io)
 # the input check (encoder glitches, force beyond its range, a lost axis) in the closed loop
 iad_add_test(sim_input_tests SOURCES input_closed_loop_test.cpp LIBS iad::sim iad::io)
+# the force sensor's offset and drift (ForceBias) in the closed loop
+iad_add_test(sim_force_bias_tests SOURCES force_bias_closed_loop_test.cpp LIBS iad::sim iad::io)

@@ -5,6 +5,7 @@
 ///
 /// <pre>
 ///   InputCheck                    the time, the accepted positions, v̂         → Measurement
+///   ForceBias                     the sensor's bias out of the force (tare, tracking)
 ///   SafetyDetectors, SafeSpeed (SLS), SafePosition (SLP, SDI) → SafetyMonitor → SafeStop
 ///                                 the faults and the stop of each axis
 ///   ForceConditioning → VirtualLimits → VariableAdmittance → Admittance under the
@@ -41,10 +42,11 @@ namespace iad {
 /// What the controller carries from one period to the next beside its stages.
 template <int N>
 struct ControllerState {
-  bool enabled{false};        ///< enabled at the measured state (the first fully measured frame)
-  std::uint32_t sequence{0};  ///< the last command frame's sequence number
-  CommandFrame<N> last;       ///< the frame sent last period: v_d[k-1], a_d[k-1], u[k-1], safety
-  AxisMask sos_violation;     ///< SafeStop's SOS violations last period, seen by the monitor
+  bool enabled{false};           ///< enabled at the measured state (the first fully measured frame)
+  std::uint32_t sequence{0};     ///< the last command frame's sequence number
+  CommandFrame<N> last;          ///< the frame sent last period: v_d[k-1], a_d[k-1], u[k-1], safety
+  AxisMask sos_violation;        ///< SafeStop's SOS violations last period, seen by the monitor
+  bool reset_after_tare{false};  ///< reset_faults() retook a refused tare: it ends the reset
 };
 
 template <int N>
@@ -75,7 +77,9 @@ class Controller {
   /// The caller (the real-time loop) missed `missed` periods; the safety monitor counts them.
   void notify_overrun(int missed) noexcept { s_.monitor.notify_overrun(missed); }
   /// Clears latched safety faults unless a cause persists; true when cleared. Stopped axes
-  /// then resume from the measured state (a braked one once its drive holds again).
+  /// then resume from the measured state (a braked one once its drive holds again). After a
+  /// refused tare it takes the tare again and returns true: the faults are cleared when that
+  /// tare ends accepted (force.tare_samples periods later), else stay latched.
   bool reset_faults() noexcept;
   /// Takes the live settings of `tuned`, a controller built by create() from this one's params
   /// with another `type`, `admittance` or `virtual_limits.enabled` (what `iadctl serve`
@@ -100,6 +104,7 @@ class Controller {
   /// The stages, in chain order, built by create().
   struct Stages {
     InputCheck<N> input;
+    ForceBias<N> bias;
     SafetyDetectors<N> detectors;
     SafeSpeed<N> speed;
     SafePosition<N> position;
@@ -149,6 +154,7 @@ class Controller {
   Controller(const Params& p, std::unique_ptr<DynamicsModel<N>> model, Stages stages);
 
   void enable(const Measurement<N>& m) noexcept;
+  void unbias(Measurement<N>& m) noexcept;
   /// A measurement that starts anew (an axis re-acquired, a re-based clock).
   void resync(const Measurement<N>& m) noexcept;
   /// The detectors on the measured state, the faults, the stop of each axis.

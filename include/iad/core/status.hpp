@@ -105,11 +105,12 @@ enum class Cause : std::uint8_t {
   TimeNotFinite,
   TimeNotAdvancing,
   CommandNotFinite,
-  TimeBackward,   ///< older than the last valid frame
-  TimeJump,       ///< more than missed_periods_max periods ahead of the last valid frame
-  PositionJump,   ///< far from the prediction of the last accepted sample (rejected)
-  ForceStale,     ///< the force sample older than input.force_age_max
-  PositionStale,  ///< the position sample older than (missed_periods_max + 3/2) periods
+  TimeBackward,      ///< older than the last valid frame
+  TimeJump,          ///< more than missed_periods_max periods ahead of the last valid frame
+  PositionJump,      ///< far from the prediction of the last accepted sample (rejected)
+  ForceStale,        ///< the force sample older than input.force_age_max
+  PositionStale,     ///< the position sample older than (missed_periods_max + 3/2) periods
+  ForceTareRefused,  ///< the tare at enable found a push or a moving reading (ForceBias)
 };
 
 constexpr const char* to_string(Cause c) noexcept {
@@ -144,6 +145,8 @@ constexpr const char* to_string(Cause c) noexcept {
       return "force-stale";
     case Cause::PositionStale:
       return "position-stale";
+    case Cause::ForceTareRefused:
+      return "force-tare-refused";
   }
   return "unknown";
 }
