@@ -277,6 +277,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         force_noise: 0.3                # σ_n 0.3-0.5 N (docs/simulator.md#sensors)
         force_resolution: 0.05          # resolution (docs/simulator.md#sensors)
         force_bias: 0                   # tared sensor
+        force_offset_max: 0             # no power-up offset unless asked for (docs/simulator.md#sensors)
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
       y:
@@ -284,6 +285,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         force_noise: 0.3                # as x
         force_resolution: 0.05          # as x
         force_bias: 0                   # tared sensor
+        force_offset_max: 0             # no power-up offset unless asked for (docs/simulator.md#sensors)
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
       z:
@@ -291,6 +293,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         force_noise: 0.3                # as x
         force_resolution: 0.05          # as x
         force_bias: 0                   # tared sensor
+        force_offset_max: 0             # no power-up offset unless asked for (docs/simulator.md#sensors)
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
       theta:
@@ -298,6 +301,7 @@ simulation:                     # the simulated IAD (docs/simulator.md); the pla
         force_noise: 0.03               # N·m: 0.1 m lever on 0.3 N (assumption)
         force_resolution: 0.005         # N·m (assumption)
         force_bias: 0                   # tared sensor
+        force_offset_max: 0             # no power-up offset unless asked for (docs/simulator.md#sensors)
         force_drift_rate: 0             # no drift unless asked for
         force_drift_noise: 0            # no drift unless asked for
   operators:                    # docs/simulator.md#operators

@@ -403,6 +403,9 @@ void visit_axis_sensor(V& v, sim::AxisSensorParams& s) {
   v.field({"force_noise", "N", "[0, 100]", "white noise σ_n of the force sensor"}, s.force_noise);
   v.field({"force_resolution", "N", "[0, 10]; 0: continuous", "force quantum"}, s.force_resolution);
   v.field({"force_bias", "N", "[-1000, 1000]", "constant sensor bias"}, s.force_bias);
+  v.field({"force_offset_max", "N", "[0, 1000]",
+           "power-up offset drawn once from the seed, uniform in ±force_offset_max"},
+          s.force_offset_max);
   v.field({"force_drift_rate", "N/s", "[-10, 10]", "deterministic bias drift"}, s.force_drift_rate);
   v.field({"force_drift_noise", "N/√s", "[0, 10]", "random-walk bias drift"}, s.force_drift_noise);
 }

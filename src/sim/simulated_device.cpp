@@ -12,6 +12,7 @@ void AxisSensorParams::validate(Validator& v) const {
   v.in_range("force_noise", force_noise, 0.0, 100.0);
   v.in_range("force_resolution", force_resolution, 0.0, 10.0);
   v.in_range("force_bias", force_bias, -1000.0, 1000.0);
+  v.in_range("force_offset_max", force_offset_max, 0.0, 1000.0);
   v.in_range("force_drift_rate", force_drift_rate, -10.0, 10.0);
   v.in_range("force_drift_noise", force_drift_noise, 0.0, 10.0);
 }
@@ -89,8 +90,13 @@ SimulatedDevice::SimulatedDevice(const Params& p, std::array<AxisPlant, 4> axes,
   for (Vec<4>& u : delay_line_)
     u = written_;
   reference_ = written_;
-  for (int i = 0; i < 4; ++i)
+  // the power-up offset: its own stream, so that the other streams are as without it
+  Rng offset_rng(Rng::derive(seed, 4));
+  for (int i = 0; i < 4; ++i) {
     drift_[i] = 0.0;
+    const double m = p.sensors.axes[static_cast<std::size_t>(i)].force_offset_max;
+    offset_[i] = m > 0.0 ? offset_rng.uniform(-m, m) : 0.0;
+  }
   draw_sensor_noise();
 }
 
@@ -157,8 +163,8 @@ SensorFrame<4> SimulatedDevice::read() noexcept {
     const AxisState st = axis_state(i);
     f.position[i] = encoder(i, st.drive_position);
     f.current[i] = st.current;
-    // force sensor: true force + bias + drift + white noise, then resolution
-    const double raw = operator_force_[i] + s.force_bias + drift_[i] + noise_[i];
+    // force sensor: true force + bias + power-up offset + drift + white noise, then resolution
+    const double raw = operator_force_[i] + s.force_bias + offset_[i] + drift_[i] + noise_[i];
     const double r = s.force_resolution;
     f.force[i] = r > 0.0 ? r * std::round(raw / r) : raw;
   }

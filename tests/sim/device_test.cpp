@@ -1,6 +1,7 @@
 // SimulatedDevice: sensors, drives' delay line, determinism, real-time rules.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -75,6 +76,34 @@ TEST(SimulatedDevice, ForceDriftAccumulatesAtItsRate) {
     dev.advance(Vec<4>::Zero());  // 10 s
   EXPECT_NEAR(dev.read().force[1], 2.0, 1e-9);
   EXPECT_DOUBLE_EQ(dev.time(), 10.0);
+}
+
+TEST(SimulatedDevice, ThePowerUpOffsetIsDrawnOnceFromTheSeedWithinItsRange) {
+  SimulatedDeviceParams p;
+  for (auto& a : p.sensors.axes) {
+    a.force_noise = 0.0;
+    a.force_resolution = 0.0;
+    a.force_offset_max = 10.0;
+  }
+  p.sensors.axes[3].force_offset_max = 0.0;  // none asked for: none
+  std::vector<double> seen;
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    SimulatedDevice a = make(p, seed);
+    SimulatedDevice b = make(p, seed);
+    const Vec<4> f0 = a.read().force;
+    for (int k = 0; k < 100; ++k)
+      a.advance(Vec<4>::Zero());
+    EXPECT_EQ(a.read().force, f0) << "constant after power-up, seed " << seed;
+    EXPECT_EQ(b.read().force, f0) << "the seed's, seed " << seed;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(std::fabs(f0[i]), 10.0);
+      seen.push_back(f0[i]);
+    }
+    EXPECT_EQ(f0[3], 0.0);
+  }
+  // twelve draws, all different (a uniform draw repeats with probability 0)
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());
 }
 
 TEST(SimulatedDevice, CommandTakesEffectAfterTheConfiguredDelay) {

@@ -2,7 +2,7 @@
 // builds this file again for the MuJoCo device), judged on the plant's drive positions:
 //  - a power-up offset of 10 N (θ 1 N·m) on every axis at once, nobody at the handle: with the
 //    tare (ForceBias) every axis moves <= 5 mm in 60 s; without it x runs away (the contrast
-//    that shows the test can fail);
+//    that shows the test can fail); the same for the sensors' seeded random offset;
 //  - a thermal drift of 3 N/min (θ 0.3 N·m/min) for 10 min after the tare, the enabling input
 //    held and no hand: with the bias tracking every axis moves <= 20 mm (θ <= 0.02 rad) and
 //    no fault latches; without it the standstill monitor latches (the contrast);
@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -40,20 +42,22 @@ iad::ControllerParams<4> with_bias(bool tare, bool track) {
 
 struct Sensor {
   Vec<4> offset{Vec<4>::Zero()};      // b at power-up [N, N·m]
+  Vec<4> offset_max{Vec<4>::Zero()};  // the seeded power-up offset's range [N, N·m]
   Vec<4> drift_rate{Vec<4>::Zero()};  // [N/s, N·m/s]
 };
 
 iad::sim::Recording run(const iad::ControllerParams<4>& p, const Sensor& s,
-                        std::vector<Vec<4>> force) {
+                        std::vector<Vec<4>> force, std::uint64_t seed = 5) {
   iad::sim::SimParams sim = *iad::test::shipped_config().simulation;
   for (int i = 0; i < 4; ++i) {
     auto& a = sim.device.sensors.axes[static_cast<std::size_t>(i)];
     a.force_bias = s.offset[i];
+    a.force_offset_max = s.offset_max[i];
     a.force_drift_rate = s.drift_rate[i];
   }
   iad::sim::RunOptions o;
   o.scenario = "replay";
-  o.seed = 5;
+  o.seed = seed;
   o.replay_force = std::move(force);
 #ifdef IAD_ENGINE_MUJOCO
   o.engine = iad::mujoco::engine_factory();
@@ -106,6 +110,22 @@ TEST(SensorOffset, ATaredPowerUpOffsetMovesNoAxis) {
   const Vec<4> u = excursion(untared);
   std::printf("the same, no tare, 10 s: x %.3f m\n", u[0]);
   EXPECT_GT(u[0], 0.5);
+}
+
+TEST(SensorOffset, ARandomPowerUpOffsetOfEachSeedIsTaredAway) {
+  // the simulated sensors' seeded power-up offset, up to 10 N (θ 1 N·m) on every axis
+  Sensor s;
+  s.offset_max = Vec<4>(10.0, 10.0, 10.0, 1.0);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const auto r = run(with_bias(true, true), s, silence(60.0), seed);
+    const Vec<4> e = excursion(r);
+    std::printf("seed %u, tared, 60 s: x %.2f y %.2f z %.2f mm, theta %.4f rad\n",
+                static_cast<unsigned>(seed), 1e3 * e[0], 1e3 * e[1], 1e3 * e[2], e[3]);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_LE(e[i], 0.005) << kAxes[i] << " seed " << seed;
+    const auto& latched = col(r, "faults_latched");
+    EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0) << seed;
+  }
 }
 
 TEST(SensorDrift, TenMinutesOfDriftWithNoHandMoveNoAxis) {

@@ -19,7 +19,8 @@
 /// read() reports the drives' actual currents (SensorFrame::current), as a CiA 402 drive's
 /// torque actual value does.
 /// n_k ~ N(0, σ²) white per period, β(t) = drift_rate t + random walk of drift_noise [N/√s],
-/// b a constant bias, r the resolution, q the encoder quantum. D = command_delay periods
+/// b a constant bias plus the power-up offset b_0 ~ U(-force_offset_max, force_offset_max)
+/// drawn once from the seed, r the resolution, q the encoder quantum. D = command_delay periods
 /// ((S4): D = 1). Noise is drawn when the period starts, so read() may be called
 /// any number of times. One seed gives one bit-identical run.
 /// RT-safe: read(), write(), apply_operator_force(), advance() are noexcept, allocation-free.
@@ -44,6 +45,7 @@ struct AxisSensorParams {
   double force_noise{0.3};          ///< σ_n [N or N·m], in [0, 100] (0.3-0.5 N)
   double force_resolution{0.05};    ///< r [N or N·m], in [0, 10]; 0: continuous
   double force_bias{0.0};           ///< b [N or N·m], in [-1000, 1000]
+  double force_offset_max{0.0};     ///< b_0 ~ U(-max, max) at power-up (seeded) [N], in [0, 1000]
   double force_drift_rate{0.0};     ///< deterministic drift [N/s], in [-10, 10]
   double force_drift_noise{0.0};    ///< random-walk drift [N/√s], in [0, 10]
 
@@ -150,8 +152,9 @@ class SimulatedDevice final : public Device<4> {
   std::array<AxisPlant, 4> axes_;
   std::array<DriveQuickStop, 4> quick_stop_;
   std::unique_ptr<PlantEngine> engine_;
-  Rng rng_;        // white force noise
-  Rng drift_rng_;  // random-walk drift
+  Rng rng_;                        // white force noise
+  Rng drift_rng_;                  // random-walk drift
+  Vec<4> offset_{Vec<4>::Zero()};  // b_0, the power-up offset
   double time_{0.0};
   std::uint64_t periods_{0};
   Vec<4> operator_force_{Vec<4>::Zero()};
