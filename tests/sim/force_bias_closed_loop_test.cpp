@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/core/safety_monitor.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
@@ -67,18 +68,13 @@ iad::sim::Recording run(const iad::ControllerParams<4>& p, const Sensor& s,
   return r ? *r : iad::sim::Recording{};
 }
 
-const std::vector<double>& col(const iad::sim::Recording& r, const std::string& n) {
-  static const std::vector<double> empty;
-  const auto* c = r.column(n);
-  EXPECT_NE(c, nullptr) << n;
-  return c ? *c : empty;
-}
+using iad::test::column;
 
 /// The largest excursion of each axis's drive from where it started.
 Vec<4> excursion(const iad::sim::Recording& r) {
   Vec<4> e = Vec<4>::Zero();
   for (int i = 0; i < 4; ++i) {
-    const auto& x = col(r, std::string(kAxes[i]) + "_drive_position");
+    const auto& x = column(r, std::string(kAxes[i]) + "_drive_position");
     if (x.empty()) continue;
     for (double v : x)
       e[i] = std::max(e[i], std::fabs(v - x.front()));
@@ -102,7 +98,7 @@ TEST(SensorOffset, ATaredPowerUpOffsetMovesNoAxis) {
   for (int i = 0; i < 3; ++i)
     EXPECT_LE(e[i], 0.005) << kAxes[i];
   EXPECT_LE(e[3], 0.005) << "theta";
-  const auto& latched = col(tared, "faults_latched");
+  const auto& latched = column(tared, "faults_latched");
   EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0);
 
   // the contrast: without the tare, the admittance turns (10 - f_db)/c into x's speed
@@ -123,7 +119,7 @@ TEST(SensorOffset, ARandomPowerUpOffsetOfEachSeedIsTaredAway) {
                 static_cast<unsigned>(seed), 1e3 * e[0], 1e3 * e[1], 1e3 * e[2], e[3]);
     for (int i = 0; i < 4; ++i)
       EXPECT_LE(e[i], 0.005) << kAxes[i] << " seed " << seed;
-    const auto& latched = col(r, "faults_latched");
+    const auto& latched = column(r, "faults_latched");
     EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0) << seed;
   }
 }
@@ -140,14 +136,14 @@ TEST(SensorDrift, TenMinutesOfDriftWithNoHandMoveNoAxis) {
     EXPECT_LE(e[i], 0.020) << kAxes[i];
   EXPECT_LE(e[3], 0.02) << "theta";
 
-  const auto& latched = col(r, "faults_latched");
+  const auto& latched = column(r, "faults_latched");
   EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0);
 
   // the contrast: tared but not tracked, the drift reaches past the dead band: the device is
   // commanded to move while nobody is there, and the standstill monitor of the hands-off
   // state latches (a stop with nobody at the handle)
   const auto untracked = run(with_bias(true, false), s, silence(600.0));
-  const auto& l = col(untracked, "faults_latched");
+  const auto& l = column(untracked, "faults_latched");
   const unsigned standstill = 1u << static_cast<unsigned>(iad::Fault::Standstill);
   ASSERT_FALSE(l.empty());
   const auto first = std::find_if(l.begin(), l.end(), [](double v) { return v != 0.0; });
@@ -162,7 +158,7 @@ TEST(SensorTare, APushDuringTheTareIsRefusedAndNothingMoves) {
   for (auto& f : push)
     f[0] = 20.0;
   const auto r = run(with_bias(true, true), Sensor{}, push);
-  const auto& latched = col(r, "faults_latched");
+  const auto& latched = column(r, "faults_latched");
   const unsigned bit = 1u << static_cast<unsigned>(iad::Fault::ForceInvalid);
   ASSERT_FALSE(latched.empty());
   EXPECT_TRUE(static_cast<unsigned>(latched.back()) & bit);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
@@ -40,18 +41,7 @@ const iad::io::Config& config() {
   return iad::test::shipped_config();
 }
 
-struct Outcome {
-  iad::sim::Recording rec;
-  const std::vector<double>& operator[](const std::string& name) const {
-    static const std::vector<double> empty;
-    const auto* c = rec.column(name);
-    EXPECT_NE(c, nullptr) << name;
-    return c ? *c : empty;
-  }
-  std::size_t at(double t) const {
-    return std::min(rec.rows() - 1, static_cast<std::size_t>(std::llround(t / kT)));
-  }
-};
+using Outcome = iad::test::Trace;
 
 /// A fault (on x, where it takes an axis) from `start` for `duration` s (0: one period, < 0: to the
 /// end).

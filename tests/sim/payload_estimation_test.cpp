@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/operators.hpp"
 #include "iad/sim/scenario.hpp"
@@ -31,18 +32,7 @@ const iad::io::Config& config() {
   return iad::test::shipped_config();
 }
 
-struct Outcome {
-  iad::sim::Recording rec;
-  const std::vector<double>& operator[](const std::string& name) const {
-    static const std::vector<double> empty;
-    const auto* c = rec.column(name);
-    EXPECT_NE(c, nullptr) << name;
-    return c ? *c : empty;
-  }
-  std::size_t at(double t) const {
-    return std::min(rec.rows() - 1, static_cast<std::size_t>(std::llround(t / rec.period)));
-  }
-};
+using Outcome = iad::test::Trace;
 
 Outcome run(const std::string& scenario, double kg, double at, bool estimate = true,
             double payload = 0.0, double seconds = 0.0) {

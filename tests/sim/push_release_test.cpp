@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
@@ -54,20 +55,8 @@ iad::sim::Recording run(const iad::ControllerParams<4>& p, std::vector<Vec<4>> f
   return r ? *r : iad::sim::Recording{};
 }
 
-const std::vector<double>& col(const iad::sim::Recording& r, const std::string& n) {
-  static const std::vector<double> empty;
-  const auto* c = r.column(n);
-  EXPECT_NE(c, nullptr) << n;
-  return c ? *c : empty;
-}
-
-bool any_stop(const iad::sim::Recording& r) {
-  for (const char* a : {"x", "y", "z", "theta"}) {
-    for (double s : col(r, std::string(a) + "_stop"))
-      if (s != 0.0) return true;
-  }
-  return false;
-}
+using iad::test::any_stop;
+using iad::test::column;
 
 std::size_t at(double t) {
   return static_cast<std::size_t>(std::llround(t / kT));
@@ -91,8 +80,8 @@ TEST(HardPush, AnyPushInTheSensorsRangeIsHeldAtVsatWithoutAStop) {
         for (std::size_t k = at(0.2); k < force.size(); ++k)
           force[k][axis] = f;
         const auto r = run(p, force, payload);
-        const auto& vd = col(r, std::string(a) + "_drive_velocity");
-        const auto& vh = col(r, std::string(a) + "_structure_velocity");
+        const auto& vd = column(r, std::string(a) + "_drive_velocity");
+        const auto& vh = column(r, std::string(a) + "_structure_velocity");
         double drive = 0.0, drive_late = 0.0, handle = 0.0;
         for (std::size_t k = 0; k < vd.size(); ++k) {
           drive = std::max(drive, std::fabs(vd[k]));
@@ -154,10 +143,10 @@ TEST(LettingGo, NeverSpeedsTheDeviceUpBeyondWhatTheJerkCapMustAllow) {
         force[k][0] = std::fmod(t, 2.0) < 1.0 ? 200.0 : -200.0;
       }
       const auto r = run(p, force);
-      const auto& v = col(r, "x_drive_velocity");
-      const auto& vd = col(r, "x_velocity_desired");
-      const auto& ad = col(r, "x_acceleration_desired");
-      const auto& fx = col(r, "x_force");
+      const auto& v = column(r, "x_drive_velocity");
+      const auto& vd = column(r, "x_velocity_desired");
+      const auto& ad = column(r, "x_acceleration_desired");
+      const auto& fx = column(r, "x_force");
       // the release: the first period whose reading is within the dead band (and the noise)
       std::size_t k0 = at(release);
       while (k0 < fx.size() && std::fabs(fx[k0]) > p.force.deadband[0] + 1.0)
@@ -194,8 +183,8 @@ TEST(LettingGo, RatchetPushesTowardAWallKeepTheHandleWithinSlsAndTheBound) {
   for (std::size_t k = 0; k < force.size(); ++k)
     force[k][0] = std::fmod(static_cast<double>(k) * kT, 0.8) < 0.5 ? 300.0 : 0.0;
   const auto r = run(p, force);
-  const auto& vh = col(r, "x_structure_velocity");
-  const auto& xh = col(r, "x_structure_position");
+  const auto& vh = column(r, "x_structure_velocity");
+  const auto& xh = column(r, "x_structure_position");
   const double contract = p.safety.speed_limit[0] +
                           3.0 * kT * (p.drive.force_constant[0] * p.drive.current_max[0] + 300.0) /
                               c.simulation->device.plant.axes[0].mass;

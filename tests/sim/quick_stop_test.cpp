@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/core/controller.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
@@ -37,11 +38,7 @@ const iad::io::Config& config() {
 }
 
 std::vector<Vec<4>> push_x(double force, double from, double seconds) {
-  std::vector<Vec<4>> f(static_cast<std::size_t>(std::llround(seconds / kT)), Vec<4>::Zero());
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    if (static_cast<double>(k) * kT >= from) f[k][0] = force;
-  }
-  return f;
+  return iad::test::push(0, force, from, seconds, kT);
 }
 
 iad::sim::Recording run(ControllerType type, double payload, std::vector<Vec<4>> force,
@@ -63,15 +60,10 @@ iad::sim::Recording run(ControllerType type, double payload, std::vector<Vec<4>>
   return r ? *r : iad::sim::Recording{};
 }
 
-const std::vector<double>& col(const iad::sim::Recording& r, const std::string& n) {
-  static const std::vector<double> empty;
-  const auto* c = r.column(n);
-  EXPECT_NE(c, nullptr) << n;
-  return c ? *c : empty;
-}
+using iad::test::column;
 
 bool quick(const iad::sim::Recording& r, std::size_t k, int axis) {
-  return (static_cast<unsigned>(col(r, "quick_stop")[k]) >> axis) & 1u;
+  return (static_cast<unsigned>(column(r, "quick_stop")[k]) >> axis) & 1u;
 }
 
 const char* device_name() {
@@ -94,11 +86,11 @@ TEST(QuickStop, AFiveSecondDropoutUnderA300NPushEndsAtRestInsideTheTravel) {
     for (double payload : {0.0, 113.0}) {
       SCOPED_TRACE(std::string(iad::to_string(type)) + " " + std::to_string(payload) + " kg");
       const auto r = run(type, payload, push_x(300.0, 0.2, 10.0), "dropout@1:5");
-      const auto& x = col(r, "x_drive_position");
-      const auto& xs = col(r, "x_structure_position");
-      const auto& v = col(r, "x_drive_velocity");
-      const auto& i = col(r, "x_current");
-      const auto& time = col(r, "time");
+      const auto& x = column(r, "x_drive_position");
+      const auto& xs = column(r, "x_structure_position");
+      const auto& v = column(r, "x_drive_velocity");
+      const auto& i = column(r, "x_current");
+      const auto& time = column(r, "time");
       const std::size_t n = x.size();
       ASSERT_GT(n, 4000u);
       // inside the travel, with the bound's tolerance, all the way
@@ -138,8 +130,8 @@ TEST(QuickStop, AtVsatTheDriveStopsOnItsOwnRamp) {
   for (auto type : {ControllerType::Pid, ControllerType::ComputedTorque}) {
     SCOPED_TRACE(iad::to_string(type));
     const auto r = run(type, 0.0, push_x(150.0, 0.2, 5.0), "dropout@1.5:1");
-    const auto& x = col(r, "x_drive_position");
-    const auto& v = col(r, "x_drive_velocity");
+    const auto& x = column(r, "x_drive_position");
+    const auto& v = column(r, "x_drive_velocity");
     const std::size_t n = x.size();
     const auto k0 = static_cast<std::size_t>(1.5 / kT);
     const double v0 = v[k0];

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
@@ -28,11 +29,7 @@ iad::io::Config config() {
 
 /// A push of `force` on x from `from` seconds, for `seconds`.
 std::vector<Vec<4>> push_x(double force, double from, double seconds) {
-  std::vector<Vec<4>> f(static_cast<std::size_t>(std::llround(seconds / kT)), Vec<4>::Zero());
-  for (std::size_t k = 0; k < f.size(); ++k) {
-    if (static_cast<double>(k) * kT >= from) f[k][0] = force;
-  }
-  return f;
+  return iad::test::push(0, force, from, seconds, kT);
 }
 
 iad::sim::Recording run(const iad::io::Config& c, const iad::ControllerParams<4>& p,
@@ -48,26 +45,14 @@ iad::sim::Recording run(const iad::io::Config& c, const iad::ControllerParams<4>
   return r ? *r : iad::sim::Recording{};
 }
 
-const std::vector<double>& col(const iad::sim::Recording& r, const std::string& n) {
-  static const std::vector<double> empty;
-  const auto* c = r.column(n);
-  EXPECT_NE(c, nullptr) << n;
-  return c ? *c : empty;
-}
+using iad::test::any_stop;
+using iad::test::column;
 
 double max_abs(const std::vector<double>& v, std::size_t from = 0) {
   double m = 0.0;
   for (std::size_t k = from; k < v.size(); ++k)
     m = std::max(m, std::fabs(v[k]));
   return m;
-}
-
-bool any_stop(const iad::sim::Recording& r) {
-  for (const char* a : {"x", "y", "z", "theta"}) {
-    for (double s : col(r, std::string(a) + "_stop"))
-      if (s != 0.0) return true;
-  }
-  return false;
 }
 
 }  // namespace
@@ -81,7 +66,7 @@ TEST(SafetyClosedLoop, ForceFeedforwardHoldsA449NPushWithinTenPercentOfVsat) {
     auto p = c.controller;
     p.computed_torque.force_feedforward = true;
     const auto r = run(c, p, push_x(f, 0.2, 6.0));
-    const double v = max_abs(col(r, "x_drive_velocity"));
+    const double v = max_abs(column(r, "x_drive_velocity"));
     EXPECT_LE(v, 1.1 * p.saturation.limit[0]) << f;
     EXPECT_FALSE(any_stop(r)) << f << " N: no fault";
     std::printf("force feed-forward, %+.0f N: fastest %.3f m/s (v_sat %.2f)\n", f, v,
@@ -89,7 +74,7 @@ TEST(SafetyClosedLoop, ForceFeedforwardHoldsA449NPushWithinTenPercentOfVsat) {
 
     p.computed_torque.force_feedforward = false;  // the paper's law
     const auto paper = run(c, p, push_x(f, 0.2, 6.0));
-    EXPECT_GT(max_abs(col(paper, "x_drive_velocity")), p.saturation.limit[0] + 0.05) << f;
+    EXPECT_GT(max_abs(column(paper, "x_drive_velocity")), p.saturation.limit[0] + 0.05) << f;
     EXPECT_TRUE(any_stop(paper)) << f << " N: SLS stops it";
     // SLS's contract: the limit, what the drive and the push add in the three periods of
     // detection, and the command's turn from a⁺ at stop_jerk, a⁺²/(2 J_stop)
@@ -98,7 +83,7 @@ TEST(SafetyClosedLoop, ForceFeedforwardHoldsA449NPushWithinTenPercentOfVsat) {
     const double a_up = p.acceleration.accel[0];
     const double contract =
         p.safety.speed_limit[0] + 3.0 * kT * a_dev + a_up * a_up / (2.0 * p.safety.stop_jerk[0]);
-    const double paper_max = max_abs(col(paper, "x_drive_velocity"));
+    const double paper_max = max_abs(column(paper, "x_drive_velocity"));
     EXPECT_LE(paper_max, contract) << f;
     std::printf("the paper's law, %+.0f N: fastest %.4f m/s (SLS contract %.4f)\n", f, paper_max,
                 contract);
@@ -114,8 +99,8 @@ TEST(SafetyClosedLoop, ADropoutUnderAPushRampsTheCurrentToZeroAndNeverRunsAway) 
     auto p = c.controller;
     p.type = type;
     const auto r = run(c, p, push_x(120.0, 0.0, 9.0), {"dropout@0.3:5"});
-    const auto& u = col(r, "x_command");
-    const auto& v = col(r, "x_drive_velocity");
+    const auto& u = column(r, "x_command");
+    const auto& v = column(r, "x_drive_velocity");
     const auto k0 = static_cast<std::size_t>(0.3 / kT);
     const auto k_zero = k0 + static_cast<std::size_t>(p.safety.invalid_frame_ramp_time / kT) + 1;
     for (std::size_t k = k_zero; k < k0 + static_cast<std::size_t>(5.0 / kT); ++k) {
@@ -140,8 +125,8 @@ TEST(SafetyClosedLoop, AnEncoderGlitchNearABoundDoesNotKickTheDeviceOverIt) {
     auto p = c.controller;
     p.type = type;
     const auto r = run(c, p, push_x(120.0, 0.2, 8.0), {"encoder-glitch@3.5/x=-0.1"});
-    const auto& xs = col(r, "x_structure_position");
-    const auto& u = col(r, "x_command");
+    const auto& xs = column(r, "x_structure_position");
+    const auto& u = column(r, "x_command");
     const auto k = static_cast<std::size_t>(3.5 / kT);
     double du = 0.0;
     for (std::size_t j = k; j < k + 50; ++j)
@@ -149,7 +134,7 @@ TEST(SafetyClosedLoop, AnEncoderGlitchNearABoundDoesNotKickTheDeviceOverIt) {
     EXPECT_LT(du, 4.0) << iad::to_string(type) << ": no kick";
     EXPECT_LE(*std::max_element(xs.begin(), xs.end()),
               p.virtual_limits.upper[0] + p.safety.bound_tolerance[0]);
-    EXPECT_LT(std::fabs(col(r, "x_drive_velocity").back()), 0.01);
+    EXPECT_LT(std::fabs(column(r, "x_drive_velocity").back()), 0.01);
   }
 }
 
@@ -162,8 +147,8 @@ TEST(SafetyClosedLoop, Ss1RemovesPowerOnlyWhenTheMeasuredDeviceIsAtRest) {
   for (auto& row : p.safety.functions)
     row[0] = row[0] == iad::StopFunction::SS2 ? iad::StopFunction::SS1 : row[0];
   const auto r = run(c, p, push_x(-150.0, 0.2, 6.0), {"spike@2.0"});
-  const auto& stop = col(r, "x_stop");
-  const auto& v = col(r, "x_drive_velocity");
+  const auto& stop = column(r, "x_stop");
+  const auto& v = column(r, "x_drive_velocity");
   std::size_t k_sto = stop.size();
   for (std::size_t k = 0; k < stop.size() && k_sto == stop.size(); ++k) {
     if (stop[k] == static_cast<double>(iad::AxisStop::TorqueOff)) k_sto = k;
@@ -184,13 +169,13 @@ TEST(SafetyClosedLoop, LettingGoBringsTheDeviceToRestWithinTheStopJerk) {
   for (std::size_t k = static_cast<std::size_t>(2.0 / kT); k < f.size(); ++k)
     f[k][0] = 0.0;
   const auto r = run(c, p, f);
-  const auto& ad = col(r, "x_acceleration_desired");
+  const auto& ad = column(r, "x_acceleration_desired");
   double j = 0.0;
   for (std::size_t k = 1; k < ad.size(); ++k)
     j = std::max(j, std::fabs(ad[k] - ad[k - 1]) / kT);
   EXPECT_LE(j, 150.0);
   EXPECT_LE(j, p.safety.stop_jerk[0] * (1 + 1e-9));
-  EXPECT_LT(std::fabs(col(r, "x_drive_velocity").back()), 0.01);
+  EXPECT_LT(std::fabs(column(r, "x_drive_velocity").back()), 0.01);
   std::printf("release: largest jerk of v_d %.1f m/s³ (stop_jerk %.0f)\n", j,
               p.safety.stop_jerk[0]);
 }

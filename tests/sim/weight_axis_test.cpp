@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
@@ -47,22 +48,7 @@ const iad::io::Config& config() {
   return iad::test::shipped_config();
 }
 
-struct Trace {
-  iad::sim::Recording rec;
-  const std::vector<double>& operator[](const std::string& name) const {
-    static const std::vector<double> empty;
-    const auto* c = rec.column(name);
-    EXPECT_NE(c, nullptr) << name;
-    return c ? *c : empty;
-  }
-  std::size_t at(double t) const {
-    return std::min(rec.rows() - 1, static_cast<std::size_t>(std::llround(t / rec.period)));
-  }
-  double latched() const {
-    const auto& f = (*this)["faults_latched"];
-    return f.empty() ? -1.0 : *std::max_element(f.begin(), f.end());
-  }
-};
+using Trace = iad::test::Trace;
 
 Trace run(const std::string& scenario, double payload, const std::vector<std::string>& faults,
           double seconds = 0.0, iad::ControllerType type = iad::ControllerType::ComputedTorque) {

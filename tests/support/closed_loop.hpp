@@ -1,0 +1,59 @@
+#pragma once
+/// The closed-loop tests' harness (tests/sim, built again by tests/mujoco): a recording's
+/// columns, whether it stopped, the faults it latched, and the pushes those tests replay.
+/// Header-only; for tests that link iad::sim.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "iad/sim/scenario.hpp"
+
+namespace iad::test {
+
+/// A column of the recording, by name; empty (and a test failure) when there is none.
+inline const std::vector<double>& column(const sim::Recording& r, const std::string& name) {
+  static const std::vector<double> empty;
+  const auto* c = r.column(name);
+  EXPECT_NE(c, nullptr) << name;
+  return c ? *c : empty;
+}
+
+/// True when any axis was stopped (its `<axis>_stop` column non-zero) at any row.
+inline bool any_stop(const sim::Recording& r) {
+  for (const char* a : {"x", "y", "z", "theta"}) {
+    for (double s : column(r, std::string(a) + "_stop"))
+      if (s != 0.0) return true;
+  }
+  return false;
+}
+
+/// A recording read by column name and by time.
+struct Trace {
+  sim::Recording rec;
+  const std::vector<double>& operator[](const std::string& name) const { return column(rec, name); }
+  /// The row at time t [s], the last one beyond the end.
+  std::size_t at(double t) const {
+    return std::min(rec.rows() - 1, static_cast<std::size_t>(std::llround(t / rec.period)));
+  }
+  /// The largest faults_latched (the bits of every fault latched), -1 when there is no row.
+  double latched() const {
+    const auto& f = (*this)["faults_latched"];
+    return f.empty() ? -1.0 : *std::max_element(f.begin(), f.end());
+  }
+};
+
+/// A push of `force` on `axis` from `from` seconds, `seconds` long in all, at period T.
+inline std::vector<Vec<4>> push(int axis, double force, double from, double seconds,
+                                double period = 0.002) {
+  std::vector<Vec<4>> f(static_cast<std::size_t>(std::llround(seconds / period)), Vec<4>::Zero());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    if (static_cast<double>(k) * period >= from) f[k][axis] = force;
+  }
+  return f;
+}
+
+}  // namespace iad::test
