@@ -52,6 +52,17 @@ controller:
     speed_deadband: [0.005, 0.005, 0.005, 0.01]  # v_db: safety.standstill_velocity (assumption)
     damping_rate: [500, 500, 500, 50] # ċ_max: ċ v_sat / m <= J / 4 on x, y (assumption)
 
+  stability:                    # a stiff arm's oscillation damped (not in the paper; docs/safety.md#a-stiff-arm)
+    enabled: false              # off: the paper's constant damping
+    band_lo_hz: 0.7             # Hz, 2nd order: the coupled modes of a 1-5 kN/m arm on 36 kg lie at 1-2 Hz
+    band_hi_hz: 5               # Hz
+    velocity_rms: [0.05, 0.05, 0.05, 0.1]  # m/s (rad/s): the band's rms beyond which the handle oscillates
+    window: 0.5                 # s: τ_w of the rms and the power (longer than a half cycle)
+    damping_gain_max: 4         # c raised up to 4 c_0 (240 N·s/m on x)
+    raise_time: 0.1             # s: k doubles
+    relax_time: 2               # s: k halves
+    hold_time: 1                # s: k held after the last oscillation
+
   saturation:                   # paper §5.1, Fig. 4
     shape: cubic                # 3rd order (paper §5.1)
     limit: [0.7, 0.7, 0.35, 1.0]     # v_sat 0.7 m/s (paper §5.1); z, theta assumption

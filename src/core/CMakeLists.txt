@@ -22,6 +22,7 @@ add_library(iad_core
   safe_stop.cpp
   safety_detectors.cpp
   safety_monitor.cpp
+  stability_guard.cpp
   force_bias.cpp
   force_conditioning.cpp
   validation.cpp

@@ -53,6 +53,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
                                          params.jerk.jerk_limit);
   auto variable =
       VariableAdmittance<N>::create(params.variable_admittance, params.admittance.damping, t);
+  auto stability = StabilityGuard<N>::create(params.stability, t);
   auto admittance = Admittance<N>::create(params.admittance, t);
   auto acceleration = AccelerationLimits<N>::create(params.acceleration);
   auto saturation = VelocitySaturation<N>::create(params.saturation);
@@ -67,18 +68,18 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   Error err;
   if (!(take(input, err) && take(bias, err) && take(detectors, err) && take(speed, err) &&
         take(position, err) && take(monitor, err) && take(stop, err) && take(force, err) &&
-        take(limits, err) && take(variable, err) && take(admittance, err) &&
+        take(limits, err) && take(variable, err) && take(stability, err) && take(admittance, err) &&
         take(acceleration, err) && take(saturation, err) && take(jerk, err) && take(payload, err) &&
         take(velocity, err) && take(load, err) && take(command, err) && take(power, err))) {
     return unexpected(err);
   }
-  Stages stages{std::move(*input),      std::move(*bias),       std::move(*detectors),
-                std::move(*speed),      std::move(*position),   std::move(*monitor),
-                std::move(*stop),       std::move(*force),      std::move(*limits),
-                std::move(*variable),   std::move(*admittance), std::move(*acceleration),
-                std::move(*saturation), std::move(*jerk),       std::move(*payload),
-                std::move(*velocity),   std::move(*load),       std::move(*command),
-                std::move(*power)};
+  Stages stages{std::move(*input),        std::move(*bias),       std::move(*detectors),
+                std::move(*speed),        std::move(*position),   std::move(*monitor),
+                std::move(*stop),         std::move(*force),      std::move(*limits),
+                std::move(*variable),     std::move(*stability),  std::move(*admittance),
+                std::move(*acceleration), std::move(*saturation), std::move(*jerk),
+                std::move(*payload),      std::move(*velocity),   std::move(*load),
+                std::move(*command),      std::move(*power)};
   return Controller(params, std::move(model), std::move(stages));
 }
 
@@ -162,6 +163,7 @@ void Controller<N>::enable(const Measurement<N>& m) noexcept {
   s_.force.reset();
   s_.admittance.reset(v);
   s_.variable.reset(v);
+  s_.stability.reset();
   s_.limits.reset(m.position);
   s_.jerk.reset(v);
   std::visit([&](auto& c) { c.reset(*model_, m.position); }, s_.velocity);
@@ -260,6 +262,10 @@ typename Controller<N>::Target Controller<N>::target(
   if (params_.variable_admittance.enabled) {
     in.damping = combine_damping(s_.variable.step(vs).damping, tg.limits.damping,
                                  params_.admittance.damping, params_.virtual_limits.damping);
+  }
+  // a coupled oscillation with the person: the damping raised until it is gone
+  if (params_.stability.enabled) {
+    in.damping = in.damping.cwiseProduct(s_.stability.step(m.velocity, m.force).gain);
   }
   in.accel_lo = tg.interval.lo;
   in.accel_hi = tg.interval.hi;

@@ -85,6 +85,7 @@ void ControllerParams<N>::validate(Validator& v) const {
     Validator c = v.child("variable_admittance");
     variable_admittance.validate_nominal(c, admittance.damping);
   }
+  timed("stability", stability);
   section("saturation", saturation);
   section("acceleration", acceleration);
   section("acceleration", jerk);  // jerk_limit lives in the acceleration section

@@ -34,6 +34,9 @@ ControllerParams<4> paper_controller_params() {
   p.admittance.damping = V(60, 60, 60, 6);
 
   // not in the paper: the variable admittance, off (docs/control_law.md#variable-admittance)
+  // not in the paper: the stability function, off (docs/safety.md#a-stiff-arm)
+  p.stability.enabled = false;
+  p.stability.velocity_rms = V(0.05, 0.05, 0.05, 0.1);
   p.variable_admittance.enabled = false;
   p.variable_admittance.damping_min = V(20, 20, 20, 2);
   p.variable_admittance.damping_max = V(120, 120, 120, 12);

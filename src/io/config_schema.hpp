@@ -114,6 +114,30 @@ void visit_controller(V& v, P& p) {
                        "ċ_max: the damping changes by at most ċ_max T per period"},
                       a.damping_rate);
             });
+  v.section(
+      "stability",
+      "the damping raised while the person and the device oscillate together "
+      "(docs/safety.md#a-stiff-arm; this project's function)",
+      [&] {
+        auto& s = p.stability;
+        v.field({"enabled", "", "true, false", "off: the admittance's damping as it is"},
+                s.enabled);
+        v.field({"band_lo_hz", "Hz", "> 0", "f_lo: the band's high-pass"}, s.band_lo_hz);
+        v.field({"band_hi_hz", "Hz", "(band_lo_hz, 0.5/T)", "f_hi: the band's low-pass"},
+                s.band_hi_hz);
+        v.field({"velocity_rms", "m/s", "> 0",
+                 "v_osc: the band's rms velocity above which the handle oscillates"},
+                s.velocity_rms);
+        v.field({"window", "s", "> 0", "τ_w: the rms and the power's time constant"}, s.window);
+        v.field(
+            {"damping_gain_max", "", "[1, 100]", "k_max: the most the damping is raised, c k_max"},
+            s.damping_gain_max);
+        v.field({"raise_time", "s", "> 0", "the factor k doubles every raise_time"}, s.raise_time);
+        v.field({"relax_time", "s", "> 0", "and halves every relax_time once it relaxes"},
+                s.relax_time);
+        v.field({"hold_time", "s", ">= 0", "k is held this long after the last oscillation"},
+                s.hold_time);
+      });
   v.section("saturation", "velocity saturation (docs/control_law.md#velocity-saturation)", [&] {
     v.field({"shape", "", "none, clamp, cubic, quintic",
              "shape of the saturation: hard clamp ('basic'), 3rd or 5th order polynomial"},

@@ -10,6 +10,7 @@ iad_add_test(core_tests
     fast_math_test.cpp
     filters_test.cpp
     force_bias_test.cpp
+    stability_guard_test.cpp
     force_conditioning_test.cpp
     jerk_limiter_test.cpp
     load_feedback_test.cpp

@@ -23,6 +23,7 @@ iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   p.drive.current_rate_max.setConstant(5000.0);   // the current's rate limit
   p.computed_torque.force_feedforward = true;     // the measured push fed forward
   p.variable_admittance.enabled = true;           // the damping from the intent
+  p.stability.enabled = true;                     // and against a coupled oscillation
   return p;
 }
 

@@ -21,6 +21,9 @@ iad_add_test(mujoco_quick_stop_tests SOURCES ../sim/quick_stop_test.cpp LIBS iad
 # the force sensor's offset and drift, on MuJoCo
 iad_add_test(mujoco_force_bias_tests SOURCES ../sim/force_bias_closed_loop_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
+# a stiff arm and the stability function, on MuJoCo
+iad_add_test(mujoco_stiff_arm_tests SOURCES ../sim/stiff_arm_test.cpp
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the input check's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_input_tests SOURCES ../sim/input_closed_loop_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_INPUT_MUJOCO)

@@ -8,7 +8,7 @@
 ///   ForceBias                     the sensor's bias out of the force (tare, tracking)
 ///   SafetyDetectors, SafeSpeed (SLS), SafePosition (SLP, SDI) → SafetyMonitor → SafeStop
 ///                                 the faults and the stop of each axis
-///   ForceConditioning → VirtualLimits → VariableAdmittance → Admittance under the
+///   ForceConditioning → VirtualLimits → VariableAdmittance, StabilityGuard → Admittance under the
 ///     AccelerationLimits → VelocitySaturation                   the target v*[k+1]
 ///   JerkLimiter                   the target on a free axis, a ramp to rest on a stopped one
 ///                                                                              → v_d, a_d
@@ -113,6 +113,7 @@ class Controller {
     ForceConditioning<N> force;
     VirtualLimits<N> limits;
     VariableAdmittance<N> variable;
+    StabilityGuard<N> stability;
     Admittance<N> admittance;
     AccelerationLimits<N> acceleration;
     VelocitySaturation<N> saturation;

@@ -21,6 +21,7 @@
 #include "iad/core/safe_limits.hpp"
 #include "iad/core/safe_stop.hpp"
 #include "iad/core/safety_monitor.hpp"
+#include "iad/core/stability_guard.hpp"
 #include "iad/core/validation.hpp"
 #include "iad/core/variable_admittance.hpp"
 #include "iad/core/velocity_controllers.hpp"
@@ -37,6 +38,7 @@ struct ControllerParams {
   ForceConditioningParams<N> force;
   AdmittanceParams<N> admittance;
   VariableAdmittanceParams<N> variable_admittance;  ///< damping from the operator's intent
+  StabilityGuardParams<N> stability;  ///< the damping raised against a coupled oscillation
   VelocitySaturationParams<N> saturation;
   AccelerationLimitsParams<N> acceleration;
   JerkLimiterParams<N> jerk;  ///< the config's acceleration.jerk_limit

@@ -1,0 +1,81 @@
+#pragma once
+/// StabilityGuard<N>: a person who stiffens the arm couples with the admittance, and the pair can
+/// oscillate (docs/safety.md#a-stiff-arm). This stage sees that oscillation on the measured handle
+/// force and velocity and restores stability by raising the virtual damping, then relaxes back.
+///
+/// <pre>
+///   band     v_b = BP(v̂), f_b = BP(f): two first-order high-passes at f_lo and a first-order
+///            low-pass at f_hi (0.7-5 Hz: the coupled modes of a 1-5 kN/m arm on 36 kg lie at
+///            1-2 Hz; a person's own motions, 0.25-0.4 Hz, fall 18 dB below the band)
+///   measure  V = LP_τw(v_b²), P = LP_τw(f_b v_b)    (τ_w = window)
+///   sees     √V > v_osc and P < 0: the handle oscillates and the device feeds that oscillation
+///            power into the hand (a person who drives the motion puts power in, P > 0; the
+///            window, longer than a half cycle, averages out the virtual mass's own exchange)
+///   acts     while it sees: k <- min(k · 2^(T/t_raise), k_max)  (k doubles every t_raise);
+///            hold_time after it last saw: k <- max(k · 2^(-T/t_relax), 1)
+///   out      the damping factor k per axis (the admittance's damping c k: still passive)
+/// </pre>
+/// Units: m/s, N, s (rad/s, N·m). RT-safe: step() is noexcept and allocation-free.
+
+#include <array>
+
+#include "iad/core/expected.hpp"
+#include "iad/core/status.hpp"
+#include "iad/core/types.hpp"
+#include "iad/core/validation.hpp"
+
+namespace iad {
+
+template <int N>
+struct StabilityGuardParams {
+  bool enabled{false};
+  double band_lo_hz{0.7};                       ///< f_lo [Hz], > 0
+  double band_hi_hz{5.0};                       ///< f_hi [Hz], > f_lo and < 0.5/T
+  Vec<N> velocity_rms{Vec<N>::Constant(0.05)};  ///< v_osc [m/s], > 0
+  double window{0.5};                           ///< τ_w [s], > 0
+  double damping_gain_max{4.0};                 ///< k_max, >= 1
+  double raise_time{0.1};                       ///< t_raise [s], > 0: k doubles
+  double relax_time{2.0};                       ///< t_relax [s], > 0: k halves
+  double hold_time{1.0};                        ///< [s], >= 0: k held after the last sight
+
+  void validate(Validator& v, double period) const;
+};
+
+template <int N>
+class StabilityGuard {
+ public:
+  using Params = StabilityGuardParams<N>;
+  struct Output {
+    Vec<N> gain{Vec<N>::Ones()};  ///< k, the factor on the admittance's damping
+    AxisMask oscillating;         ///< seen this period
+  };
+
+  static Expected<StabilityGuard> create(const Params& params, double period);
+
+  /// v̂ and the handle force of this period (NaN: unknown, the axis's filters hold).
+  [[nodiscard]] Output step(const Vec<N>& velocity, const Vec<N>& force) noexcept;
+
+  void reset() noexcept;
+  const Params& params() const noexcept { return params_; }
+  const Vec<N>& gain() const noexcept { return gain_; }
+
+ private:
+  StabilityGuard(const Params& p, double period);
+
+  Params params_;
+  double hp_;    // the high-pass's a = τ_lo / (τ_lo + T)
+  double lp_;    // the low-pass's b = T / (τ_hi + T)
+  double mean_;  // the window's T / (τ_w + T)
+  double up_;    // 2^(T/t_raise)
+  double down_;  // 2^(-T/t_relax)
+  int hold_periods_;
+  Vec<N> v_last_{Vec<N>::Zero()}, f_last_{Vec<N>::Zero()};  // the inputs of the last period
+  Vec<N> v_hp_{Vec<N>::Zero()}, f_hp_{Vec<N>::Zero()};      // the first high-pass
+  Vec<N> v_hp2_{Vec<N>::Zero()}, f_hp2_{Vec<N>::Zero()};    // the second
+  Vec<N> v_b_{Vec<N>::Zero()}, f_b_{Vec<N>::Zero()};
+  Vec<N> power_v_{Vec<N>::Zero()}, power_fv_{Vec<N>::Zero()};  // V, P
+  Vec<N> gain_{Vec<N>::Ones()};
+  std::array<int, N> hold_{};  // periods left of the hold
+};
+
+}  // namespace iad

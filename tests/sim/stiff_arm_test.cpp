@@ -1,0 +1,120 @@
+// A stiff arm on the handle, on the simulated device with the shipped config (tests/mujoco builds
+// this file again for the MuJoCo device), judged on the plant: a passive arm of 3.5 kN/m, 15
+// N·s/m and 2 kg guiding the maze couples with the admittance and oscillates (computed torque:
+// for most of the run, nothing stops it; PID: until the hand's force saturates the sensor and
+// the device stops). With the stability function (StabilityGuard) the time the sliding 1 s rms of
+// the drive's 0.5-5 Hz band-passed velocity spends above 0.05 m/s is at most half of it (CT), no
+// fault latches, and the hand's band-passed force stays below 300 N. The target of at most 1 s
+// above 0.05 m/s is not met yet (the figures are printed).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "closed_loop.hpp"
+#include "iad/sim/scenario.hpp"
+#include "shipped_config.hpp"
+#ifdef IAD_ENGINE_MUJOCO
+#include "iad/mujoco/mujoco_plant.hpp"
+#endif
+
+namespace {
+
+constexpr double kT = 0.002;
+
+/// 0.5-5 Hz: two first-order high-passes (bilinear) and a first-order low-pass.
+std::vector<double> band(const std::vector<double>& x) {
+  const auto hp = [](const std::vector<double>& in) {
+    const double w = std::tan(std::numbers::pi * 0.5 * kT), a = (1.0 - w) / (1.0 + w);
+    std::vector<double> y(in.size(), 0.0);
+    for (std::size_t k = 1; k < in.size(); ++k)
+      y[k] = a * y[k - 1] + (1.0 + a) / 2.0 * (in[k] - in[k - 1]);
+    return y;
+  };
+  std::vector<double> y = hp(hp(x));
+  const double w = std::tan(std::numbers::pi * 5.0 * kT), b = w / (1.0 + w);
+  double s = 0.0, last = 0.0;
+  for (double& v : y) {
+    const double in = v;
+    s = s + b * (in + last) - 2.0 * b * s;  // y[k] = y[k-1] + b (x[k] + x[k-1] - 2 y[k-1])
+    last = in;
+    v = s;
+  }
+  return y;
+}
+
+struct Outcome {
+  double latched{0.0};        // the faults latched (bits)
+  double seconds_above{0.0};  // of the sliding 1 s rms above 0.05 m/s
+  double rms_max{0.0};
+  double force_max{0.0};  // the band-passed hand force
+};
+
+Outcome measure(const iad::sim::Recording& r) {
+  const auto v = band(iad::test::column(r, "x_drive_velocity"));
+  const auto f = band(iad::test::column(r, "x_operator_force"));
+  Outcome o;
+  o.latched = iad::test::Trace{r}.latched();
+  const std::size_t w = 500;  // 1 s
+  double sum = 0.0;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    sum += v[k] * v[k];
+    if (k >= w) sum -= v[k - w] * v[k - w];
+    const double rms = std::sqrt(std::max(sum, 0.0) / static_cast<double>(std::min(k + 1, w)));
+    if (k >= w && rms > 0.05) o.seconds_above += kT;
+    if (k >= w) o.rms_max = std::max(o.rms_max, rms);
+    o.force_max = std::max(o.force_max, std::fabs(f[k]));
+  }
+  return o;
+}
+
+iad::sim::Recording maze(iad::ControllerType type, bool guard) {
+  const auto& c = iad::test::shipped_config();
+  iad::sim::SimParams sim = *c.simulation;
+  auto& h = sim.operators.human;
+  h.stiffness_min = h.stiffness_max = 3500.0;  // braced
+  h.damping_min = h.damping_max = 15.0;
+  h.mass_min = h.mass_max = 2.0;
+  h.correction_min = h.correction_max = 0.0;  // passive: no voluntary correction
+  iad::ControllerParams<4> p = c.controller;
+  p.stability.enabled = guard;
+  iad::sim::RunOptions o;
+  o.scenario = "maze";
+  o.controller = type;
+  o.seed = 1;
+  o.seconds = 20.0;
+#ifdef IAD_ENGINE_MUJOCO
+  o.engine = iad::mujoco::engine_factory();
+#endif
+  auto r = iad::sim::run_scenario(sim, p, o);
+  EXPECT_TRUE(r) << r.error().message;
+  return r ? *r : iad::sim::Recording{};
+}
+
+}  // namespace
+
+TEST(StiffArm, TheStabilityFunctionDampsTheCoupledOscillation) {
+  for (auto type : {iad::ControllerType::ComputedTorque, iad::ControllerType::Pid}) {
+    const char* name = type == iad::ControllerType::Pid ? "pid" : "ct";
+    const Outcome off = measure(maze(type, false));
+    const Outcome on = measure(maze(type, true));
+    std::printf(
+        "%s, 3.5 kN/m: off %.1f s above 0.05 m/s (rms up to %.3f, hand %.0f N, faults %.0f); "
+        "on %.1f s (rms up to %.3f, hand %.0f N, faults %.0f)\n",
+        name, off.seconds_above, off.rms_max, off.force_max, off.latched, on.seconds_above,
+        on.rms_max, on.force_max, on.latched);
+    EXPECT_EQ(on.latched, 0.0) << name;
+    EXPECT_LT(on.force_max, 300.0) << name;
+    if (type == iad::ControllerType::ComputedTorque) {
+      EXPECT_GT(off.seconds_above, 5.0) << name << ": the contrast";
+      EXPECT_LE(on.seconds_above, 0.5 * off.seconds_above) << name;
+    } else {
+      EXPECT_NE(off.latched, 0.0) << name << ": the contrast (the oscillation saturates)";
+      EXPECT_LT(on.rms_max, off.rms_max) << name;
+    }
+  }
+}
