@@ -328,11 +328,7 @@ LoadFeedbackParams<N> ControllerParams<N>::load() const noexcept {
 }
 
 #define IAD_INSTANTIATE(N) template struct ControllerParams<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

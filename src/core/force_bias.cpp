@@ -96,11 +96,7 @@ typename ForceBias<N>::Output ForceBias<N>::step(const Vec<N>& force) noexcept {
 #define IAD_INSTANTIATE(N)            \
   template struct ForceBiasParams<N>; \
   template class ForceBias<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

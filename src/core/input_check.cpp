@@ -378,11 +378,7 @@ Measurement<N> InputCheck<N>::step(const SensorFrame<N>& frame) noexcept {
 #define IAD_INSTANTIATE(N)              \
   template struct InputLimitsParams<N>; \
   template class InputCheck<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

@@ -70,11 +70,7 @@ typename SafePosition<N>::Output SafePosition<N>::step(const Vec<N>& position,
 #define IAD_INSTANTIATE(N)     \
   template class SafeSpeed<N>; \
   template class SafePosition<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

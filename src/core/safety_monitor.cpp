@@ -196,11 +196,7 @@ void SafetyMonitor<N>::reset() noexcept {
 #define IAD_INSTANTIATE(N)         \
   template struct SafetyParams<N>; \
   template class SafetyMonitor<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

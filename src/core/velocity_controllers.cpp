@@ -234,11 +234,7 @@ Expected<VelocityController<N>> create_velocity_controller(
   template class PidController<N>;                                                          \
   template struct ComputedTorqueParams<N>;                                                  \
   template class ComputedTorqueController<N>;
-IAD_INSTANTIATE(1)
-IAD_INSTANTIATE(2)
-IAD_INSTANTIATE(3)
-IAD_INSTANTIATE(4)
-IAD_INSTANTIATE(6)
+IAD_FOR_EACH_AXES(IAD_INSTANTIATE)
 #undef IAD_INSTANTIATE
 
 }  // namespace iad

@@ -9,6 +9,10 @@
 #include <cmath>
 #include <string_view>
 
+/// The axis counts the library builds every stage for: M(1) M(2) M(3) M(4) M(6) (a .cpp's
+/// explicit instantiations: IAD_FOR_EACH_AXES(IAD_INSTANTIATE)).
+#define IAD_FOR_EACH_AXES(M) M(1) M(2) M(3) M(4) M(6)
+
 namespace iad {
 
 template <int N>
