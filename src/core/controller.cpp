@@ -41,7 +41,7 @@ Expected<Controller<N>> Controller<N>::create(const Params& params,
   const double t = params.period;
   const SafetyParams<N>& sp = params.safety;
   auto input = InputCheck<N>::create(params.input, sp.missed_periods_max, t);
-  auto bias = ForceBias<N>::create(params.force.bias_params(), t);
+  auto bias = ForceBias<N>::create(params.force, t);
   auto detectors = SafetyDetectors<N>::create(sp, params.drive.current_max);
   auto speed = SafeSpeed<N>::create(sp.speed_limit);
   auto position = SafePosition<N>::create(params.safe_position());

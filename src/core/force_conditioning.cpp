@@ -6,6 +6,7 @@ namespace iad {
 
 template <int N>
 void ForceConditioningParams<N>::validate(Validator& v, double period) const {
+  ForceBiasParams<N>::validate(v);
   v.non_negative("deadband", deadband);
   v.cutoff("lowpass_hz", lowpass_hz, period);
   v.check(yaw_axis == -1 || (N >= 3 && yaw_axis >= 2 && yaw_axis < N), "yaw_axis",

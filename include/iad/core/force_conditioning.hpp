@@ -21,33 +21,15 @@
 
 namespace iad {
 
-/// The config's `force` section: the bias's keys (ForceBias) and the conditioning's.
+/// The config's `force` section: ForceBias's keys (tare_samples, bias, offset_max, noise,
+/// drift_rate_max, tracking_band, tracking_time: the base) and the conditioning's.
 template <int N>
-struct ForceConditioningParams {
-  int tare_samples{0};          ///< frames averaged at enable into the bias, 0 or >= 2 (0: off)
-  Vec<N> bias{Vec<N>::Zero()};  ///< sensor bias before (or without) a tare [N], finite
-  Vec<N> offset_max{Vec<N>::Constant(10.0)};    ///< the largest bias a tare accepts [N], > 0
-  Vec<N> noise{Vec<N>::Constant(0.5)};          ///< σ, the sensor's noise [N], > 0
-  Vec<N> drift_rate_max{Vec<N>::Zero()};        ///< r, the bias's fastest change [N/s] (0: off)
-  Vec<N> tracking_band{Vec<N>::Constant(1.5)};  ///< |f - b| below: the bias is tracked [N]
-  double tracking_time{2.0};                   ///< τ_b [s], > 0
-  Vec<N> deadband{Vec<N>::Zero()};              ///< dead band f_db [N], >= 0 (0: off)
+struct ForceConditioningParams : ForceBiasParams<N> {
+  Vec<N> deadband{Vec<N>::Zero()};    ///< dead band f_db [N], >= 0 (0: off)
   Vec<N> lowpass_hz{Vec<N>::Zero()};  ///< low-pass cut-off [Hz], >= 0 and < 0.5/T (0: off)
   int yaw_axis{-1};                   ///< axis whose angle rotates sensor (f_0, f_1); -1: off
 
-  /// ForceBias's share of the section.
-  ForceBiasParams<N> bias_params() const {
-    ForceBiasParams<N> b;
-    b.tare_samples = tare_samples;
-    b.bias = bias;
-    b.offset_max = offset_max;
-    b.noise = noise;
-    b.drift_rate_max = drift_rate_max;
-    b.tracking_band = tracking_band;
-    b.tracking_time = tracking_time;
-    return b;
-  }
-  /// The conditioning's keys (deadband, lowpass_hz, yaw_axis).
+  /// The whole section: the bias's keys and the conditioning's (deadband, lowpass_hz, yaw_axis).
   void validate(Validator& v, double period) const;
 };
 
