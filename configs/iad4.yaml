@@ -28,11 +28,11 @@ controller:
     rejection_window: 1.0                    # s: a glitch is 1 to 6 rejections; a failing encoder more
 
   force:                        # force pre-processing (docs/control_law.md#force-conditioning)
-    tare_samples: 0             # no tare: the sensor bias below is used (docs/control_law.md#the-sensors-bias)
-    bias: 0                     # no known bias
+    tare_samples: 250           # 0.5 s at enable, nobody at the handle: the bias (docs/control_law.md#the-sensors-bias)
+    bias: 0                     # the bias before the tare: none known
     offset_max: [10, 10, 10, 1] # N (N·m): a tare's mean beyond this is a push, not a bias
     noise: [0.5, 0.5, 0.5, 0.05]  # σ: the sensors' 0.3-0.5 N (docs/simulator.md#sensors); a tare spread > 3σ is refused
-    drift_rate_max: 0           # N/s: no bias tracking (0.05 = 3 N/min tracks a thermal drift)
+    drift_rate_max: [0.05, 0.05, 0.05, 0.005]  # N/s: tracks a thermal drift up to 3 N/min (θ 0.3 N·m/min)
     tracking_band: [1.5, 1.5, 1.5, 0.15]  # N: |f - b| beyond this is a push (safety.hands_off_force)
     tracking_time: 2            # s: τ_b, the lag behind a drift of r is r τ_b (0.1 N: far inside the dead band)
     deadband: [1, 1, 1, 0.1]    # f_db 1 N (assumption, docs/control_law.md#one-period)

@@ -1,5 +1,7 @@
 // Hand guiding: the paper's controller drives the simulated 4-DOF IAD while a person pushes the
-// handle along x for two seconds, then lets go. Copy this loop to start your own.
+// handle along x for two seconds, then lets go. Nobody touches the handle before: the controller
+// tares the force sensor over its first periods (controller.force.tare_samples; a push during
+// the tare is refused). Copy this loop to start your own.
 //
 //   hand_guiding CONFIG.yaml
 #include <cmath>
@@ -32,15 +34,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double period = device->period();
+  const double tare = config->controller.force.tare_samples * period;  // [s]
   const double start = device->read().position[0];
   double peak_speed = 0.0;
-  for (int k = 0; k < static_cast<int>(6.0 / period); ++k) {
+  for (int k = 0; k < static_cast<int>((tare + 6.0) / period); ++k) {
     const iad::SensorFrame<4> frame = device->read();
     const iad::CommandFrame<4> command = controller->step(frame);
     device->write(command);
-    // the hand: 40 N along +x for 2 s, then nothing (the device comes to rest by itself)
+    // the hand, after the tare: 40 N along +x for 2 s, then nothing (the device comes to rest
+    // by itself)
     iad::Vec<4> hand = iad::Vec<4>::Zero();
-    if (frame.time < 2.0) hand[0] = 40.0;
+    if (frame.time >= tare && frame.time < tare + 2.0) hand[0] = 40.0;
     device->advance(hand);
     peak_speed = std::max(peak_speed, std::fabs(device->state().axes[0].drive_velocity));
     if (k % 500 == 0) {

@@ -277,6 +277,7 @@ py::dict simulate(const iad::io::Config& base, const std::string& scenario,
     for (std::size_t j = 0; j < row.size(); ++j)
       columns[j].push_back(row[j]);
   };
+  r.record_pre_roll = true;  // as `iadctl simulate`: the tare at enable first, t < 0
   iad::Expected<iad::sim::Recording> rec = iad::unexpected(iad::ErrorCode::RunFailed, "not run");
   {
     py::gil_scoped_release release;

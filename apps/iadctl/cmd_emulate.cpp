@@ -50,6 +50,7 @@ struct Options {
   double rate{1000.0};
   std::vector<double> force{0, 0, 0, 0, 0, 0};
   std::string force_log;
+  double force_after{1.0};  // netft: s of streaming before --force applies (the tare at enable)
   double counts_per_force{1e6};
   double counts_per_torque{1e6};
   std::uint32_t status{0};
@@ -109,6 +110,7 @@ int run_netft(const Options& o) {
       !iadctl::flag_in_range("emulate", "--counts-per-torque", o.counts_per_torque, 0.0, 1e12,
                              "") ||
       !iadctl::flag_in_range("emulate", "--seconds", o.seconds, 0.0, 86400.0, "s", false) ||
+      !iadctl::flag_in_range("emulate", "--force-after", o.force_after, 0.0, 86400.0, "s", false) ||
       !iadctl::flag_in_range("emulate", "--noise", o.noise, 0.0, 100.0, "N", false)) {
     return iadctl::kExitBadInput;
   }
@@ -195,9 +197,11 @@ int run_netft(const Options& o) {
     }
     if (!streaming || Clock::now() < next) continue;
     // the record due now
-    std::array<double, 6> f{o.force[0], o.force[1], o.force[2], o.force[3], o.force[4], o.force[5]};
+    const double t = std::chrono::duration<double>(Clock::now() - stream_start).count();
+    std::array<double, 6> f{};  // nobody at the handle before --force-after: the tare's time
+    if (t >= o.force_after)
+      f = {o.force[0], o.force[1], o.force[2], o.force[3], o.force[4], o.force[5]};
     if (!log_force.empty()) {
-      const double t = std::chrono::duration<double>(Clock::now() - stream_start).count();
       f = {};
       for (std::size_t k = 0; k < log_time.size(); ++k) {  // the last sample at or before t
         if (log_time[k] - log_time[0] > t) break;
@@ -476,6 +480,10 @@ const iadctl::Register reg{
       sub.add_option("--force", o->force, "constant wrench FX,FY,FZ,TX,TY,TZ [N, N·m]")
           ->delimiter(',')
           ->expected(6);
+      sub.add_option("--force-after", o->force_after,
+                     "netft: seconds of streaming before --force applies, nobody at the handle "
+                     "(the controller's tare at enable: controller.force.tare_samples)")
+          ->capture_default_str();
       sub.add_option("--force-log", o->force_log,
                      "CSV with time and x_force, y_force, z_force, theta_force, played from the "
                      "start of streaming");

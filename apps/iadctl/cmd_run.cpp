@@ -276,7 +276,13 @@ int run(const Options& o) {
   if (simulated) {
     iad::sim::SimulatedDevice& dev = *simulated;
     iad::sim::SineForce& oper = *sine;
-    hooks.advance = [&dev, &oper] { dev.advance(oper.force(dev.state())); };
+    // the operator starts after the force sensor's tare at enable (nobody at the handle)
+    const double tare = config->controller.force.tare_samples * config->controller.period;
+    hooks.advance = [&dev, &oper, tare] {
+      iad::sim::PlantState s = dev.state();
+      s.time -= tare;
+      dev.advance(s.time < 0.0 ? iad::Vec<4>::Zero() : oper.force(s));
+    };
   }
   hooks.on_overrun = [&ctl](int missed) { ctl.notify_overrun(missed); };
   // the row in the schema's order (log_schema.hpp): time, per axis, the global columns

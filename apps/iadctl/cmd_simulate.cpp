@@ -196,6 +196,7 @@ int run(const Options& o) {
   }
   iad::io::LogWriter& writer = *log;
   r.row_sink = [&writer](std::span<const double> row) { writer.row(row); };
+  r.record_pre_roll = true;  // the log holds the tare (t < 0): replay runs it again
   const auto rec = iad::sim::run_scenario(*config->simulation, config->controller, r);
   if (tty) std::fprintf(stderr, "\r%24s\r", "");
   if (!rec) return iadctl::fail("simulate", rec.error());

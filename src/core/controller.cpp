@@ -141,6 +141,7 @@ void Controller<N>::unbias(Measurement<N>& m) noexcept {
   // the sensor's bias out of the force, for every stage after this one; an axis whose tare
   // was refused has no force (force-invalid: the stop of an unknown intent)
   const auto b = s_.bias.step(m.force);
+  m.reading = m.force;
   m.force = b.force;
   if (st_.reset_after_tare && !b.taring) {
     // the tare reset_faults() retook is over: accepted, the faults are reset

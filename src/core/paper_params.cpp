@@ -18,12 +18,13 @@ ControllerParams<4> paper_controller_params() {
   p.input.rejections_max = 10;
   p.input.rejection_window = 1.0;
 
-  p.force.tare_samples = 0;
+  // not in the paper: the bias's tare at enable (0.5 s) and its tracking of a drift up to
+  // 3 N/min (docs/control_law.md#the-sensors-bias)
+  p.force.tare_samples = 250;
   p.force.bias.setZero();
-  // not in the paper: the bias's tare and tracking, off (docs/control_law.md#the-sensors-bias)
   p.force.offset_max = V(10, 10, 10, 1);
   p.force.noise = V(0.5, 0.5, 0.5, 0.05);
-  p.force.drift_rate_max.setZero();
+  p.force.drift_rate_max = V(0.05, 0.05, 0.05, 0.005);
   p.force.tracking_band = V(1.5, 1.5, 1.5, 0.15);
   p.force.tracking_time = 2.0;
   p.force.deadband = V(1, 1, 1, 0.1);

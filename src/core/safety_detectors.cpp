@@ -36,8 +36,9 @@ void SafetyDetectors<N>::observe(const Measurement<N>& m, const CommandFrame<N>&
     if (std::fabs(f) >= p.hands_off_force[i]) hands_off = false;
   }
   obs.hands_off_now = hands_off;
-  obs.force_unchanged = !hands_off && (m.force.array() == last_force_.array()).all();
-  last_force_ = m.force;
+  // the readings, not the force: a tracked bias moves the force of a stuck sensor
+  obs.force_unchanged = !hands_off && (m.reading.array() == last_force_.array()).all();
+  last_force_ = m.reading;
 
   // the device against the last command
   const AxisMask moved_before = moved_;

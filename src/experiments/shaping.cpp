@@ -15,7 +15,10 @@ Expected<ShapingSeries> run_shaping(const ControllerParams<4>& params, const Sha
     return unexpected(ErrorCode::InvalidArgument,
                       "shaping input: bad amplitude, frequency or duration");
   }
-  auto controller = Controller<4>::create(params);
+  // the shaping chain alone (paper Figs 5 and 6): its force from the first period, no tare
+  ControllerParams<4> p = params;
+  p.force.tare_samples = 0;
+  auto controller = Controller<4>::create(p);
   if (!controller) return unexpected(controller.error());
   const double T = params.period;
   const auto n = static_cast<std::size_t>(std::llround(in.seconds / T)) + 1;

@@ -27,6 +27,7 @@ Expected<Push> push(const Context& ctx, bool variable, double force, double push
                     double seconds) {
   ControllerParams<4> p = ctx.config.controller;
   p.variable_admittance.enabled = variable;
+  p.force.tare_samples = 0;  // the admittance alone, on the ideal device: pushed from the start
   auto c = Controller<4>::create(p);
   if (!c) return unexpected(c.error());
   std::mt19937_64 rng(ctx.seed);

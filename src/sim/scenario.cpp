@@ -3,6 +3,7 @@
 #include "iad/core/log_schema.hpp"
 #include "iad/core/paper_params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -147,6 +148,10 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     Validator v;
     s.validate(v);
     v.check(options.subject >= 0, "subject", "must be >= 0");
+    if (options.pre_roll) {
+      v.check(*options.pre_roll >= 0 && *options.pre_roll <= 1000000, "pre_roll",
+              "must be in [0, 1e6] periods (got " + std::to_string(*options.pre_roll) + ")");
+    }
     if (options.seconds) {
       v.check(*options.seconds > 0.0 && *options.seconds <= 1e6, "seconds",
               "must be in (0, 1e6] (got " + format_number(*options.seconds) + ")");
@@ -236,8 +241,12 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     driver = to_string(cp.type);
   }
 
+  // the tare at rest first: the operator starts after the controller's tare window (t < 0)
+  const std::size_t pre =
+      !ctl ? 0 : static_cast<std::size_t>(options.pre_roll.value_or(cp.force.tare_samples));
   // the recording: the log schema's columns, allocated up front (or streamed to the sink)
-  const auto n = static_cast<std::size_t>(std::llround(seconds / period));
+  const auto n = pre + static_cast<std::size_t>(std::llround(seconds / period));
+  const std::size_t first = options.record_pre_roll ? 0 : pre;  // the first row recorded
   Recording rec;
   rec.scenario = std::string(name);
   rec.controller = driver;
@@ -245,6 +254,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   rec.subject = options.subject;
   rec.payload = s.device.plant.payload;
   rec.period = period;
+  rec.pre_roll = pre - first;
   rec.names = log_schema::log_columns(
       {log_schema::Source::Sensor, log_schema::Source::Controller, log_schema::Source::Plant});
   if (rec.names.size() != kRecordingColumns) {
@@ -252,7 +262,7 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
                       "internal: the recording's row does not match the log schema");
   }
   const bool stream = static_cast<bool>(options.row_sink);
-  if (!stream) rec.columns.assign(rec.names.size(), std::vector<double>(n, 0.0));
+  if (!stream) rec.columns.assign(rec.names.size(), std::vector<double>(n - first, 0.0));
   std::array<double, kRecordingColumns> row{};
   auto injector = FaultInjector::create(options.faults, period);
   if (!injector) return unexpected(injector.error());
@@ -264,14 +274,17 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
   CommandFrame<4> cmd;
   int missed = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) * period;
+    // the operator's time: 0 at the end of the tare (k = pre)
+    const double t = (static_cast<double>(k) - static_cast<double>(pre)) * period;
+    const bool at_rest = k < pre;
     // the faults of this period: payload, operator, sensors, controller, drives
     faults.begin_period(t);
     if (const std::optional<double> m = faults.payload_change(dev.params().plant.payload)) {
       dev.set_payload(*m);
     }
-    const PlantState before = dev.state();
-    dev.apply_operator_force(faults.released() ? Vec<4>::Zero() : oper.force(before));
+    PlantState before = dev.state();
+    before.time = t;  // the operator's clock starts after the tare
+    dev.apply_operator_force(at_rest || faults.released() ? Vec<4>::Zero() : oper.force(before));
     SensorFrame<4> frame = dev.read();
     faults.apply_to_frame(frame);
     if (faults.skips_controller() && ctl) {
@@ -317,11 +330,13 @@ Expected<Recording> run_scenario(const SimParams& sim, const ControllerParams<4>
     row[j++] = cmd.payload_estimate;
     row[j++] = st.payload;
     row[j] = static_cast<double>(cmd.quick_stop.bits);
-    if (stream) {
+    if (k < first) {
+      // the tare at rest, not recorded
+    } else if (stream) {
       options.row_sink(row);
     } else {
       for (std::size_t c = 0; c < kRecordingColumns; ++c)
-        rec.columns[c][k] = row[c];
+        rec.columns[c][k - first] = row[c];
     }
     dev.advance();
     if (options.progress && (k + 1) % every == 0) {

@@ -15,7 +15,8 @@ std::string write_log(const std::string& name, int rows, double period,
   out << "time,x_force,x_position,y_force,y_position,z_force,z_position,theta_force,theta_"
          "position\n";
   for (int k = 0; k < rows; ++k) {
-    const std::string force = std::to_string(20.0 + 0.01 * (k % 7));  // a live sensor
+    // nobody at the handle for the tare at enable (250 rows), then 20 N; a live sensor's noise
+    const std::string force = std::to_string((k < 250 ? 0.0 : 20.0) + 0.01 * (k % 7));
     out << period * k << "," << (k == 7 && !bad_cell.empty() ? bad_cell : force)
         << ",0,0,0,0,0,0,0\n";
   }
@@ -25,13 +26,13 @@ std::string write_log(const std::string& name, int rows, double period,
 }  // namespace
 
 TEST(ReplayCli, WritesInputsAndOutputsPerAxis) {
-  const auto in = write_log("replay_in.csv", 300, 0.002);
+  const auto in = write_log("replay_in.csv", 550, 0.002);
   const auto out = cli::binary("replay_out.csv");
   const auto r = cli::run("replay '" + in + "' --config configs/iad4.yaml --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto t = iad::io::read_log(out);
   ASSERT_TRUE(t) << t.error().message;
-  EXPECT_EQ(t->rows(), 300u);
+  EXPECT_EQ(t->rows(), 550u);
   for (const char* c : {"time", "x_force", "x_position", "x_velocity_desired",
                         "x_acceleration_desired", "x_command", "theta_command"}) {
     EXPECT_TRUE(t->has(c)) << c;

@@ -28,7 +28,9 @@ TEST(SimulateCli, WritesTheLogAndTheEffectiveConfig) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto t = iad::io::read_log(out, {{}, 0.002});
   ASSERT_TRUE(t) << t.error().message;
-  EXPECT_EQ(t->rows(), 500u);  // 1 s at 2 ms
+  EXPECT_EQ(t->rows(), 250u + 500u);  // the tare at enable (0.5 s, t < 0), then 1 s at 2 ms
+  EXPECT_DOUBLE_EQ(t->column("time").front(), -0.5);
+  EXPECT_DOUBLE_EQ(t->column("time")[250], 0.0);  // the operator's start
   for (const char* a : {"x", "y", "z", "theta"}) {
     for (const char* f :
          {"force", "position", "velocity", "velocity_desired", "acceleration_desired", "command"}) {
@@ -91,7 +93,7 @@ TEST(SimulateCli, AcceptsAFaultWithAxisAndValue) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto t = iad::io::read_log(out, {{}, 0.002});
   ASSERT_TRUE(t) << t.error().message;
-  EXPECT_EQ(t->rows(), 750u);
+  EXPECT_EQ(t->rows(), 250u + 750u);  // the tare, then 1.5 s
 }
 
 TEST(SimulateCli, BadFaultSpecsExitTwoAndNameTheSpec) {

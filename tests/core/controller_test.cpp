@@ -48,6 +48,7 @@ double max_jerk(const iad::ControllerParams<4>& p, double amplitude, double seco
 // the shaping chain alone, as in the paper's Figs 5 and 6: some of its variants run faster than
 // any speed limit, so the safety functions are off
 iad::ControllerParams<4> shaping_only(iad::ControllerParams<4> p) {
+  p.force.tare_samples = 0;  // the push from the first period (ForceBias: its own tests)
   p.force.deadband.setZero();
   p.force.lowpass_hz.setZero();
   p.saturation.anti_windup = false;
@@ -189,7 +190,8 @@ TEST(Controller, BadInputInEveryFieldGivesAFiniteCommandAndItsCause) {
 // (here zero current on x; z keeps the model's gravity) at I_max T / invalid_frame_ramp_time per
 // period, and is never simply repeated
 TEST(Controller, BadOrStaleTimeRampsTheCommandToTheSafeState) {
-  const auto p = paper_params(iad::ControllerType::ComputedTorque);
+  auto p = paper_params(iad::ControllerType::ComputedTorque);
+  p.force.tare_samples = 0;  // pushed from the first frame: no tare (ForceBias: its own tests)
   auto c = *iad::Controller<4>::create(p);
   iad::SensorFrame<4> f;
   f.position = Vec<4>(1.6, 1.0, 0.26, 0.0);

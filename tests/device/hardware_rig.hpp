@@ -35,6 +35,11 @@ inline std::vector<std::string> drive_args(const std::string& config,
   return a;
 }
 
+/// The sensor emulator's --force-after (its default): the wrench starts this long after the
+/// streaming, nobody at the handle before, so that the run's tare at enable
+/// (controller.force.tare_samples, 0.5 s) ends first. A run's seconds are the push's plus this.
+constexpr double kForceAfter = 1.0;
+
 struct Rig {
   Emulator sensor;
   Emulator drives;
@@ -59,7 +64,7 @@ struct Rig {
             "--drives",
             "cia402+udp://127.0.0.1:" + std::to_string(drives.port),
             "--seconds",
-            std::to_string(seconds),
+            std::to_string(seconds + kForceAfter),
             "--out",
             out};
   }
@@ -126,9 +131,9 @@ inline double peak(const std::vector<double>& v, std::size_t begin, std::size_t 
     m = std::max(m, std::fabs(v[k]));
   return m;
 }
-/// Over the run's first third, and over its last 100 periods.
+/// Over the run's first half (the push starts kForceAfter in), and over its last 100 periods.
 inline double early_peak(const std::vector<double>& v) {
-  return peak(v, 0, v.size() / 3);
+  return peak(v, 0, v.size() / 2);
 }
 inline double final_peak(const std::vector<double>& v) {
   return peak(v, v.size() < 100 ? 0 : v.size() - 100, v.size());

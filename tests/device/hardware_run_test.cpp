@@ -39,11 +39,13 @@ TEST(HardwareRun, MovesLikeTheSimulationAndLogsTheSensorsForce) {
     ASSERT_GE(status[k], 0.0)
         << "no period without a valid input (a stale sample is no invalid one)";
   double sum = 0.0, worst_quantum = 0.0;
+  std::size_t pushed = 0;  // the samples of the push (before it: the tare, nobody there)
   for (double v : f) {
-    sum += v;
+    if (v > 20.0) sum += v, ++pushed;
     worst_quantum = std::max(worst_quantum, std::fabs(v * 1e6 - std::round(v * 1e6)));
   }
-  EXPECT_NEAR(sum / static_cast<double>(f.size()), 40.0, 0.05);  // σ 0.3 N over 1500 samples
+  ASSERT_GT(pushed, 1000u);
+  EXPECT_NEAR(sum / static_cast<double>(pushed), 40.0, 0.05);  // σ 0.3 N over 1500 samples
   EXPECT_LT(worst_quantum, 1e-3) << "every logged force is counts / 1e6";
   expect_z_held(log);
   if (run.stop.latched) {
@@ -55,7 +57,7 @@ TEST(HardwareRun, MovesLikeTheSimulationAndLogsTheSensorsForce) {
   iad::test::expect_complete_log(log, run.report);
   // the in-process simulation of the same push
   const double travel = x.back() - x.front();
-  const double sim_travel = simulated_travel(std::vector<double>(1500, 40.0), "sim");
+  const double sim_travel = simulated_travel(f, "sim");  // the push as the run read it
   ASSERT_TRUE(std::isfinite(sim_travel)) << "the simulation failed";
   std::printf("travel in 3 s: hw %.3f m, in-process simulation %.3f m; %lld overruns\n", travel,
               sim_travel, run.report.overruns);
@@ -72,7 +74,8 @@ TEST(HardwareRun, AKilledSensorEndsInADeviceAtRestAndACompleteLog) {
   const std::string out = out_path("sensor_killed");
   Process p(rig.run_args(out, 3.0));
   ASSERT_TRUE(await_enabled(rig)) << rig.drives.process.output();
-  std::this_thread::sleep_for(std::chrono::seconds(1));  // 1 s of the push
+  // the tare, then 1 s of the push
+  std::this_thread::sleep_for(std::chrono::duration<double>(kForceAfter + 1.0));
   rig.sensor.kill_now();
   const RunOutcome run = finish(p, out);
   EXPECT_EQ(run.exit_code, 1) << run.output;  // a fault latched
@@ -139,7 +142,7 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
 // their measured state; the drive stays in Fault (nobody asked for a reset), and the log has
 // every period
 TEST(HardwareRun, ADriveThatFaultsStopsTheDeviceAndStaysInFault) {
-  Rig rig({"--force", "40,0,0,0,0,0"}, shipped_config_path(), {"--fault-after", "1.0"});
+  Rig rig({"--force", "40,0,0,0,0,0"}, shipped_config_path(), {"--fault-after", "2.0"});
   ASSERT_GT(rig.drives.port, 0);
   const std::string out = out_path("drive_fault");
   Process p(rig.run_args(out, 3.0));
@@ -237,7 +240,7 @@ TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
     std::ofstream(cfg) << with_line(with_line(text, "sensor", sensor), "drives", drives);
     const std::string out = out_path("from_section");
     Process p(
-        {"run", "--config", cfg, "--realtime", "--device", "hw", "--seconds", "1", "--out", out});
+        {"run", "--config", cfg, "--realtime", "--device", "hw", "--seconds", "2.5", "--out", out});
     const RunOutcome run = finish(p, out);
     ASSERT_TRUE(run.log) << run.log_error << "\n" << run.output;
     expect_z_held(*run.log, "z's encoder at 1e5 counts/m on both sides:");
@@ -258,7 +261,7 @@ TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
                                     "\"cia402+udp://127.0.0.1:9\"");
     const std::string out = out_path("flag_over_section");
     Process p({"run", "--config", cfg, "--realtime", "--device", "hw", "--drives",
-               "cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port), "--seconds", "1",
+               "cia402+udp://127.0.0.1:" + std::to_string(rig.drives.port), "--seconds", "2.5",
                "--out", out});
     const RunOutcome run = finish(p, out);
     ASSERT_TRUE(run.log) << run.log_error << "\n" << run.output;

@@ -32,8 +32,8 @@ void poll_until(iad::device::NetftClient& c, Clock::time_point t0, double limit,
 
 TEST(NetftLink, ForcesArriveFromTheEmulatorProcessAndADeadSensorIsSeen) {
   Emulator e("netft",
-             {"--noise", "0", "--force", "12.5,-3.25,40,0.5,-0.25,1.75", "--counts-per-force",
-              "1000000", "--counts-per-torque", "1000000", "--rate", "1000"});
+             {"--noise", "0", "--force-after", "0", "--force", "12.5,-3.25,40,0.5,-0.25,1.75",
+              "--counts-per-force", "1000000", "--counts-per-torque", "1000000", "--rate", "1000"});
   ASSERT_GT(e.port, 0) << "the emulator printed no port";
   iad::device::NetftParams p;
   p.port = e.port;
@@ -62,7 +62,7 @@ TEST(NetftLink, ForcesArriveFromTheEmulatorProcessAndADeadSensorIsSeen) {
 }
 
 TEST(NetftLink, ARecordWithABadStatusIsNeverUsed) {
-  Emulator e("netft", {"--force", "5,0,0,0,0,0", "--status", "2147483648"});
+  Emulator e("netft", {"--force-after", "0", "--force", "5,0,0,0,0,0", "--status", "2147483648"});
   ASSERT_GT(e.port, 0);
   iad::device::NetftParams p;
   p.port = e.port;
@@ -76,7 +76,8 @@ TEST(NetftLink, ARecordWithABadStatusIsNeverUsed) {
 }
 
 TEST(NetftLink, ImplausibleForcesAreCountedNotUsed) {
-  Emulator e("netft", {"--force", "1500,0,0,0,0,0", "--counts-per-force", "1000"});
+  Emulator e("netft",
+             {"--force-after", "0", "--force", "1500,0,0,0,0,0", "--counts-per-force", "1000"});
   ASSERT_GT(e.port, 0);
   iad::device::NetftParams p;
   p.port = e.port;

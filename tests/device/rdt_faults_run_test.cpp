@@ -50,14 +50,14 @@ SensorLine sensor_line(const std::string& out) {
 // simulation of the same push does
 TEST(RdtFaults, ARunThroughAFaultyLinkLogsOnlyTheSensorsForcesAndMoves) {
   const std::string wave = out_path("wave");
-  std::vector<double> push;
   {
     std::ofstream f(wave);
     f << "time,x_force,y_force,z_force,theta_force\n";
     for (int k = 0; k < 5000; ++k) {  // 10 s, 2 ms apart
-      const double x = 40.0 + 0.5 * std::sin(2.0 * std::numbers::pi * 5.0 * k * 0.002);
+      // nobody at the handle for kForceAfter (the run's tare), then the push
+      const double x = (k * 0.002 < kForceAfter ? 0.0 : 40.0) +
+                       0.5 * std::sin(2.0 * std::numbers::pi * 5.0 * k * 0.002);
       f << k * 0.002 << "," << x << ",0,0,0\n";
-      if (k < 1500) push.push_back(x);
     }
   }
   Rig rig({"--noise", "0", "--force-log", wave, "--counts-per-force", "1000000"});
@@ -121,7 +121,8 @@ TEST(RdtFaults, ARunThroughAFaultyLinkLogsOnlyTheSensorsForcesAndMoves) {
   if (run.stop.latched) return;  // stopped: no travel to compare
   const auto& x = log.column("x_position");
   const double travel = x.back() - x.front();
-  const double sim_travel = simulated_travel(push, "faulty_link_sim");
+  // the push as the run read it
+  const double sim_travel = simulated_travel(log.column("x_force"), "faulty_link_sim");
   ASSERT_TRUE(std::isfinite(sim_travel)) << "the simulation failed";
   std::printf(
       "travel in 3 s through the faulty link: %.3f m, in-process simulation %.3f m; %zu "
@@ -142,7 +143,8 @@ TEST(RdtFaults, AStalledLinkEndsInForceSilentAndADeviceAtRest) {
   const std::string out = out_path("stalled_link");
   Process p(rig.run_args(out, 3.0, proxy.port()));
   ASSERT_TRUE(await_enabled(rig)) << rig.drives.process.output();
-  std::this_thread::sleep_for(std::chrono::seconds(1));  // 1 s of the push
+  // the tare, then 1 s of the push
+  std::this_thread::sleep_for(std::chrono::duration<double>(kForceAfter + 1.0));
   proxy.set_faults({.delay = 0.04});
   const RunOutcome run = finish(p, out);
   EXPECT_EQ(run.exit_code, 1) << run.output;  // a fault latched

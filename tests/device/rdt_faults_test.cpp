@@ -31,7 +31,10 @@ using Wrench = std::array<double, 6>;
 // the emulator's constant wrench: whole counts at 1e6 counts per N and per N·m, so that each
 // component arrives exactly
 const Wrench kWrench{12.5, -3.25, 40.0, 0.5, -0.25, 1.75};
+// from the first record (--force-after 0): the link alone, no tare to wait for
 const std::vector<std::string> kConstant{"--noise",
+                                         "0",
+                                         "--force-after",
                                          "0",
                                          "--force",
                                          "12.5,-3.25,40,0.5,-0.25,1.75",

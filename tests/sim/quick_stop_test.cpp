@@ -173,8 +173,9 @@ TEST(QuickStop, TheControllerTakesTheAxisBackAtTheResetWithoutACurrentStep) {
     std::vector<double> current, velocity;
     int k_reset = -1, k_back = -1;
     bool held = true;
-    for (int k = 0; k < 2000; ++k) {  // 1 s after the reset: short of the +x bound
-      const double t = k * kT;
+    // 1 s after the reset: short of the +x bound; t = 0 at the end of the tare
+    for (int k = 0; k < 2000 + iad::test::tare_periods(p); ++k) {
+      const double t = k * kT - iad::test::tare_time(p);
       dev->apply_operator_force(Vec<4>(t >= 0.2 ? 150.0 : 0.0, 0.0, 0.0, 0.0));
       iad::SensorFrame<4> frame = dev->read();
       if (t >= 1.5 && t < 2.5) frame = last;  // frozen

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "closed_loop.hpp"
 #include "iad/core/controller.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/simulated_device.hpp"
@@ -33,10 +34,12 @@ PushRun push(bool variable, double force, double push_s, double seconds) {
   auto sim = *iad::sim::SimulatedDevice::create(config.simulation->device, 1);
   PushRun r;
   const double t = config.controller.period;
-  const int n = static_cast<int>(std::lround(seconds / t));
+  // the push from the end of the tare (nobody at the handle before)
+  const int tare = iad::test::tare_periods(config.controller);
+  const int n = static_cast<int>(std::lround(seconds / t)) + tare;
   for (int k = 0; k < n; ++k) {
     iad::Vec<4> f = iad::Vec<4>::Zero();
-    if (k * t < push_s) f[0] = force;
+    if (k >= tare && (k - tare) * t < push_s) f[0] = force;
     sim.write(ctl.step(sim.read()));
     sim.advance(f);
     const iad::sim::PlantState st = sim.state();

@@ -57,6 +57,7 @@ Trace run(const std::string& scenario, double payload, const std::vector<std::st
   o.seed = 3;
   o.payload = payload;
   o.controller = type;
+  o.record_pre_roll = true;  // z's brake opens at power-up, in the tare
   if (seconds > 0.0) o.seconds = seconds;
   if (scenario == "replay")
     o.replay_force.assign(std::llround(seconds / 0.002), iad::Vec<4>::Zero());

@@ -22,6 +22,16 @@ inline const std::vector<double>& column(const sim::Recording& r, const std::str
   return c ? *c : empty;
 }
 
+/// The force sensor's tare at enable [s] (controller.force.tare_samples periods): a test that
+/// drives the controller itself starts its operator after it, at rest, as run_scenario does.
+inline double tare_time(const ControllerParams<4>& p) {
+  return static_cast<double>(p.force.tare_samples) * p.period;
+}
+/// Its periods.
+inline int tare_periods(const ControllerParams<4>& p) {
+  return p.force.tare_samples;
+}
+
 /// True when any axis was stopped (its `<axis>_stop` column non-zero) at any row.
 inline bool any_stop(const sim::Recording& r) {
   for (const char* a : {"x", "y", "z", "theta"}) {
@@ -35,9 +45,12 @@ inline bool any_stop(const sim::Recording& r) {
 struct Trace {
   sim::Recording rec;
   const std::vector<double>& operator[](const std::string& name) const { return column(rec, name); }
-  /// The row at time t [s], the last one beyond the end.
+  /// The row at time t [s] (t = 0 the operator's start, after a recorded pre-roll), the last
+  /// one beyond the end.
   std::size_t at(double t) const {
-    return std::min(rec.rows() - 1, static_cast<std::size_t>(std::llround(t / rec.period)));
+    const double t0 = -static_cast<double>(rec.pre_roll) * rec.period;
+    return std::min(rec.rows() - 1,
+                    static_cast<std::size_t>(std::max(0LL, std::llround((t - t0) / rec.period))));
   }
   /// The largest faults_latched (the bits of every fault latched), -1 when there is no row.
   double latched() const {

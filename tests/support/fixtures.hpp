@@ -50,12 +50,16 @@ Controller<N> make_controller(const ControllerParams<N>& p) {
 
 /// A controller on the ideal device: step(force) applies the operator's force, reads the frame
 /// of t_k = k T, steps the controller and moves the device where the command puts it (x = x_ref,
-/// v = v_d, or v_d + T a_d with IdealVelocity::Planned).
+/// v = v_d, or v_d + T a_d with IdealVelocity::Planned). It starts enabled and tared: the
+/// force sensor's tare (controller.force.tare_samples periods, nobody at the handle) is over.
 template <int N>
 struct IdealRig {
   IdealRig(const ControllerParams<N>& p, const Vec<N>& position,
            sim::IdealVelocity velocity = sim::IdealVelocity::Desired)
-      : c(make_controller(p)), device(p.period, position, velocity) {}
+      : c(make_controller(p)), device(p.period, position, velocity) {
+    for (int k = 0; k < p.force.tare_samples; ++k)
+      step(Vec<N>::Zero());
+  }
 
   /// One period under `force`; the command is also kept in `last`.
   CommandFrame<N> step(const Vec<N>& force) noexcept {

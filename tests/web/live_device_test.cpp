@@ -38,8 +38,12 @@ struct Rig {
   iad::web::LiveDevice live;
   iad::rt::LoopHooks<4> hooks;
 
+  // the shipped config, the hand on from the first period: no tare (the web side's commands are
+  // this test's subject; the tare has tests of its own, and serve's tests wait for it)
   static iad::io::Config load() {
-    return *iad::io::load_config(IAD_SOURCE_DIR "/configs/iad4.yaml");
+    auto c = *iad::io::load_config(IAD_SOURCE_DIR "/configs/iad4.yaml");
+    c.controller.force.tare_samples = 0;
+    return c;
   }
   static iad::rt::LoopOptions options(std::int64_t periods) {
     iad::rt::LoopOptions o;

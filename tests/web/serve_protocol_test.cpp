@@ -307,6 +307,9 @@ struct Serve {
     if (!process.wait_for(key, 20.0)) return;
     const auto& o = process.output();
     port = std::atoi(o.c_str() + o.find(key) + key.size());
+    // the force sensor's tare at enable (controller.force.tare_samples: 0.5 s), nobody at the
+    // handle: a push during it is refused (force-invalid), as it is on a real device
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
   }
   /// Stops it (SIGTERM: the device, then the loop) and reads its timing report.
   iad::test::LoopReport stop() {

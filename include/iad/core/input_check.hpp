@@ -114,6 +114,8 @@ struct Measurement {
   Vec<N> position{Vec<N>::Zero()};  ///< accepted, else predicted; last known when unmeasured
   Vec<N> velocity{Vec<N>::Zero()};  ///< v̂; NaN where there is no estimate (no feedback)
   Vec<N> force{Vec<N>::Zero()};     ///< the frame's force; NaN where invalid
+  Vec<N> reading{Vec<N>::Zero()};   ///< the force as read, its bias in it (ForceBias takes
+                                    ///< the bias out of `force`): a stuck sensor's is constant
   AxisMask accepted;                ///< the position sample was accepted
   AxisMask measured;                ///< a position is known (accepted or predicted)
   AxisMask repeated;                ///< the accepted sample again (no new one): predicted

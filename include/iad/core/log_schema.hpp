@@ -55,7 +55,10 @@ struct Column {
 
 /// Every column, in canonical order within its kind (global or per axis).
 inline constexpr std::array<Column, 26> kColumns{{
-    {"time", false, "s", "s", Source::Sensor, "the frame's timestamp (SensorFrame::time)"},
+    {"time", false, "s", "s", Source::Sensor,
+     "the frame's timestamp (SensorFrame::time); in `simulate`'s log t = 0 is the operator's "
+     "start and the rows before it (t < 0) are the force sensor's tare at enable, nobody at the "
+     "handle (controller.force.tare_samples)"},
     {"force", true, "N", "N·m", Source::Sensor, "handle force (torque on theta), as measured"},
     {"position", true, "m", "rad", Source::Sensor, "encoder position, as measured"},
     {"velocity", true, "m/s", "rad/s", Source::Controller,

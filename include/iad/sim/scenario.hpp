@@ -3,6 +3,7 @@
 /// simulated IAD through the controller exactly as hardware would be driven:
 ///
 /// <pre>
+///   first, the controller's tare window at rest (RunOptions::pre_roll periods, t < 0)
 ///   every period k:  f_H = operator.force(state)   apply_operator_force(f_H)
 ///                    frame = device.read()   command = controller.step(frame)
 ///                    device.write(command)   record(frame, command, state)   device.advance()
@@ -67,7 +68,14 @@ struct RunOptions {
   std::uint64_t seed{1};                     ///< sensor and operator noise
   int subject{0};                            ///< virtual subject of maze and circles, >= 0
   std::vector<Vec<4>> replay_force;          ///< force samples at the period, for "replay"
-  std::vector<FaultEvent> faults;            ///< injected faults (faults.hpp)
+  std::vector<FaultEvent> faults;            ///< injected faults (faults.hpp), t as recorded
+  /// Periods at rest before the operator starts: by default the controller's tare window
+  /// (controller.force.tare_samples; none for the identify-* runs). The operator, the faults
+  /// and the figures keep t = 0 as their start.
+  std::optional<int> pre_roll;
+  /// Records the pre-roll's rows too, with t < 0 (a log that `replay` runs again from the
+  /// tare: iadctl simulate); otherwise the recording starts at t = 0.
+  bool record_pre_roll{false};
   std::function<void(double fraction_done)> progress;  ///< optional, about every 1 %
   /// When set, each period's row (Recording::names' order) goes here and the Recording keeps
   /// no columns: a run of any length in constant memory.
@@ -85,6 +93,7 @@ struct Recording {
   int subject{0};
   double payload{0.0};
   double period{0.002};
+  std::size_t pre_roll{0};  ///< recorded rows with t < 0: the tare at rest, nobody at the handle
   std::vector<std::string> names;
   std::vector<std::vector<double>> columns;
   SafetyOutcome safety;  ///< what the safety functions did (empty for the identify-* runs)
