@@ -3,7 +3,6 @@
 #include "iad/core/log_schema.hpp"
 #include "iad/core/paper_params.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>

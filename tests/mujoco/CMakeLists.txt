@@ -5,19 +5,19 @@ if(TARGET iadctl)
 endif()
 # the fault campaign of the safety functions, every case, on MuJoCo
 iad_add_test(mujoco_fault_tests SOURCES ../sim/fault_test.cpp LIBS iad::mujoco iad::sim iad::io
-             PREFIX "mujoco." DEFINES IAD_CAMPAIGN_MUJOCO)
+             PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the payload estimate's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_payload_tests SOURCES ../sim/payload_estimation_test.cpp
-             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_PAYLOAD_MUJOCO)
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # z under loads its model does not know (the brake's release, a sudden load), on MuJoCo
 iad_add_test(mujoco_weight_tests SOURCES ../sim/weight_axis_test.cpp
-             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_WEIGHT_MUJOCO)
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the hard push and letting go, on MuJoCo
 iad_add_test(mujoco_push_tests SOURCES ../sim/push_release_test.cpp LIBS iad::mujoco iad::sim iad::io
              PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the drive's quick stop of a lost axis, judged on the plant, on MuJoCo
 iad_add_test(mujoco_quick_stop_tests SOURCES ../sim/quick_stop_test.cpp LIBS iad::mujoco iad::sim iad::io
-             PREFIX "mujoco." DEFINES IAD_QUICK_STOP_MUJOCO)
+             PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the force sensor's offset and drift, on MuJoCo
 iad_add_test(mujoco_force_bias_tests SOURCES ../sim/force_bias_closed_loop_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
@@ -26,4 +26,4 @@ iad_add_test(mujoco_stiff_arm_tests SOURCES ../sim/stiff_arm_test.cpp
              LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)
 # the input check's closed-loop figures, on MuJoCo
 iad_add_test(mujoco_input_tests SOURCES ../sim/input_closed_loop_test.cpp
-             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_INPUT_MUJOCO)
+             LIBS iad::mujoco iad::sim iad::io PREFIX "mujoco." DEFINES IAD_ENGINE_MUJOCO)

@@ -19,14 +19,12 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop.hpp"
 #include "iad/core/jerk_limiter.hpp"
 #include "iad/core/safe_stop.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_CAMPAIGN_MUJOCO  // the same campaign on the MuJoCo device (tests/mujoco)
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
@@ -82,12 +80,7 @@ iad::sim::Recording run(const Phase& ph, double payload, iad::ControllerType typ
   o.seed = 7;
   o.replay_force = push(ph, seconds);
   o.faults = std::move(faults);
-#ifdef IAD_CAMPAIGN_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(*config().simulation, controller(payload, type), o);
-  EXPECT_TRUE(r) << r.error().message;
-  return r ? *r : iad::sim::Recording{};
+  return iad::test::run(*config().simulation, controller(payload, type), o);
 }
 
 const std::vector<double>& col(const iad::sim::Recording& r, const std::string& name) {

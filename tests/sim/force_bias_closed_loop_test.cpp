@@ -23,9 +23,6 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_ENGINE_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
@@ -66,12 +63,7 @@ iad::sim::Recording run(const iad::ControllerParams<4>& p, const Sensor& s,
   o.replay_force = std::move(force);
   o.pre_roll = pre_roll;
   o.record_pre_roll = true;
-#ifdef IAD_ENGINE_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(sim, p, o);
-  EXPECT_TRUE(r) << r.error().message;
-  return r ? *r : iad::sim::Recording{};
+  return iad::test::run(sim, p, o);
 }
 
 using iad::test::column;
@@ -88,6 +80,19 @@ Vec<4> excursion(const iad::sim::Recording& r) {
   return e;
 }
 
+/// Every axis's excursion (printed after `what`) within `bound` [m, rad on θ], and no fault
+/// latched: a device that nobody moves stays where it is.
+void expect_still(const iad::sim::Recording& r, double bound, const std::string& what) {
+  const Vec<4> e = excursion(r);
+  std::printf("%s: x %.2f y %.2f z %.2f mm, theta %.4f rad\n", what.c_str(), 1e3 * e[0], 1e3 * e[1],
+              1e3 * e[2], e[3]);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_LE(e[i], bound) << kAxes[i] << ": " << what;
+  const auto& latched = column(r, "faults_latched");
+  ASSERT_FALSE(latched.empty()) << what;
+  EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0) << what;
+}
+
 std::vector<Vec<4>> silence(double seconds) {
   return std::vector<Vec<4>>(static_cast<std::size_t>(std::llround(seconds / kT)), Vec<4>::Zero());
 }
@@ -97,15 +102,8 @@ std::vector<Vec<4>> silence(double seconds) {
 TEST(SensorOffset, ATaredPowerUpOffsetMovesNoAxis) {
   Sensor s;
   s.offset = Vec<4>(10.0, -10.0, 10.0, 1.0);
-  const auto tared = run(with_bias(true, true), s, silence(60.0));
-  const Vec<4> e = excursion(tared);
-  std::printf("10 N (1 N·m) at power-up, tared, 60 s: x %.2f y %.2f z %.2f mm, theta %.4f rad\n",
-              1e3 * e[0], 1e3 * e[1], 1e3 * e[2], e[3]);
-  for (int i = 0; i < 3; ++i)
-    EXPECT_LE(e[i], 0.005) << kAxes[i];
-  EXPECT_LE(e[3], 0.005) << "theta";
-  const auto& latched = column(tared, "faults_latched");
-  EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0);
+  expect_still(run(with_bias(true, true), s, silence(60.0)), 0.005,
+               "10 N (1 N·m) at power-up, tared, 60 s");
 
   // the contrast: without the tare, the admittance turns (10 - f_db)/c into x's speed
   const auto untared = run(with_bias(false, false), s, silence(10.0));
@@ -119,31 +117,16 @@ TEST(SensorOffset, ARandomPowerUpOffsetOfEachSeedIsTaredAway) {
   Sensor s;
   s.offset_max = Vec<4>(10.0, 10.0, 10.0, 1.0);
   for (std::uint64_t seed : {1u, 2u, 3u}) {
-    const auto r = run(with_bias(true, true), s, silence(60.0), seed);
-    const Vec<4> e = excursion(r);
-    std::printf("seed %u, tared, 60 s: x %.2f y %.2f z %.2f mm, theta %.4f rad\n",
-                static_cast<unsigned>(seed), 1e3 * e[0], 1e3 * e[1], 1e3 * e[2], e[3]);
-    for (int i = 0; i < 4; ++i)
-      EXPECT_LE(e[i], 0.005) << kAxes[i] << " seed " << seed;
-    const auto& latched = column(r, "faults_latched");
-    EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0) << seed;
+    expect_still(run(with_bias(true, true), s, silence(60.0), seed), 0.005,
+                 "seed " + std::to_string(seed) + ", tared, 60 s");
   }
 }
 
 TEST(SensorDrift, TenMinutesOfDriftWithNoHandMoveNoAxis) {
   Sensor s;
   s.drift_rate = Vec<4>(0.05, -0.05, 0.05, 0.005);  // 3 N/min, θ 0.3 N·m/min
-  const auto r = run(with_bias(true, true), s, silence(600.0));
-  const Vec<4> e = excursion(r);
-  std::printf(
-      "3 N/min (0.3 N·m/min) for 10 min, tracked: x %.2f y %.2f z %.2f mm, theta %.4f rad\n",
-      1e3 * e[0], 1e3 * e[1], 1e3 * e[2], e[3]);
-  for (int i = 0; i < 3; ++i)
-    EXPECT_LE(e[i], 0.020) << kAxes[i];
-  EXPECT_LE(e[3], 0.02) << "theta";
-
-  const auto& latched = column(r, "faults_latched");
-  EXPECT_EQ(*std::max_element(latched.begin(), latched.end()), 0.0);
+  expect_still(run(with_bias(true, true), s, silence(600.0)), 0.020,
+               "3 N/min (0.3 N·m/min) for 10 min, tracked");
 
   // the contrast: tared but not tracked, the drift reaches past the dead band: the device is
   // commanded to move while nobody is there, and the standstill monitor of the hands-off
@@ -193,12 +176,7 @@ iad::sim::Recording guided_then_released(const iad::ControllerParams<4>& p, doub
   o.faults.push_back(*iad::sim::parse_fault("release@" + std::to_string(release)));
   if (enabling_on_handle)
     o.faults.push_back(*iad::sim::parse_fault("enabling-release@" + std::to_string(release)));
-#ifdef IAD_ENGINE_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(sim, p, o);
-  EXPECT_TRUE(r) << r.error().message;
-  return r ? *r : iad::sim::Recording{};
+  return iad::test::run(sim, p, o);
 }
 
 struct Release {

@@ -23,19 +23,12 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_INPUT_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
 constexpr double kT = 0.002;
 
-#ifdef IAD_INPUT_MUJOCO
-constexpr const char* kDevice = "mujoco";
-#else
-constexpr const char* kDevice = "sim";
-#endif
+using iad::test::kDevice;
 
 const iad::io::Config& config() {
   return iad::test::shipped_config();
@@ -70,9 +63,7 @@ Outcome run(double force, const std::vector<iad::sim::FaultEvent>& faults, doubl
     if (static_cast<double>(k) * kT >= 0.2) o.replay_force[k][0] = force;
   }
   o.faults = faults;
-#ifdef IAD_INPUT_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
+  o.engine = iad::test::engine();
   iad::ControllerParams<4> cp = config().controller;
   cp.type = type;
   auto r = iad::sim::run_scenario(*config().simulation, cp, o);

@@ -22,9 +22,6 @@
 #include "iad/sim/operators.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_PAYLOAD_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
@@ -46,9 +43,7 @@ Outcome run(const std::string& scenario, double kg, double at, bool estimate = t
     EXPECT_TRUE(e) << e.error().message;
     o.faults.push_back(*e);
   }
-#ifdef IAD_PAYLOAD_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
+  o.engine = iad::test::engine();
   iad::ControllerParams<4> cp = config().controller;
   cp.payload_estimation.enabled = estimate;
   auto r = iad::sim::run_scenario(*config().simulation, cp, o);
@@ -89,9 +84,7 @@ TEST_P(Attach, CausesNoStopAndZComesToRestWithinItsBound) {
     auto e = iad::sim::parse_fault("payload-add@2=" + std::to_string(c.kg));
     ASSERT_TRUE(e);
     o.faults.push_back(*e);
-#ifdef IAD_PAYLOAD_MUJOCO
-    o.engine = iad::mujoco::engine_factory();
-#endif
+    o.engine = iad::test::engine();
     auto rec = iad::sim::run_scenario(*config().simulation, config().controller, o);
     ASSERT_TRUE(rec) << rec.error().message;
     r.rec = *rec;
@@ -194,9 +187,7 @@ TEST(PayloadEstimation, TrackingWithTheEstimateIsAsGoodAsWithTheModelTold) {
     o.scenario = "back-and-forth-x";
     o.seed = 3;
     o.payload = kg;
-#ifdef IAD_PAYLOAD_MUJOCO
-    o.engine = iad::mujoco::engine_factory();
-#endif
+    o.engine = iad::test::engine();
     iad::ControllerParams<4> told = config().controller;
     told.payload_estimation.enabled = false;
     told.model.payload = kg;
@@ -242,9 +233,7 @@ TEST(PayloadEstimation, AStandstillWindowTurnedOffStaysOff) {
   auto e = iad::sim::parse_fault("payload-add@2=113");
   ASSERT_TRUE(e);
   o.faults.push_back(*e);
-#ifdef IAD_PAYLOAD_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
+  o.engine = iad::test::engine();
   iad::ControllerParams<4> cp = config().controller;
   cp.safety.standstill_window.setZero();
   auto rec = iad::sim::run_scenario(*config().simulation, cp, o);

@@ -24,20 +24,13 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_ENGINE_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
 using iad::Vec;
 
 constexpr double kT = 0.002;
-#ifdef IAD_ENGINE_MUJOCO
-constexpr const char* kDevice = "mujoco";
-#else
-constexpr const char* kDevice = "sim";
-#endif
+using iad::test::kDevice;
 
 iad::sim::Recording run(const iad::ControllerParams<4>& p, std::vector<Vec<4>> force,
                         double payload = 0.0) {
@@ -47,12 +40,7 @@ iad::sim::Recording run(const iad::ControllerParams<4>& p, std::vector<Vec<4>> f
   o.seed = 3;
   o.payload = payload;
   o.replay_force = std::move(force);
-#ifdef IAD_ENGINE_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(*c.simulation, p, o);
-  EXPECT_TRUE(r) << r.error().message;
-  return r ? *r : iad::sim::Recording{};
+  return iad::test::run(*c.simulation, p, o);
 }
 
 using iad::test::any_stop;

@@ -22,9 +22,6 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_QUICK_STOP_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
@@ -50,9 +47,7 @@ iad::sim::Recording run(ControllerType type, double payload, std::vector<Vec<4>>
   o.seed = 5;
   o.replay_force = std::move(force);
   o.faults.push_back(*iad::sim::parse_fault(fault));
-#ifdef IAD_QUICK_STOP_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
+  o.engine = iad::test::engine();
   auto p = config().controller;
   p.model.payload = payload;
   auto r = iad::sim::run_scenario(*config().simulation, p, o);
@@ -66,13 +61,7 @@ bool quick(const iad::sim::Recording& r, std::size_t k, int axis) {
   return (static_cast<unsigned>(column(r, "quick_stop")[k]) >> axis) & 1u;
 }
 
-const char* device_name() {
-#ifdef IAD_QUICK_STOP_MUJOCO
-  return "mujoco";
-#else
-  return "sim";
-#endif
-}
+using iad::test::kDevice;
 
 }  // namespace
 
@@ -116,7 +105,7 @@ TEST(QuickStop, AFiveSecondDropoutUnderA300NPushEndsAtRestInsideTheTravel) {
       std::printf(
           "%s %s %3.0f kg: x %.3f m at the hand-over, %.3f m at the end (%.4f m/s), the "
           "drive's hold %.2f A\n",
-          device_name(), iad::to_string(type), payload, x[k_qs], x[n - 1], v[n - 1], i[n - 1]);
+          kDevice, iad::to_string(type), payload, x[k_qs], x[n - 1], v[n - 1], i[n - 1]);
     }
   }
 }
@@ -144,8 +133,8 @@ TEST(QuickStop, AtVsatTheDriveStopsOnItsOwnRamp) {
     EXPECT_LE(x_max - x[k0], coast + ramp + 0.02) << "v at the loss " << v0;
     EXPECT_LT(std::fabs(v[n - 1]), 0.005);
     EXPECT_LT(x_max - x[n - 1], 0.005) << "held where it stopped, no way back";
-    std::printf("%s %s: lost at %.3f m/s, stopped %.3f m on (ramp %.3f + coast %.3f)\n",
-                device_name(), iad::to_string(type), v0, x_max - x[k0], ramp, coast);
+    std::printf("%s %s: lost at %.3f m/s, stopped %.3f m on (ramp %.3f + coast %.3f)\n", kDevice,
+                iad::to_string(type), v0, x_max - x[k0], ramp, coast);
   }
 }
 
@@ -162,19 +151,15 @@ TEST(QuickStop, TheControllerTakesTheAxisBackAtTheResetWithoutACurrentStep) {
     p.type = type;
     auto ctl = iad::Controller<4>::create(p);
     ASSERT_TRUE(ctl) << ctl.error().message;
-#ifdef IAD_QUICK_STOP_MUJOCO
-    auto dev = iad::sim::SimulatedDevice::create(config().simulation->device, 3,
-                                                 iad::mujoco::engine_factory());
-#else
-    auto dev = iad::sim::SimulatedDevice::create(config().simulation->device, 3);
-#endif
+    auto dev =
+        iad::sim::SimulatedDevice::create(config().simulation->device, 3, iad::test::engine());
     ASSERT_TRUE(dev) << dev.error().message;
     iad::SensorFrame<4> last;
     std::vector<double> current, velocity;
     int k_reset = -1, k_back = -1;
     bool held = true;
     // 1 s after the reset: short of the +x bound; t = 0 at the end of the tare
-    for (int k = 0; k < 2000 + iad::test::tare_periods(p); ++k) {
+    for (int k = 0; k < 2000 + p.force.tare_samples; ++k) {
       const double t = k * kT - iad::test::tare_time(p);
       dev->apply_operator_force(Vec<4>(t >= 0.2 ? 150.0 : 0.0, 0.0, 0.0, 0.0));
       iad::SensorFrame<4> frame = dev->read();
@@ -203,7 +188,7 @@ TEST(QuickStop, TheControllerTakesTheAxisBackAtTheResetWithoutACurrentStep) {
     std::printf(
         "%s %s: reset at %.3f s, taken back at %.3f s, largest current change %.2f A per "
         "period (the ramp's step %.2f), %.3f m/s at the end\n",
-        device_name(), iad::to_string(type), k_reset * kT, k_back * kT, di, pp.resume_step[0],
+        kDevice, iad::to_string(type), k_reset * kT, k_back * kT, di, pp.resume_step[0],
         velocity.back());
   }
 }

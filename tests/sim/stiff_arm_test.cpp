@@ -18,9 +18,6 @@
 #include "closed_loop.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_ENGINE_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-#endif
 
 namespace {
 
@@ -87,12 +84,7 @@ iad::sim::Recording maze(iad::ControllerType type, bool guard) {
   o.controller = type;
   o.seed = 1;
   o.seconds = 20.0;
-#ifdef IAD_ENGINE_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(sim, p, o);
-  EXPECT_TRUE(r) << r.error().message;
-  return r ? *r : iad::sim::Recording{};
+  return iad::test::run(sim, p, o);
 }
 
 }  // namespace

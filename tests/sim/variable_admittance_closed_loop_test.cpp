@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "closed_loop.hpp"
 #include "iad/core/controller.hpp"
 #include "iad/io/config.hpp"
 #include "iad/sim/simulated_device.hpp"
@@ -35,7 +34,7 @@ PushRun push(bool variable, double force, double push_s, double seconds) {
   PushRun r;
   const double t = config.controller.period;
   // the push from the end of the tare (nobody at the handle before)
-  const int tare = iad::test::tare_periods(config.controller);
+  const int tare = config.controller.force.tare_samples;
   const int n = static_cast<int>(std::lround(seconds / t)) + tare;
   for (int k = 0; k < n; ++k) {
     iad::Vec<4> f = iad::Vec<4>::Zero();

@@ -35,12 +35,7 @@
 #include "iad/io/config.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
-#ifdef IAD_WEIGHT_MUJOCO
-#include "iad/mujoco/mujoco_plant.hpp"
-constexpr const char* kDevice = "mujoco";
-#else
-constexpr const char* kDevice = "sim";
-#endif
+using iad::test::kDevice;
 
 namespace {
 
@@ -66,12 +61,7 @@ Trace run(const std::string& scenario, double payload, const std::vector<std::st
     EXPECT_TRUE(e) << f << ": " << e.error().message;
     if (e) o.faults.push_back(*e);
   }
-#ifdef IAD_WEIGHT_MUJOCO
-  o.engine = iad::mujoco::engine_factory();
-#endif
-  auto r = iad::sim::run_scenario(*config().simulation, config().controller, o);
-  EXPECT_TRUE(r) << r.error().message;
-  return Trace{r ? *r : iad::sim::Recording{}};
+  return Trace{iad::test::run(*config().simulation, config().controller, o)};
 }
 
 // the periods where z's brake command falls: the brake opens there
@@ -251,9 +241,7 @@ TEST(WeightAxis, AWeakDriveWithZAtRestIsBrakedBeforeZFallsTwentyMillimetres) {
     for (std::size_t k = 100; k < o.replay_force.size(); ++k)
       o.replay_force[k][0] = 150.0;
     o.faults.push_back(*iad::sim::parse_fault("current-limit@1.5"));
-#ifdef IAD_WEIGHT_MUJOCO
-    o.engine = iad::mujoco::engine_factory();
-#endif
+    o.engine = iad::test::engine();
     auto rec = iad::sim::run_scenario(*config().simulation, config().controller, o);
     ASSERT_TRUE(rec) << rec.error().message;
     const Trace r{*rec};

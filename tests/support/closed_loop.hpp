@@ -1,7 +1,8 @@
 #pragma once
-/// The closed-loop tests' harness (tests/sim, built again by tests/mujoco): a recording's
-/// columns, whether it stopped, the faults it latched, and the pushes those tests replay.
-/// Header-only; for tests that link iad::sim.
+/// The closed-loop tests' harness (tests/sim, built again by tests/mujoco with
+/// IAD_ENGINE_MUJOCO): the device they run on, a recording's columns, whether it stopped, the
+/// faults it latched, and the pushes those tests replay. Header-only; for tests that link
+/// iad::sim (and iad::mujoco with IAD_ENGINE_MUJOCO).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,8 +12,26 @@
 #include <vector>
 
 #include "iad/sim/scenario.hpp"
+#ifdef IAD_ENGINE_MUJOCO
+#include "iad/mujoco/mujoco_plant.hpp"
+#endif
 
 namespace iad::test {
+
+#ifdef IAD_ENGINE_MUJOCO
+inline constexpr const char* kDevice = "mujoco";
+#else
+inline constexpr const char* kDevice = "sim";
+#endif
+
+/// The mechanics of the device the test runs on: MuJoCo's, or empty (the project's plant).
+inline sim::EngineFactory engine() {
+#ifdef IAD_ENGINE_MUJOCO
+  return mujoco::engine_factory();
+#else
+  return {};
+#endif
+}
 
 /// A column of the recording, by name; empty (and a test failure) when there is none.
 inline const std::vector<double>& column(const sim::Recording& r, const std::string& name) {
@@ -22,14 +41,20 @@ inline const std::vector<double>& column(const sim::Recording& r, const std::str
   return c ? *c : empty;
 }
 
+/// run_scenario on the test's device (engine()); a run that fails is a test failure, and an
+/// empty recording.
+inline sim::Recording run(const sim::SimParams& params, const ControllerParams<4>& controller,
+                          sim::RunOptions o) {
+  o.engine = engine();
+  auto r = sim::run_scenario(params, controller, o);
+  EXPECT_TRUE(r) << (r ? "" : r.error().message);
+  return r ? std::move(*r) : sim::Recording{};
+}
+
 /// The force sensor's tare at enable [s] (controller.force.tare_samples periods): a test that
 /// drives the controller itself starts its operator after it, at rest, as run_scenario does.
 inline double tare_time(const ControllerParams<4>& p) {
   return static_cast<double>(p.force.tare_samples) * p.period;
-}
-/// Its periods.
-inline int tare_periods(const ControllerParams<4>& p) {
-  return p.force.tare_samples;
 }
 
 /// True when any axis was stopped (its `<axis>_stop` column non-zero) at any row.
