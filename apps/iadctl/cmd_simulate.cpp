@@ -6,6 +6,7 @@
 /// configuration (LOG.config.yaml) and what produced the log (LOG.meta.json).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -63,26 +64,31 @@ iad::Expected<std::vector<iad::Vec<4>>> read_force_log(const std::string& path, 
     return iad::unexpected(iad::ErrorCode::ParseError,
                            path + ": no force column (x_force, y_force, z_force or theta_force)");
   }
-  const double seconds = static_cast<double>(t->rows()) * period;
+  // a simulate log's tare (t < 0, nobody at the handle) is not replayed: this run takes its own
+  const auto& time = t->column("time");
+  const std::size_t first = static_cast<std::size_t>(
+      std::find_if(time.begin(), time.end(), [](double v) { return !(v < 0.0); }) - time.begin());
+  const std::size_t rows = t->rows() - first;
+  const double seconds = static_cast<double>(rows) * period;
   if (seconds > kMaxForceLogSeconds) {
     return iad::unexpected(iad::ErrorCode::ParseError,
-                           path + ": " + std::to_string(t->rows()) + " rows (" +
+                           path + ": " + std::to_string(rows) + " rows (" +
                                std::to_string(static_cast<long long>(seconds)) +
                                " s): longer than the 8 hours a force log may drive");
   }
-  std::vector<iad::Vec<4>> force(t->rows(), iad::Vec<4>::Zero());
+  std::vector<iad::Vec<4>> force(rows, iad::Vec<4>::Zero());
   for (int i = 0; i < 4; ++i) {
     const std::string name =
         iad::io::axis_column(iad::kIadAxisNames[static_cast<std::size_t>(i)], "force");
     if (!t->has(name)) continue;
     const auto& c = t->column(name);
-    for (std::size_t k = 0; k < c.size(); ++k) {
+    for (std::size_t k = first; k < c.size(); ++k) {
       if (!std::isfinite(c[k])) {
         return iad::unexpected(iad::ErrorCode::ParseError,
                                path + ":" + std::to_string(k + 2) + ": column '" + name +
                                    "': not finite (a force log drives the plant)");
       }
-      force[k][i] = c[k];
+      force[k - first][i] = c[k];
     }
   }
   return force;

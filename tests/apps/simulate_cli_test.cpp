@@ -76,6 +76,30 @@ TEST(SimulateCli, ReplaysAForceLog) {
   EXPECT_GT(t->rows(), 200u);
 }
 
+// a simulate log as the force log of another run: its tare (t < 0) is not replayed, the new run
+// takes its own, and the push keeps its time: the new run's operator force at t is the first
+// run's reading at t
+TEST(SimulateCli, ASimulateLogReplaysWithItsPushAtItsTime) {
+  const std::string first = cli::binary("simulate_first.csv");
+  const std::string again = cli::binary("simulate_again.csv");
+  ASSERT_EQ(
+      cli::run("simulate --scenario sine --seconds 1 --quiet --out '" + first + "'").exit_code, 0);
+  ASSERT_EQ(cli::run("simulate --scenario replay --force-log '" + first + "' --quiet --out '" +
+                     again + "'")
+                .exit_code,
+            0);
+  const auto a = iad::io::read_log(first), b = iad::io::read_log(again);
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->rows(), b->rows());
+  const auto& ta = a->column("time");
+  const auto& tb = b->column("time");
+  for (std::size_t k = 0; k < a->rows(); ++k) {
+    ASSERT_EQ(ta[k], tb[k]) << k;
+    const double expected = ta[k] < 0.0 ? 0.0 : a->column("x_force")[k];
+    ASSERT_EQ(b->column("x_operator_force")[k], expected) << "t " << ta[k];
+  }
+}
+
 TEST(SimulateCli, ListNamesTheFaultKindsWithTheirForms) {
   const auto r = cli::run("simulate --list");
   EXPECT_EQ(r.exit_code, 0);
