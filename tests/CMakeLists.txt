@@ -42,6 +42,14 @@ if(NOT IAD_SANITIZE AND TARGET iadctl AND TARGET iad_experiments)
   set_tests_properties(Install.ExamplesBuildAndRunAgainstTheInstalledPrefix PROPERTIES TIMEOUT 900)
 endif()
 
+# the linear model of the device and a person's arm, scripts/coupled-stability (pytest)
+if(Python3_EXECUTABLE)
+  add_test(NAME Scripts.CoupledStabilityModel
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/scripts
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
 # the Python module against the CLI (pytest, Debian's python3-pytest)
 if(TARGET iadctl_python AND TARGET iadctl)
   add_test(NAME Python.ModuleEqualsTheCliAndItsSweep
