@@ -48,6 +48,10 @@ if(Python3_EXECUTABLE)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/scripts
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  if(TARGET iadctl)
+    set_tests_properties(Scripts.CoupledStabilityModel PROPERTIES
+      ENVIRONMENT "IADCTL=$<TARGET_FILE:iadctl>")
+  endif()
 endif()
 
 # the Python module against the CLI (pytest, Debian's python3-pytest)

@@ -1,10 +1,15 @@
 /// iadctl check-config FILE: validates a config, prints every error with file, line and key.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 #include "command.hpp"
 #include "iad/io/config.hpp"
 #include "iad/io/log_format.hpp"
+#include "iad/sim/coupled_stability.hpp"
 
 namespace {
 
@@ -66,9 +71,44 @@ int run(const std::string& file, bool reference, bool log_reference) {
               iad::format_number(c.model.payload_max).c_str());
   std::printf("  loop lag          %s s\n", axes(lag).c_str());
   std::printf("  stop from v_sat   %s\n", axes(distance).c_str());
+  // the coupled loop with the simulated subjects' least damped arm (linear, conservative), on
+  // x and y: the arm of operators.human acts in the horizontal plane
+  std::string coupled_note;
+  if (config->simulation &&
+      (c.type == iad::ControllerType::Pid || c.type == iad::ControllerType::ComputedTorque)) {
+    const auto& h = config->simulation->operators.human;
+    std::array<double, 2> onset{};
+    for (int i = 0; i < 2; ++i) {
+      onset[static_cast<std::size_t>(i)] = std::numeric_limits<double>::infinity();
+      for (double m_a : {h.mass_min, h.mass_max}) {
+        const auto l =
+            iad::sim::coupled_loop(c, config->simulation->device, i, c.type, h.damping_min, m_a);
+        if (l)
+          onset[static_cast<std::size_t>(i)] =
+              std::min(onset[static_cast<std::size_t>(i)], l->onset_stiffness);
+      }
+      if (onset[static_cast<std::size_t>(i)] <= h.stiffness_max && coupled_note.empty()) {
+        coupled_note = "the linear model of the coupled loop is unstable on " +
+                       std::string(iad::kIadAxisNames[static_cast<std::size_t>(i)]) +
+                       " from an arm of " +
+                       iad::format_number(std::round(onset[static_cast<std::size_t>(i)])) +
+                       " N/m, inside the simulated subjects' stiffness (up to " +
+                       iad::format_number(h.stiffness_max) +
+                       " N/m); the model is conservative (docs/safety.md#the-coupled-loop-linear)";
+      }
+    }
+    std::printf(
+        "  coupled loop      %s with an arm of %s N·s/m, %s-%s kg: unstable from x %s, "
+        "y %s N/m (linear, conservative: docs/safety.md#the-coupled-loop-linear)\n",
+        iad::to_string(c.type), iad::format_number(h.damping_min).c_str(),
+        iad::format_number(h.mass_min).c_str(), iad::format_number(h.mass_max).c_str(),
+        iad::format_number(std::round(onset[0])).c_str(),
+        iad::format_number(std::round(onset[1])).c_str());
+  }
   // what holds, but only in part
   for (const auto& a : c.advisories())
     std::printf("%s: note: controller.%s: %s\n", file.c_str(), a.path.c_str(), a.message.c_str());
+  if (!coupled_note.empty()) std::printf("%s: note: %s\n", file.c_str(), coupled_note.c_str());
   return iadctl::kExitOk;
 }
 

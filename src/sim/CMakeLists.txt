@@ -1,6 +1,7 @@
 add_library(iad_sim
   faults.cpp
   drive_quick_stop.cpp
+  coupled_stability.cpp
   excitation.cpp
   operators.cpp
   plant.cpp

@@ -2,13 +2,16 @@
 (docs/safety.md#the-coupled-loop-linear) against a closed form, and its grid on the shipped
 config (pytest, Debian's python3-pytest)."""
 import copy
+import os
 import pathlib
+import re
 import subprocess
 import sys
 import importlib.util
 from importlib.machinery import SourceFileLoader
 
 import numpy as np
+import pytest
 import yaml
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -71,3 +74,38 @@ def test_the_script_refuses_a_bad_axis_and_a_missing_config():
     assert r.returncode == 2 and "nonexistent" in r.stderr
     r = run("--json")
     assert r.returncode == 0 and '"x.ct"' in r.stdout
+
+
+def onset(ax, law, b_a, m_a):
+    """The smallest unstable K_a [N/m] in [100, 2e4], by bisection (as the C++ side does)."""
+    w = CS.frequencies(ax.T)
+    y = ax.admittance(1j * w, law)
+    lo, hi = 100.0, 2e4
+    for _ in range(40):
+        mid = np.sqrt(lo * hi)
+        if CS.rhp_zeros(y, w, mid, b_a, m_a) == 0:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+def test_check_config_reports_the_onset_this_model_gives(tmp_path):
+    # iad::sim::coupled_loop (C++) and this script are the same model written twice: the onset
+    # `iadctl check-config` prints agrees within 1 N/m for both laws
+    iadctl = os.environ.get("IADCTL")
+    if not iadctl:
+        pytest.skip("IADCTL (the iadctl binary) is not set")
+    h = CONFIG["simulation"]["operators"]["human"]
+    for law in ("ct", "pid"):
+        cfg = tmp_path / f"{law}.yaml"
+        text = (ROOT / "configs" / "iad4.yaml").read_text()
+        cfg.write_text(re.sub(r"\n  type: \w+", f"\n  type: {law}", text, count=1))
+        r = subprocess.run([iadctl, "check-config", str(cfg)], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        m = re.search(r"coupled loop +(\w+) .* unstable from x (\d+), y (\d+) N/m", r.stdout)
+        assert m and m.group(1) == law, r.stdout
+        for i, name in enumerate(("x", "y")):
+            ax = CS.Axis(CONFIG, CS.AXES.index(name))
+            ours = min(onset(ax, law, h["damping_min"], m_a) for m_a in (h["mass_min"], h["mass_max"]))
+            assert abs(float(m.group(2 + i)) - ours) <= 1.0, (law, name, m.group(0), ours)

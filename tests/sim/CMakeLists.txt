@@ -19,5 +19,7 @@ iad_add_test(sim_hostile_tests SOURCES hostile_test.cpp LIBS iad::sim iad::io)
 iad_add_test(sim_input_tests SOURCES input_closed_loop_test.cpp LIBS iad::sim iad::io)
 # the force sensor's offset and drift (ForceBias) in the closed loop
 iad_add_test(sim_force_bias_tests SOURCES force_bias_closed_loop_test.cpp LIBS iad::sim iad::io)
+# the linear model of the coupled loop (check-config's advisory)
+iad_add_test(sim_coupled_tests SOURCES coupled_stability_test.cpp LIBS iad::sim iad::io)
 # a stiff arm and the stability function in the closed loop
 iad_add_test(sim_stiff_arm_tests SOURCES stiff_arm_test.cpp LIBS iad::sim iad::io)
