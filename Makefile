@@ -7,7 +7,7 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3
 IADCTL := $(BUILD)/apps/iadctl/iadctl
 
-.PHONY: all deps configure build test test-web web-figure demo bench sanitize-build fuzz test-sanitize test-tsan format format-check clean
+.PHONY: all deps configure build test test-web web-figure demo stiff-arm-grid bench sanitize-build fuzz test-sanitize test-tsan format format-check clean
 
 all: build
 
@@ -36,6 +36,16 @@ web-figure: build
 demo: build
 	@$(IADCTL) reproduce --config configs/iad4.yaml --out out
 	@mkdir -p docs/figures && cp out/fig5.png out/fig7.png out/safety.png out/variable_admittance.png out/payload.png docs/figures/
+
+# the grid of passive arms (stiffness x damping x mass) on the maze, both laws, the stability
+# function off and on, on the project's plant (DEVICE=mujoco for the other engine), beside the
+# linear model's verdict per cell: out/stiff_arm_grid_off.csv and _on.csv (docs/safety.md)
+DEVICE ?= sim
+stiff-arm-grid: build
+	@mkdir -p out
+	@for g in off on; do scripts/stiff-arm-sweep --iadctl $(IADCTL) --device $(DEVICE) \
+	  --stiffness 200,500,1000,2000,3500,5000 --damping 5,15,30 --mass 1,2,5 \
+	  $$([ $$g = on ] && echo --guard) --csv out/stiff_arm_grid_$(DEVICE)_$$g.csv; done
 
 bench: build
 	@for b in $(BUILD)/benchmarks/*/*_benchmark; do echo "== $$b"; $$b --benchmark_min_time=0.5; done

@@ -109,3 +109,29 @@ def test_check_config_reports_the_onset_this_model_gives(tmp_path):
             ax = CS.Axis(CONFIG, CS.AXES.index(name))
             ours = min(onset(ax, law, h["damping_min"], m_a) for m_a in (h["mass_min"], h["mass_max"]))
             assert abs(float(m.group(2 + i)) - ours) <= 1.0, (law, name, m.group(0), ours)
+
+
+def test_where_the_model_is_stable_the_simulation_holds(tmp_path):
+    # the model is conservative: on cells it calls stable near its boundary, the nonlinear
+    # simulation (the maze with a passive arm, scripts/stiff-arm-sweep) does not oscillate
+    iadctl = os.environ.get("IADCTL")
+    if not iadctl:
+        pytest.skip("IADCTL (the iadctl binary) is not set")
+    out = tmp_path / "grid.csv"
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "stiff-arm-sweep"), "--iadctl",
+                        iadctl, "--config", str(ROOT / "configs" / "iad4.yaml"), "--stiffness",
+                        "500,2000", "--damping", "5", "--mass", "5", "--csv", str(out)],
+                       capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    import csv
+    rows = list(csv.DictReader(out.open()))
+    assert len(rows) == 4
+    checked = {"ct": 0, "pid": 0}
+    for row in rows:
+        if all(row[n + "_linear_stable"] == "True" for n in ("x", "y")):
+            checked[row["law"]] += 1
+            for n in ("x", "y"):
+                assert float(row[n + "_seconds_above"]) <= 1.0, row
+                assert float(row[n + "_hand_max"]) < 300.0, row
+            assert row["faults"] == "0", row
+    assert checked["ct"] == 2 and checked["pid"] == 1, checked  # ct 0.5, 2 kN/m; pid 0.5 kN/m
