@@ -62,6 +62,7 @@ controller:
     raise_time: 0.1             # s: k doubles
     relax_time: 2               # s: k halves
     hold_time: 1                # s: k held after the last oscillation
+    fail_time: 2                # s at k_max still oscillating: the oscillation fault stops the device (assumption)
 
   saturation:                   # paper §5.1, Fig. 4
     shape: cubic                # 3rd order (paper §5.1)
@@ -173,6 +174,7 @@ controller:
       enabling: [ss2, ss2, ss1, ss2]           # the enabling input released: stop and hold
       force_silent: [ss2, ss2, ss1, ss2]       # the sensor link is silent: the encoders still measure
       drive_fault: [ss2, ss2, ss1, ss2]        # a drive without torque: stop and hold the others
+      oscillation: [ss2, ss2, ss1, ss2]        # an oscillation with the person the damping did not end
 
   payload_estimation:           # the payload online (docs/control_law.md#the-payload-online)
     enabled: true               # on: 20, 60, 113 kg attached sink z 2.0, 9.4, 23.3 mm, no fault (docs/control_law.md)

@@ -165,6 +165,7 @@ void Controller<N>::enable(const Measurement<N>& m) noexcept {
   s_.admittance.reset(v);
   s_.variable.reset(v);
   s_.stability.reset();
+  st_.oscillation = AxisMask{};
   s_.limits.reset(m.position);
   s_.jerk.reset(v);
   std::visit([&](auto& c) { c.reset(*model_, m.position); }, s_.velocity);
@@ -204,6 +205,7 @@ typename Controller<N>::Safety Controller<N>::safety(const Measurement<N>& m, do
   sf.limits = s_.position.step(m.position, m.velocity, m.measured);
   obs.bound_violation = sf.limits.violation;
   obs.sos_violation = st_.sos_violation;
+  obs.oscillation = st_.oscillation;
   obs.weight_unheld.bits = s_.load.unheld().bits & ~s_.power.ramping().bits;  // its own current
 
   // the faults, then the stop of each axis
@@ -266,7 +268,9 @@ typename Controller<N>::Target Controller<N>::target(
   }
   // a coupled oscillation with the person: the damping raised until it is gone
   if (params_.stability.enabled) {
-    in.damping = in.damping.cwiseProduct(s_.stability.step(m.velocity, m.force).gain);
+    const auto guard = s_.stability.step(m.velocity, m.force);
+    in.damping = in.damping.cwiseProduct(guard.gain);
+    st_.oscillation = guard.failed;  // it could not: the oscillation fault, next period
   }
   in.accel_lo = tg.interval.lo;
   in.accel_hi = tg.interval.hi;
@@ -523,6 +527,8 @@ bool Controller<N>::reset_faults() noexcept {
   }
   if (!s_.monitor.reset_faults()) return false;
   s_.detectors.reset();
+  s_.stability.reset();  // its failure was the fault's cause: it watches anew
+  st_.oscillation = AxisMask{};
   return true;
 }
 

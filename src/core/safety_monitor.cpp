@@ -85,6 +85,7 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
   }
   if (obs.force_silent.any()) now.add(Fault::ForceSilent);
   if (obs.drive_fault.any()) now.add(Fault::DriveFault);
+  if (obs.oscillation.any()) now.add(Fault::Oscillation);
   if (obs.fresh) saturation_time_ = obs.force_saturated.any() ? saturation_time_ + dt : 0.0;
   if (obs.force_saturated.any() && saturation_time_ >= params_.force_saturation_time - 1e-9) {
     now.add(Fault::ForceSaturated);
@@ -159,6 +160,7 @@ SafetyDecision<N> SafetyMonitor<N>::observe(const SafetyObservation<N>& obs, dou
     seen(Fault::ForceInvalid, AxisMask{obs.force_invalid.bits | obs.force_clamped.bits});
     seen(Fault::ForceSilent, obs.force_silent);
     seen(Fault::DriveFault, obs.drive_fault);
+    seen(Fault::Oscillation, obs.oscillation);
     seen(Fault::ForceSaturated, obs.force_saturated);
     seen(Fault::PositionInvalid, obs.position_invalid);
     seen(Fault::EncoderJump, obs.encoder_jump);

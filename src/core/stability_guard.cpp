@@ -17,6 +17,8 @@ void StabilityGuardParams<N>::validate(Validator& v, double period) const {
   v.positive("raise_time", raise_time);
   v.positive("relax_time", relax_time);
   v.non_negative("hold_time", hold_time);
+  v.check(fail_time >= 0.0 && fail_time <= 3600.0, "fail_time",
+          "must be in [0, 3600] s, 0: never (got " + format_number(fail_time) + ")");
 }
 
 template <int N>
@@ -29,6 +31,7 @@ StabilityGuard<N>::StabilityGuard(const Params& p, double period) : params_(p) {
   up_ = std::exp2(period / p.raise_time);
   down_ = std::exp2(-period / p.relax_time);
   hold_periods_ = static_cast<int>(std::lround(p.hold_time / period));
+  fail_periods_ = static_cast<int>(std::lround(p.fail_time / period));
 }
 
 template <int N>
@@ -54,6 +57,8 @@ void StabilityGuard<N>::reset() noexcept {
   power_fv_.setZero();
   gain_.setOnes();
   hold_.fill(0);
+  at_max_.fill(0);
+  failed_ = AxisMask{};
 }
 
 template <int N>
@@ -79,17 +84,23 @@ typename StabilityGuard<N>::Output StabilityGuard<N>::step(const Vec<N>& velocit
       power_fv_[i] += mean_ * (f_b_[i] * v_b_[i] - power_fv_[i]);
     }
     const double vo = params_.velocity_rms[i];
+    const auto a = static_cast<std::size_t>(i);
     if (power_v_[i] > vo * vo && power_fv_[i] < 0.0) {
       out.oscillating.set(i);
+      // seen at k_max: the damping did not end it (counted until it relaxes)
+      if (gain_[i] >= params_.damping_gain_max) ++at_max_[a];
       gain_[i] = std::fmin(gain_[i] * up_, params_.damping_gain_max);
-      hold_[static_cast<std::size_t>(i)] = hold_periods_;
-    } else if (hold_[static_cast<std::size_t>(i)] > 0) {
-      --hold_[static_cast<std::size_t>(i)];
+      hold_[a] = hold_periods_;
+    } else if (hold_[a] > 0) {
+      --hold_[a];  // seen within hold_time: the count goes on (the detection flickers)
     } else {
       gain_[i] = std::fmax(gain_[i] * down_, 1.0);
+      at_max_[a] = 0;
     }
+    if (fail_periods_ > 0 && at_max_[a] >= fail_periods_) failed_.set(i);
   }
   out.gain = gain_;
+  out.failed = failed_;
   return out;
 }
 

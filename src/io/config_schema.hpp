@@ -137,6 +137,9 @@ void visit_controller(V& v, P& p) {
                 s.relax_time);
         v.field({"hold_time", "s", ">= 0", "k is held this long after the last oscillation"},
                 s.hold_time);
+        v.field({"fail_time", "s", "[0, 3600]; 0: never",
+                 "oscillating this long at k_max is the oscillation fault (its stop)"},
+                s.fail_time);
       });
   v.section("saturation", "velocity saturation (docs/control_law.md#velocity-saturation)", [&] {
     v.field({"shape", "", "none, clamp, cubic, quintic",

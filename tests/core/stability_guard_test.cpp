@@ -92,13 +92,56 @@ TEST(StabilityGuard, RejectsBadParams) {
   p.raise_time = 0.0;
   p.relax_time = 0.0;
   p.hold_time = -1.0;
+  p.fail_time = std::nan("");
   const auto g = StabilityGuard<1>::create(p, kT);
   ASSERT_FALSE(g);
   const auto& m = g.error().message;
   for (const char* key : {"band_lo_hz", "band_hi_hz", "velocity_rms", "window", "damping_gain_max",
-                          "raise_time", "relax_time", "hold_time"}) {
+                          "raise_time", "relax_time", "hold_time", "fail_time"}) {
     EXPECT_NE(m.find(key), std::string::npos) << key << ": " << m;
   }
+}
+
+}  // namespace
+}  // namespace iad
+
+namespace iad {
+namespace {
+
+// an oscillation the damping does not end (the input goes on as it was, whatever k): seen at
+// k_max for fail_time (2 s) is a failure, held until reset(); one that ends before is none
+TEST(StabilityGuard, AnOscillationThatOutlastsTheLargestDampingFails) {
+  auto g = *StabilityGuard<1>::create(on(), kT);
+  const int first = drive(g, 1.5, 0.3, -1.0, 1.0);
+  ASSERT_GE(first, 0);
+  EXPECT_EQ(g.gain()[0], 4.0);
+  // k_max reached at the third raise after the first sight: 2 doublings, 0.2 s
+  int failed_at = -1;
+  for (int k = 500; k < 3000 && failed_at < 0; ++k) {
+    const double v = 0.3 * std::sin(2.0 * std::numbers::pi * 1.5 * k * kT);
+    if (g.step(Vec<1>(v), Vec<1>(-50.0 * v)).failed.test(0)) failed_at = k;
+  }
+  ASSERT_GE(failed_at, 0) << "never failed";
+  // the periods seen at k_max: from the first sight plus the two doublings, 2 s of them
+  const double expected = (first + std::lround(0.2 / kT) + std::lround(2.0 / kT)) * kT;
+  EXPECT_NEAR(failed_at * kT, expected, 0.02) << "first seen " << first * kT << " s";
+  // held, the input gone, until reset()
+  for (int k = 0; k < 5000; ++k)
+    ASSERT_TRUE(g.step(Vec<1>(0.0), Vec<1>(0.0)).failed.test(0));
+  g.reset();
+  EXPECT_FALSE(g.step(Vec<1>(0.0), Vec<1>(0.0)).failed.any());
+
+  // 1 s of the oscillation, then none: the count stops with it, and nothing fails
+  auto h = *StabilityGuard<1>::create(on(), kT);
+  (void)drive(h, 1.5, 0.3, -1.0, 1.0);
+  for (int k = 0; k < 10000; ++k)
+    ASSERT_FALSE(h.step(Vec<1>(0.0), Vec<1>(0.0)).failed.any()) << k;
+  // fail_time 0: never
+  auto p = on();
+  p.fail_time = 0.0;
+  auto n = *StabilityGuard<1>::create(p, kT);
+  (void)drive(n, 1.5, 0.3, -1.0, 10.0);
+  EXPECT_FALSE(n.step(Vec<1>(0.3), Vec<1>(-15.0)).failed.any());
 }
 
 }  // namespace

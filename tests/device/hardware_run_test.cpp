@@ -102,7 +102,8 @@ TEST(HardwareRun, AKilledControllerIsQuickStoppedByTheDrivesWatchdog) {
   const std::string out = out_path("controller_killed");
   Process run(rig.run_args(out, 5.0));
   ASSERT_TRUE(await_enabled(rig)) << rig.drives.process.output();
-  std::this_thread::sleep_for(std::chrono::seconds(1));  // 1 s of the push
+  // the tare, then 1 s of the push
+  std::this_thread::sleep_for(std::chrono::duration<double>(kForceAfter + 1.0));
   run.kill_now();
   // x's next states after the run enabled it: Quick stop active, then Switch on disabled (the
   // drives print it at power-up too: look after the enable)
@@ -256,7 +257,10 @@ TEST(HardwareRun, TheHardwareSectionNamesTheLinksAndAFlagOverridesIt) {
     }
   }
   {
-    // a wrong drives address in the file, the right one on the command line
+    // a wrong drives address in the file, the right one on the command line; first the drive
+    // emulator's watchdog brings the pushed x to rest (the next run tares at enable, which
+    // takes the device for unpushed: from 0.5 m/s x's deceleration would saturate its current)
+    std::this_thread::sleep_for(std::chrono::seconds(1));
     std::ofstream(cfg) << with_line(with_line(text, "sensor", sensor), "drives",
                                     "\"cia402+udp://127.0.0.1:9\"");
     const std::string out = out_path("flag_over_section");

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "closed_loop.hpp"
+#include "iad/core/safety_monitor.hpp"
 #include "iad/sim/scenario.hpp"
 #include "shipped_config.hpp"
 
@@ -49,6 +50,7 @@ struct Outcome {
   double seconds_above{0.0};  // of the sliding 1 s rms above 0.05 m/s
   double rms_max{0.0};
   double force_max{0.0};  // the band-passed hand force
+  double end_speed{0.0};  // |x's drive velocity| at the end [m/s]
 };
 
 Outcome measure(const iad::sim::Recording& r) {
@@ -56,6 +58,8 @@ Outcome measure(const iad::sim::Recording& r) {
   const auto f = band(iad::test::column(r, "x_operator_force"));
   Outcome o;
   o.latched = iad::test::Trace{r}.latched();
+  const auto& vx = iad::test::column(r, "x_drive_velocity");
+  o.end_speed = vx.empty() ? 0.0 : std::fabs(vx.back());
   const std::size_t w = 500;  // 1 s
   double sum = 0.0;
   for (std::size_t k = 0; k < v.size(); ++k) {
@@ -99,14 +103,19 @@ TEST(StiffArm, TheStabilityFunctionDampsTheCoupledOscillation) {
         "on %.1f s (rms up to %.3f, hand %.0f N, faults %.0f)\n",
         name, off.seconds_above, off.rms_max, off.force_max, off.latched, on.seconds_above,
         on.rms_max, on.force_max, on.latched);
-    EXPECT_EQ(on.latched, 0.0) << name;
     EXPECT_LT(on.force_max, 300.0) << name;
     if (type == iad::ControllerType::ComputedTorque) {
+      EXPECT_EQ(on.latched, 0.0) << name;
       EXPECT_GT(off.seconds_above, 5.0) << name << ": the contrast";
       EXPECT_LE(on.seconds_above, 0.5 * off.seconds_above) << name;
     } else {
       EXPECT_NE(off.latched, 0.0) << name << ": the contrast (the oscillation saturates)";
       EXPECT_LT(on.rms_max, off.rms_max) << name;
+      // the largest damping does not end PID's: fail_time at k_max, then the oscillation
+      // fault stops the device (SS2), before the force saturates
+      const double oscillation = 1u << static_cast<unsigned>(iad::Fault::Oscillation);
+      EXPECT_EQ(on.latched, oscillation) << name;
+      EXPECT_LT(on.end_speed, 0.01) << name << ": at rest at the end";
     }
   }
 }

@@ -46,6 +46,7 @@ struct ControllerState {
   std::uint32_t sequence{0};     ///< the last command frame's sequence number
   CommandFrame<N> last;          ///< the frame sent last period: v_d[k-1], a_d[k-1], u[k-1], safety
   AxisMask sos_violation;        ///< SafeStop's SOS violations last period, seen by the monitor
+  AxisMask oscillation;          ///< StabilityGuard's failures last period, seen by the monitor
   bool reset_after_tare{false};  ///< reset_faults() retook a refused tare: it ends the reset
 };
 

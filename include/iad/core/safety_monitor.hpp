@@ -68,8 +68,9 @@ enum class Fault : std::uint8_t {
   Enabling,          ///< the enabling input released (does not latch)
   ForceSilent,       ///< no force sample newer than input.force_age_max (the sensor link)
   DriveFault,        ///< a drive reports a fault, or left Operation enabled by itself
+  Oscillation,       ///< a coupled oscillation the stability function could not damp
 };
-inline constexpr int kFaultCount = 21;
+inline constexpr int kFaultCount = 22;
 
 /// One row per fault: its name (logs, CLI), its config key and what it means.
 struct FaultInfo {
@@ -109,6 +110,9 @@ inline constexpr FaultInfo kFaultTable[kFaultCount] = {
      "no force sample newer than input.force_age_max"},
     {Fault::DriveFault, "drive-fault", "drive_fault",
      "a drive in Fault, or out of Operation enabled by itself (its torque is off)"},
+    {Fault::Oscillation, "oscillation", "oscillation",
+     "a coupled oscillation with the person that the stability function, at its largest "
+     "damping, did not end within controller.stability.fail_time"},
 };
 
 constexpr const char* to_string(Fault f) noexcept {
@@ -251,6 +255,7 @@ struct SafetyObservation {
   AxisMask force_clamped;
   AxisMask force_silent;  ///< the force sample too old (the sensor link is silent)
   AxisMask drive_fault;   ///< the device says the axis's drive has faulted
+  AxisMask oscillation;   ///< StabilityGuard: still oscillating at k_max after fail_time
   AxisMask force_saturated;
   AxisMask position_invalid;
   AxisMask encoder_jump;

@@ -13,6 +13,8 @@
 ///            window, longer than a half cycle, averages out the virtual mass's own exchange)
 ///   acts     while it sees: k <- min(k · 2^(T/t_raise), k_max)  (k doubles every t_raise);
 ///            hold_time after it last saw: k <- max(k · 2^(-T/t_relax), 1)
+///   fails    seen during fail_time in all at k_max (the periods between sights shorter than
+///            hold_time): the axis is `failed` (the oscillation fault: its stop), until reset()
 ///   out      the damping factor k per axis (the admittance's damping c k: still passive)
 /// </pre>
 /// Units: m/s, N, s (rad/s, N·m). RT-safe: step() is noexcept and allocation-free.
@@ -37,6 +39,8 @@ struct StabilityGuardParams {
   double raise_time{0.1};                       ///< t_raise [s], > 0: k doubles
   double relax_time{2.0};                       ///< t_relax [s], > 0: k halves
   double hold_time{1.0};                        ///< [s], >= 0: k held after the last sight
+  double fail_time{
+      2.0};  ///< [s], >= 0: seen this long at k_max, before k relaxes, is a failure; 0: never
 
   void validate(Validator& v, double period) const;
 };
@@ -48,6 +52,7 @@ class StabilityGuard {
   struct Output {
     Vec<N> gain{Vec<N>::Ones()};  ///< k, the factor on the admittance's damping
     AxisMask oscillating;         ///< seen this period
+    AxisMask failed;              ///< seen for fail_time at k_max (until reset())
   };
 
   static Expected<StabilityGuard> create(const Params& params, double period);
@@ -69,13 +74,16 @@ class StabilityGuard {
   double up_;    // 2^(T/t_raise)
   double down_;  // 2^(-T/t_relax)
   int hold_periods_;
+  int fail_periods_;                                        // fail_time / T, 0: never
   Vec<N> v_last_{Vec<N>::Zero()}, f_last_{Vec<N>::Zero()};  // the inputs of the last period
   Vec<N> v_hp_{Vec<N>::Zero()}, f_hp_{Vec<N>::Zero()};      // the first high-pass
   Vec<N> v_hp2_{Vec<N>::Zero()}, f_hp2_{Vec<N>::Zero()};    // the second
   Vec<N> v_b_{Vec<N>::Zero()}, f_b_{Vec<N>::Zero()};
   Vec<N> power_v_{Vec<N>::Zero()}, power_fv_{Vec<N>::Zero()};  // V, P
   Vec<N> gain_{Vec<N>::Ones()};
-  std::array<int, N> hold_{};  // periods left of the hold
+  std::array<int, N> hold_{};    // periods left of the hold
+  std::array<int, N> at_max_{};  // periods seen in a row at k_max
+  AxisMask failed_;
 };
 
 }  // namespace iad
