@@ -24,6 +24,7 @@ inline iad::ControllerParams<4> all_stages(iad::ControllerType type) {
   iad::ControllerParams<4> p = iad::test::paper_params(type);
   p.drive.current_rate_max.setConstant(10000.0);
   p.force.drift_rate_max = iad::Vec<4>(0.05, 0.05, 0.05, 0.005);  // the bias's tracking
+  p.force.tare_samples = 0;  // pushed from the first period: a tare would be refused
   return p;
 }
 #else
