@@ -39,8 +39,7 @@ struct StabilityGuardParams {
   double raise_time{0.1};                       ///< t_raise [s], > 0: k doubles
   double relax_time{2.0};                       ///< t_relax [s], > 0: k halves
   double hold_time{1.0};                        ///< [s], >= 0: k held after the last sight
-  double fail_time{
-      2.0};  ///< [s], >= 0: seen this long at k_max, before k relaxes, is a failure; 0: never
+  double fail_time{2.0};  ///< [s], >= 0: seen this long at k_max is a failure; 0: never
 
   void validate(Validator& v, double period) const;
 };
@@ -82,7 +81,7 @@ class StabilityGuard {
   Vec<N> power_v_{Vec<N>::Zero()}, power_fv_{Vec<N>::Zero()};  // V, P
   Vec<N> gain_{Vec<N>::Ones()};
   std::array<int, N> hold_{};    // periods left of the hold
-  std::array<int, N> at_max_{};  // periods seen in a row at k_max
+  std::array<int, N> at_max_{};  // periods seen at k_max since k last relaxed
   AxisMask failed_;
 };
 
